@@ -1,0 +1,40 @@
+# DRM1 mission server: top-level build. Every dependency is a Debian package found by name.
+cmake_minimum_required(VERSION 3.25)
+project(drm1 VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DRM1_WERROR "Treat compiler warnings as errors" ON)
+option(DRM1_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(DRM1_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS program_options)
+find_package(PkgConfig REQUIRED)
+# Double-precision Bullet: the surface contact model lives in a local frame but still wants doubles.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(drm1_warnings INTERFACE)
+target_compile_options(drm1_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                       -Wno-sign-conversion $<$<BOOL:${DRM1_WERROR}>:-Werror>)
+
+add_subdirectory(protocol)
+add_subdirectory(world)
+add_subdirectory(server)
+add_subdirectory(client_cli)
+add_subdirectory(render)
+
+if(DRM1_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DRM1_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,43 @@
+# The two commands a newcomer needs: `make run` and `make test`. Both install the Debian packages
+# the project needs (when missing), build Release, and then run the main job or the whole suite.
+
+DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libboost-dev libboost-program-options-dev \
+  libeigen3-dev nlohmann-json3-dev libbullet-dev libosmesa6-dev libpng-dev libgtest-dev \
+  libgmock-dev libbenchmark-dev
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+SCENARIO ?= scenarios/deorbit-autopilot.scn
+RUN_ARGS ?= --until 7200
+
+.PHONY: deps build run test test-sanitize bench format clean
+
+deps:
+	@missing=$$(for p in $(DEBIAN_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
+	  grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "installing Debian packages:" $$missing; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq $$missing; \
+	fi
+
+build: deps
+	cmake --preset release >/dev/null
+	cmake --build --preset release
+
+run: build
+	./build/release/server/drm1-server run --scenario $(SCENARIO) $(RUN_ARGS)
+
+test: build
+	ctest --preset release
+
+test-sanitize: deps
+	cmake --preset asan >/dev/null
+	cmake --build --preset asan
+	ctest --preset asan
+
+bench: build
+	./build/release/bench/world_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+
+format:
+	find protocol world server client_cli render tests bench -name '*.[ch]pp' | xargs clang-format -i
+
+clean:
+	rm -rf build

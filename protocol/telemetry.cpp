@@ -1,0 +1,41 @@
+// JSON encoding of telemetry and run reports.
+#include "protocol/telemetry.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace drm1::protocol {
+
+void to_json(nlohmann::json& j, const ElementsReport& r) {
+  j = {{"a_m", r.a_m}, {"e", r.e}, {"i_deg", r.i_deg}, {"node_deg", r.node_deg}, {"argp_deg", r.argp_deg}};
+}
+
+void to_json(nlohmann::json& j, const EventReport& r) {
+  j = {{"t_s", r.t_s}, {"event", r.event}, {"alt_m", r.alt_m}, {"agl_m", r.agl_m}};
+}
+
+void to_json(nlohmann::json& j, const VesselReport& r) {
+  j = {{"name", r.name},
+       {"class", r.class_name},
+       {"status", r.status},
+       {"lon_deg", r.lon_deg},
+       {"lat_deg", r.lat_deg},
+       {"alt_m", r.alt_m},
+       {"agl_m", r.agl_m},
+       {"v_vertical_mps", r.v_vertical_mps},
+       {"v_horizontal_mps", r.v_horizontal_mps},
+       {"mass_kg", r.mass_kg},
+       {"propellant_kg", r.propellant_kg},
+       {"events", r.events}};
+  if (r.elements) j["elements"] = *r.elements;
+}
+
+void to_json(nlohmann::json& j, const RunReport& r) {
+  j = {{"scenario", r.scenario},
+       {"seed", r.seed},
+       {"mission_time_s", r.mission_time_s},
+       {"wall_time_s", r.wall_time_s},
+       {"mjd", r.mjd},
+       {"vessels", r.vessels}};
+}
+
+}  // namespace drm1::protocol

@@ -1,0 +1,60 @@
+// Vessel telemetry and run reports as the protocol and the headless runner spell them: field
+// names carry their units, and these names are a contract scripts rely on.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace drm1::protocol {
+
+/// Osculating elements in the Mars equatorial frame (node from its x axis, see DESIGN/README).
+struct ElementsReport {
+  double a_m = 0.0;
+  double e = 0.0;
+  double i_deg = 0.0;
+  double node_deg = 0.0;
+  double argp_deg = 0.0;
+};
+
+struct EventReport {
+  double t_s = 0.0;
+  std::string event;
+  double alt_m = 0.0;
+  double agl_m = 0.0;
+};
+
+struct VesselReport {
+  std::string name;
+  std::string class_name;  // "class" in JSON
+  std::string status;      // landed | orbiting | flying | crashed
+  double lon_deg = 0.0;
+  double lat_deg = 0.0;
+  double alt_m = 0.0;  // above the reference sphere, as Orbiter's ALT
+  double agl_m = 0.0;  // above the terrain
+  double v_vertical_mps = 0.0;
+  double v_horizontal_mps = 0.0;
+  double mass_kg = 0.0;
+  double propellant_kg = 0.0;
+  std::optional<ElementsReport> elements;  // while orbiting
+  std::vector<EventReport> events;
+};
+
+struct RunReport {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  double mission_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double mjd = 0.0;
+  std::vector<VesselReport> vessels;
+};
+
+void to_json(nlohmann::json& j, const ElementsReport& r);
+void to_json(nlohmann::json& j, const EventReport& r);
+void to_json(nlohmann::json& j, const VesselReport& r);
+void to_json(nlohmann::json& j, const RunReport& r);
+
+}  // namespace drm1::protocol

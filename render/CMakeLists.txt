@@ -1,0 +1,1 @@
+# The OSMesa renderer arrives with issue 5; it will read immutable world snapshots.

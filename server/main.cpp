@@ -1,0 +1,100 @@
+// drm1-server: one program, subcommands. `run` steps a scenario headless and reports.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <boost/program_options.hpp>
+#include <nlohmann/json.hpp>
+
+#include "server/runner.hpp"
+#include "world/scenario/scenario_text.hpp"
+
+namespace po = boost::program_options;
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: drm1-server <command> [options]\n"
+    "commands:\n"
+    "  run --scenario FILE [--until SECONDS|landed] [--key VESSEL:KEY[@SIMTIME]]...\n"
+    "      [--seed N] [--report FILE.json]   step a scenario headless, as fast as possible\n"
+    "  help                                   this text\n";
+
+int run_command(const std::vector<std::string>& args) {
+  po::options_description desc("drm1-server run");
+  std::string until;
+  std::string report_path;
+  std::vector<std::string> keys;
+  drm1::server::RunOptions opts;
+  desc.add_options()("scenario", po::value(&opts.scenario_path)->required(), "scenario file")(
+      "until", po::value(&until), "mission seconds, or 'landed'")(
+      "key", po::value(&keys)->composing(), "VESSEL:KEY[@SIMTIME], repeatable")(
+      "seed", po::value(&opts.seed)->default_value(1), "random seed")(
+      "report", po::value(&report_path), "write the JSON report here (else to stdout)");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "drm1-server run: " << e.what() << "\n" << desc;
+    return 2;
+  }
+  if (until == "landed") {
+    opts.until_landed = true;
+  } else if (!until.empty()) {
+    char* end = nullptr;
+    const double t = std::strtod(until.c_str(), &end);
+    if (end != until.c_str() + until.size() || !(t >= 0) || t > 1e9) {
+      std::cerr << "drm1-server run: --until expects seconds >= 0 or 'landed', got '" << until << "'\n";
+      return 2;
+    }
+    opts.until_s = t;
+  } else {
+    opts.until_s = 0.0;
+  }
+  for (const auto& k : keys) {
+    std::string err;
+    auto spec = drm1::server::parse_key_spec(k, err);
+    if (!spec) {
+      std::cerr << "drm1-server run: " << err << "\n";
+      return 2;
+    }
+    opts.keys.push_back(*spec);
+  }
+  try {
+    const auto result = drm1::server::run_headless(opts);
+    for (const auto& e : result.key_errors) std::cerr << "key refused: " << e << "\n";
+    const std::string text = nlohmann::json(result.report).dump(2) + "\n";
+    if (report_path.empty()) {
+      std::cout << text;
+    } else {
+      drm1::server::write_text_file_atomic(report_path, text);
+      std::cout << "report written to " << report_path << " (mission time "
+                << result.report.mission_time_s << " s, wall " << result.report.wall_time_s
+                << " s)\n";
+    }
+    if (!result.reached_goal) {
+      std::cerr << "drm1-server run: not every vessel was down by the time limit\n";
+      return 3;
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "drm1-server run: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+    std::cout << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  if (cmd == "run") return run_command(args);
+  std::cerr << "drm1-server: unknown command '" << cmd << "'\n" << kUsage;
+  return 2;
+}

@@ -1,0 +1,39 @@
+// World -> telemetry: the one place that decides what a vessel's report says.
+#include "server/report.hpp"
+
+#include "world/physics/orbit.hpp"
+
+namespace drm1::server {
+
+protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
+  protocol::VesselReport r;
+  const Telemetry& t = v.telemetry();
+  r.name = v.name();
+  r.class_name = std::string(v.class_name());
+  r.status = std::string(to_string(v.status()));
+  r.lon_deg = t.geo.lon_rad * kRadToDeg;
+  r.lat_deg = t.geo.lat_rad * kRadToDeg;
+  r.alt_m = t.geo.alt_m;
+  r.agl_m = t.agl_m;
+  r.v_vertical_mps = t.v_vertical_mps;
+  r.v_horizontal_mps = t.v_horizontal_mps;
+  r.mass_kg = v.mass_kg();
+  r.propellant_kg = v.propellant_kg();
+  if (v.status() == FlightStatus::Orbiting) {
+    const OrbitalElements el = elements_from_state(v.state().r_N, v.state().v_N);
+    r.elements = protocol::ElementsReport{el.a_m, el.e, el.i_rad * kRadToDeg,
+                                          wrap_two_pi(el.node_rad) * kRadToDeg,
+                                          wrap_two_pi(el.argp_rad) * kRadToDeg};
+  }
+  for (const WorldEvent& e : world.events())
+    if (e.vessel == v.name()) r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m});
+  return r;
+}
+
+std::vector<protocol::VesselReport> vessel_reports(const World& world) {
+  std::vector<protocol::VesselReport> out;
+  for (const auto& v : world.vessels()) out.push_back(vessel_report(world, *v));
+  return out;
+}
+
+}  // namespace drm1::server

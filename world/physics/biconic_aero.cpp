@@ -1,0 +1,34 @@
+// Biconic lift and drag in body axes from the air-relative velocity.
+#include "world/physics/biconic_aero.hpp"
+
+#include <cmath>
+
+namespace drm1 {
+
+AeroCoefficients biconic_coefficients(double alpha_rad) {
+  const double s = std::sin(alpha_rad), c = std::cos(alpha_rad);
+  return {0.99 * s * c * c, 0.4 + 2.26 * s * s};
+}
+
+AeroForces biconic_forces(const AeroInput& in, bool flipped, double lift_scale, double drag_scale) {
+  AeroForces out;
+  const double speed = in.airspeed_B.norm();
+  if (speed < 1e-6 || in.dynamic_pressure_pa <= 0.0) return out;
+  const Vec3 v_hat = in.airspeed_B / speed;
+  const double qS = in.dynamic_pressure_pa * kBiconicReferenceAreaM2;
+  if (flipped) {
+    // Backplate forward: a blunt body, drag only (the manual's simplification).
+    out.force_B = -qS * drag_scale * 1.2 * v_hat;
+    return out;
+  }
+  // Angle of attack in the body x-z plane: positive when the nose is above the flight path.
+  const double alpha = std::atan2(v_hat.z(), v_hat.x());
+  const AeroCoefficients k = biconic_coefficients(alpha);
+  Vec3 lift_dir = Vec3::UnitY().cross(v_hat);
+  if (lift_dir.norm() > 1e-9) lift_dir.normalize();
+  // CL is odd in alpha, so a nose-down attitude lifts toward the back of the shell.
+  out.force_B = -qS * drag_scale * k.cd * v_hat + qS * lift_scale * k.cl * lift_dir;
+  return out;
+}
+
+}  // namespace drm1

@@ -1,0 +1,326 @@
+// Vessel keys in Orbiter's conventions: RPOS/RVEL/ELEMENTS in its left-handed J2000 ecliptic,
+// body axes x right, y up, z forward; ours are right-handed (see world/mars/frames.hpp).
+#include "world/scenario/scenario_world.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <algorithm>
+#include <array>
+#include <sstream>
+
+#include "world/mars/sites.hpp"
+#include "world/physics/orbit.hpp"
+#include "world/vessels/drm1_lander.hpp"
+#include "world/vessels/registry.hpp"
+
+namespace drm1::scenario {
+namespace {
+
+// Orbiter vessel axes (x right, y up, z forward; left-handed) to ours (x forward, y right,
+// z down). A polar vector maps by P; an axial one (angular rate) by -P, the map being improper.
+Vec3 body_from_orbiter(const Vec3& o) { return {o.z(), o.x(), -o.y()}; }
+Vec3 body_to_orbiter(const Vec3& b) { return {b.y(), -b.z(), b.x()}; }
+Mat3 P_body() {
+  Mat3 P;
+  P << 0, 0, 1, 1, 0, 0, 0, -1, 0;
+  return P;
+}
+Mat3 S_axes() {
+  Mat3 S;
+  S << 1, 0, 0, 0, 0, 1, 0, 1, 0;
+  return S;
+}
+
+// Orbiter's AROT (alpha, beta, gamma): R = Rx(alpha) Ry(beta) Rz(gamma) in its own axes, mapping
+// vessel axes to ecliptic axes.
+Mat3 orbiter_arot_matrix(const Vec3& arot_rad) {
+  return rot_x(arot_rad.x()) * rot_y(arot_rad.y()) * rot_z(arot_rad.z());
+}
+Vec3 orbiter_arot_from_matrix(const Mat3& R) {
+  // Inverse of Rx(a) Ry(b) Rz(g): R(0,2) = sin b.
+  const double b = std::asin(std::clamp(R(0, 2), -1.0, 1.0));
+  const double a = std::atan2(-R(1, 2), R(2, 2));
+  const double g = std::atan2(-R(0, 1), R(0, 0));
+  return {a, b, g};
+}
+
+std::string fmt(double v, int precision = 10) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+  return buf;
+}
+std::string fmt3(const Vec3& v, int precision = 12) {
+  return fmt(v.x(), precision) + " " + fmt(v.y(), precision) + " " + fmt(v.z(), precision);
+}
+
+struct PendingTarget {
+  Drm1Lander* lander;
+  int line_no;
+};
+
+constexpr std::array<std::pair<int, NavMode>, 8> kOrbiterNavIds = {{
+    {1, NavMode::KillRotation},
+    {2, NavMode::HoldLevel},
+    {3, NavMode::Prograde},
+    {4, NavMode::Retrograde},
+    {5, NavMode::NormalPlus},
+    {6, NavMode::NormalMinus},
+    {8, NavMode::RadialPlus},  // Orbiter has no radial modes; 8 and 9 are ours
+    {9, NavMode::RadialMinus},
+}};
+
+[[noreturn]] void fail(std::string_view file, const Line& line, const std::string& message) {
+  throw ScenarioError(std::string(file), line.line_no, message);
+}
+
+double single(const Line& line, std::string_view file) {
+  return parse_numbers(line, 1, 1, file)[0];
+}
+Vec3 triple(const Line& line, std::string_view file) {
+  const auto n = parse_numbers(line, 3, 3, file);
+  return {n[0], n[1], n[2]};
+}
+
+// Reads one ship block into a new vessel placed in `world`.
+void load_ship(World& world, const ShipBlock& ship, std::string_view file,
+               std::vector<PendingTarget>& targets) {
+  if (ship.class_name.empty())
+    throw ScenarioError(std::string(file), ship.line_no,
+                        "vessel '" + ship.name + "' has no class: expected 'name:class'");
+  auto vessel = create_vessel(ship.class_name, ship.name);
+  if (!vessel) {
+    std::string known;
+    for (auto c : registered_classes()) known += (known.empty() ? "" : ", ") + std::string(c);
+    throw ScenarioError(std::string(file), ship.line_no,
+                        "unknown vessel class '" + ship.class_name + "': expected one of " + known);
+  }
+  Vessel& v = *vessel;
+  const Line* status = nullptr;
+  std::optional<std::pair<double, double>> pos;
+  double heading_deg = 0.0;
+  std::optional<Vec3> rpos, rvel, arot, vrot;
+  std::optional<std::vector<double>> elements;
+  std::vector<std::pair<int, double>> prplevel, thlevel;
+  const Line* target_line = nullptr;
+  bool crashed = false;
+
+  for (const Line& line : ship.lines) {
+    const std::string& k = line.key;
+    if (key_equals(k, "STATUS")) {
+      status = &line;
+    } else if (key_equals(k, "POS")) {
+      const auto n = parse_numbers(line, 2, 2, file);
+      if (std::abs(n[1]) > 90.0) fail(file, line, "POS: latitude must be within -90..90 degrees");
+      pos = {n[0], n[1]};
+    } else if (key_equals(k, "HEADING")) {
+      heading_deg = single(line, file);
+    } else if (key_equals(k, "ALT")) {
+      single(line, file);  // landed vessels stand on our terrain; ALT is rewritten on save
+    } else if (key_equals(k, "RPOS")) {
+      rpos = triple(line, file);
+    } else if (key_equals(k, "RVEL")) {
+      rvel = triple(line, file);
+    } else if (key_equals(k, "ELEMENTS")) {
+      elements = parse_numbers(line, 6, 7, file);
+      if ((*elements)[0] == 0.0 || (*elements)[1] < 0.0)
+        fail(file, line, "ELEMENTS: expected a (m, non-zero) e (>= 0) i LAN LPe MnL [epoch MJD]");
+    } else if (key_equals(k, "AROT")) {
+      arot = triple(line, file);
+    } else if (key_equals(k, "VROT")) {
+      vrot = triple(line, file);
+    } else if (key_equals(k, "PRPLEVEL")) {
+      prplevel = parse_indexed_pairs(line, file);
+      for (auto [id, lvl] : prplevel)
+        if (id >= static_cast<int>(v.tanks().size()) || lvl < 0.0 || lvl > 1.0)
+          fail(file, line, "PRPLEVEL: a " + ship.class_name + " has tanks 0.." +
+                               std::to_string(v.tanks().size() - 1) + " with levels 0..1");
+    } else if (key_equals(k, "THLEVEL")) {
+      thlevel = parse_indexed_pairs(line, file);
+      for (auto [id, lvl] : thlevel)
+        if (id >= static_cast<int>(v.thrusters().size()) || lvl < 0.0 || lvl > 1.0)
+          fail(file, line, "THLEVEL: a " + ship.class_name + " has thrusters 0.." +
+                               std::to_string(static_cast<int>(v.thrusters().size()) - 1) +
+                               " with levels 0..1");
+    } else if (key_equals(k, "AFCMODE")) {
+      v.afc_mode = static_cast<int>(single(line, file));
+    } else if (key_equals(k, "NAVFREQ")) {
+      v.navfreq = line.value;
+    } else if (key_equals(k, "RCSMODE")) {
+      const double m = single(line, file);
+      if (m != 0 && m != 1 && m != 2) fail(file, line, "RCSMODE: expected 0 (off), 1 (rotation) or 2 (translation)");
+      v.set_rcs_mode(static_cast<int>(m));
+    } else if (key_equals(k, "NAVMODE")) {
+      const auto ids = parse_numbers(line, 1, kNoLimit, file);
+      bool known = false;
+      for (auto [id, mode] : kOrbiterNavIds)
+        if (id == static_cast<int>(ids[0])) {
+          v.set_nav_mode(mode);
+          known = true;
+        }
+      if (!known) fail(file, line, "NAVMODE: expected Orbiter's mode ids 1-6 (or 8, 9 for radial)");
+    } else if (key_equals(k, "CRASHED")) {
+      crashed = single(line, file) != 0.0;
+    } else {
+      std::optional<StateLineError> err;
+      const bool consumed = v.load_state_line(k, line.value, err);
+      if (err) fail(file, line, err->message);
+      if (consumed) {
+        if (key_equals(k, "TARGET")) target_line = &line;
+      } else {
+        v.preserved_lines().emplace_back(k, line.value);
+      }
+    }
+  }
+  v.finish_load();
+  for (auto [id, lvl] : prplevel) v.set_propellant_level(id, lvl);
+  for (auto [id, lvl] : thlevel) v.thrusters()[static_cast<std::size_t>(id)].level = lvl;
+
+  if (!status)
+    throw ScenarioError(std::string(file), ship.line_no,
+                        "vessel '" + ship.name + "': expected a STATUS line (Landed Mars or Orbiting Mars)");
+  std::istringstream st(status->value);
+  std::string word, planet, extra;
+  st >> word >> planet >> extra;
+  const bool landed = key_equals(word, "Landed");
+  if ((!landed && !key_equals(word, "Orbiting")) || !extra.empty())
+    fail(file, *status, "STATUS: expected 'Landed Mars' or 'Orbiting Mars', got '" + status->value + "'");
+  if (!key_equals(planet, "Mars"))
+    fail(file, *status, "STATUS: this world is Mars; got reference body '" + planet + "'");
+
+  const mars::MarsFrames& frames = world.frames();
+  Vessel& added = world.add_vessel(std::move(vessel));
+  if (landed) {
+    if (!pos)
+      throw ScenarioError(std::string(file), status->line_no,
+                          "vessel '" + ship.name + "' is Landed: expected POS <lon> <lat>");
+    world.land_vessel(added, pos->first * kDegToRad, pos->second * kDegToRad, heading_deg * kDegToRad);
+  } else {
+    RigidState s;
+    if (rpos && rvel) {
+      s.r_N = frames.R_EN().transpose() * mars::from_orbiter_axes(*rpos);
+      s.v_N = frames.R_EN().transpose() * mars::from_orbiter_axes(*rvel);
+    } else if (elements) {
+      const auto& e = *elements;
+      OrbitalElements el;
+      el.a_m = e[0];
+      el.e = e[1];
+      el.i_rad = e[2] * kDegToRad;
+      el.node_rad = e[3] * kDegToRad;
+      el.argp_rad = (e[4] - e[3]) * kDegToRad;
+      const double mean_at_epoch = (e[5] - e[4]) * kDegToRad;
+      el.true_anomaly_rad = true_from_mean(mean_at_epoch, el.e);
+      Vec3 r_E, v_E;
+      state_from_elements(el, r_E, v_E);
+      const double epoch = e.size() > 6 ? e[6] : world.mjd();
+      const KeplerState k = kepler_propagate(r_E, v_E, (world.mjd() - epoch) * 86400.0);
+      s.r_N = frames.R_EN().transpose() * k.r;
+      s.v_N = frames.R_EN().transpose() * k.v;
+    } else {
+      throw ScenarioError(std::string(file), status->line_no,
+                          "vessel '" + ship.name + "' is Orbiting: expected RPOS and RVEL, or ELEMENTS");
+    }
+    if (s.r_N.norm() < mars::kReferenceRadiusM * 0.5)
+      fail(file, *status, "vessel '" + ship.name + "' would start deep inside Mars: check RPOS/ELEMENTS");
+    if (arot) {
+      const Mat3 R_orb = orbiter_arot_matrix(*arot * kDegToRad);
+      const Mat3 R_EB = S_axes() * R_orb * P_body().transpose();
+      s.q_NB = Quat(frames.R_EN().transpose() * R_EB).normalized();
+    }
+    if (vrot) s.w_B = -body_from_orbiter(*vrot * kDegToRad);
+    added.set_state(s);
+  }
+  if (crashed) added.set_crashed();
+  if (target_line) targets.push_back({dynamic_cast<Drm1Lander*>(&added), target_line->line_no});
+}
+
+}  // namespace
+
+std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file_name,
+                                   const WorldOptions& options) {
+  auto world = std::make_unique<World>(doc.mjd, options);
+  std::vector<PendingTarget> targets;
+  for (const ShipBlock& ship : doc.ships) load_ship(*world, ship, file_name, targets);
+  for (const PendingTarget& p : targets) {
+    if (!p.lander) continue;
+    LandingTarget t = *p.lander->target();
+    if (t.resolved) continue;
+    if (const mars::Site* site = mars::find_site(t.name)) {
+      t.lon_rad = site->lon_deg * kDegToRad;
+      t.lat_rad = site->lat_deg * kDegToRad;
+      t.resolved = true;
+      p.lander->set_target(t);
+    } else if (!world->find_vessel(t.name)) {
+      throw ScenarioError(std::string(file_name), p.line_no,
+                          "TARGET: '" + t.name + "' is neither a known base nor a vessel of this scenario");
+    }
+  }
+  world->update_telemetry();
+  return world;
+}
+
+ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
+  ScenarioDoc doc;
+  if (original) {
+    doc = *original;
+    doc.ships.clear();
+  }
+  doc.mjd = world.mjd();
+  const mars::MarsFrames& frames = world.frames();
+  for (const auto& vp : world.vessels()) {
+    const Vessel& v = *vp;
+    ShipBlock ship;
+    ship.name = v.name();
+    ship.class_name = std::string(v.class_name());
+    auto add = [&](std::string k, std::string val) { ship.lines.push_back({std::move(k), std::move(val), 0}); };
+    const RigidState& s = v.state();
+    if (v.landed() || v.crashed()) {
+      add("STATUS", "Landed Mars");
+      const mars::Geo g = v.telemetry().geo;
+      const double lon = v.surface_fix() ? v.surface_fix()->lon_rad : g.lon_rad;
+      const double lat = v.surface_fix() ? v.surface_fix()->lat_rad : g.lat_rad;
+      add("POS", fmt(lon * kRadToDeg, 15) + " " + fmt(lat * kRadToDeg, 15));
+      add("HEADING", fmt((v.surface_fix() ? v.surface_fix()->heading_rad : 0.0) * kRadToDeg, 12));
+      add("ALT", fmt(g.alt_m, 8));
+      if (v.crashed()) add("CRASHED", "1");
+    } else {
+      add("STATUS", "Orbiting Mars");
+      add("RPOS", fmt3(mars::to_orbiter_axes(frames.R_EN() * s.r_N), 17));
+      add("RVEL", fmt3(mars::to_orbiter_axes(frames.R_EN() * s.v_N), 17));
+      const Mat3 R_EB = frames.R_EN() * s.q_NB.toRotationMatrix();
+      const Mat3 R_orb = S_axes() * R_EB * P_body();
+      add("AROT", fmt3(orbiter_arot_from_matrix(R_orb) * kRadToDeg, 15));
+      add("VROT", fmt3(body_to_orbiter(-s.w_B) * kRadToDeg, 15));
+    }
+    add("AFCMODE", std::to_string(v.afc_mode));
+    std::string prp;
+    for (std::size_t i = 0; i < v.tanks().size(); ++i) {
+      if (!prp.empty()) prp += ' ';
+      prp += std::to_string(i) + ":" + fmt(v.tanks()[i].level(), 15);
+    }
+    if (!prp.empty()) add("PRPLEVEL", prp);
+    std::string thl;
+    for (std::size_t i = 0; i < v.thrusters().size(); ++i) {
+      if (v.thrusters()[i].level <= 0.0) continue;
+      if (!thl.empty()) thl += ' ';
+      thl += std::to_string(i) + ":" + fmt(v.thrusters()[i].level, 15);
+    }
+    if (!thl.empty()) add("THLEVEL", thl);
+    for (auto [id, mode] : kOrbiterNavIds)
+      if (mode == v.nav_mode()) add("NAVMODE", std::to_string(id));
+    if (v.rcs_mode() != 0) add("RCSMODE", std::to_string(v.rcs_mode()));
+    add("NAVFREQ", v.navfreq);
+    std::vector<std::pair<std::string, std::string>> class_lines;
+    v.save_state(class_lines);
+    for (auto& [k, val] : class_lines) add(k, val);
+    for (const auto& [k, val] : v.preserved_lines()) add(k, val);
+    doc.ships.push_back(std::move(ship));
+  }
+  return doc;
+}
+
+std::unique_ptr<World> load_world(std::string_view text, std::string_view file_name,
+                                  const WorldOptions& options) {
+  return build_world(parse_scenario(text, file_name), file_name, options);
+}
+
+}  // namespace drm1::scenario

@@ -1,0 +1,280 @@
+// DRM1 landers: what they are made of, how CARGO/CONFIG and TARGET configure them, their keys.
+#include "world/vessels/drm1_lander.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "world/physics/biconic_aero.hpp"
+#include "world/vessels/drm1_mass_budget.hpp"
+
+namespace drm1 {
+namespace {
+
+// Body axes: x toward the aeroshell's nose, y right, z toward the heat shield (down in entry).
+constexpr double kRetroThrustN = 15000.0;  // each of four; ~80 s for the tutorial's deorbit burn
+constexpr double kRetroIsp = 320.0;
+constexpr double kHoverThrustN = 150e3;  // section 4: four hover engines of 150 kN at 380 s
+constexpr double kHoverIsp = 380.0;
+constexpr double kRcsJetN = 4000.0;
+constexpr double kRcsIsp = 280.0;
+
+bool parse_ints(std::string_view text, std::vector<int>& out) {
+  std::istringstream in{std::string(text)};
+  std::string tok;
+  while (in >> tok) {
+    int v = 0;
+    auto [p, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+    if (ec != std::errc() || p != tok.data() + tok.size()) return false;
+    out.push_back(v);
+  }
+  return true;
+}
+
+MassPart* find_part(std::vector<MassPart>& parts, std::string_view name) {
+  for (auto& p : parts)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+}  // namespace
+
+void Drm1Lander::set_class_caps() {
+  auto& p = parts();
+  p.push_back({"aeroshell", budget::kAeroshellKg, Vec3(0, 0, 0.3), Vec3(3.5, 4.5, 4.5)});
+  p.push_back({"backplate", budget::kBackplateKg, Vec3(-6.0, 0, 0), Vec3(3.5, 2.5, 2.5)});
+  p.push_back({"parachutes", budget::kParachutesKg, Vec3(-6.5, 0, 0), Vec3(0.5, 0.5, 0.5)});
+  p.push_back({"connector", budget::kConnectorKg, Vec3(-7.0, 0, 0), Vec3(3.0, 2.0, 2.0), false});
+  add_payload_parts();
+
+  auto& t = tanks();
+  t.push_back({"lander propellant", lander_tank_capacity_kg(), lander_tank_capacity_kg(), Vec3(0, 0, 0.5)});
+  t.push_back({"aeroshell propellant", budget::kAeroshellPropellantKg, budget::kAeroshellPropellantKg,
+               Vec3(-4.0, 0, 0)});
+
+  auto& th = thrusters();
+  for (int i = 0; i < 4; ++i) {
+    const double a = kPi / 4 + i * kPi / 2;
+    th.push_back({"retro " + std::to_string(i + 1), ThrusterGroup::Main, kAeroshellTank,
+                  Vec3(-7.0, 2.5 * std::cos(a), 2.5 * std::sin(a)), Vec3::UnitX(), kRetroThrustN,
+                  kRetroIsp});
+  }
+  for (int i = 0; i < 4; ++i) {
+    const double a = kPi / 4 + i * kPi / 2;
+    th.push_back({"hover " + std::to_string(i + 1), ThrusterGroup::Hover, kLanderTank,
+                  Vec3(3.0 * std::cos(a), 3.0 * std::sin(a), 2.0), -Vec3::UnitZ(), kHoverThrustN,
+                  kHoverIsp});
+  }
+  rcs().present = true;
+  rcs().jet_thrust_n = kRcsJetN;
+  rcs().isp_s = kRcsIsp;
+  rcs().moment_arm_m = Vec3(4.5, 6.0, 6.0);
+  set_aeroshell(AeroshellState::Attached);
+}
+
+void Drm1Lander::set_aeroshell(AeroshellState s) {
+  aeroshell_ = s;
+  const bool shell = s != AeroshellState::Released;
+  for (const char* n : {"aeroshell", "backplate", "parachutes"})
+    if (MassPart* part = find_part(parts(), n)) part->present = shell;
+  if (MassPart* c = find_part(parts(), "connector")) c->present = s == AeroshellState::WithConnector;
+  tanks()[kAeroshellTank].present = shell;
+  rcs().tank = shell ? kAeroshellTank : kLanderTank;
+  set_engine_doors(doors_open_);
+}
+
+void Drm1Lander::set_engine_doors(bool open) {
+  doors_open_ = open;
+  const bool shell = aeroshell_ != AeroshellState::Released;
+  for (auto& t : thrusters()) {
+    if (t.group == ThrusterGroup::Main) t.enabled = shell && open;
+    if (t.group == ThrusterGroup::Hover) t.enabled = !shell;
+  }
+}
+
+void Drm1Lander::refill_tanks() {
+  for (auto& t : tanks()) t.mass_kg = t.capacity_kg;
+}
+
+bool Drm1Lander::load_state_line(std::string_view key, std::string_view value,
+                                 std::optional<StateLineError>& error) {
+  if (iequals(key, "CARGO") || iequals(key, "CONFIG")) {
+    config_keyword_ = std::string(key);
+    std::vector<int> v;
+    const int n = config_value_count();
+    if (!parse_ints(value, v) || static_cast<int>(v.size()) != n) {
+      error = StateLineError{std::string(key) + ": expected " + std::to_string(n) + " integers (" +
+                             (n == 4 ? "fuel rover MAV aeroshell" : "wheels passageway aeroshell") +
+                             "), got '" + std::string(value) + "'"};
+      return true;
+    }
+    for (int i = 0; i < n; ++i) {
+      const int max = i == n - 1 ? 2 : 1;
+      if (v[static_cast<std::size_t>(i)] < 0 || v[static_cast<std::size_t>(i)] > max) {
+        error = StateLineError{std::string(key) + ": value " + std::to_string(i + 1) +
+                               " must be 0.." + std::to_string(max) + ", got " +
+                               std::to_string(v[static_cast<std::size_t>(i)])};
+        return true;
+      }
+    }
+    std::array<int, 4> vals{};
+    for (int i = 0; i < n; ++i) vals[static_cast<std::size_t>(i)] = v[static_cast<std::size_t>(i)];
+    apply_config(vals);
+    set_aeroshell(static_cast<AeroshellState>(vals[static_cast<std::size_t>(n - 1)]));
+    return true;
+  }
+  if (iequals(key, "TARGET")) {
+    std::istringstream in{std::string(value)};
+    double lon = 0, lat = 0;
+    LandingTarget t;
+    if ((in >> lon >> lat) && in.eof() && std::isfinite(lon) && std::isfinite(lat)) {
+      if (std::abs(lat) > 90.0) {
+        error = StateLineError{"TARGET: latitude must be within -90..90 degrees"};
+        return true;
+      }
+      t.lon_rad = lon * kDegToRad;
+      t.lat_rad = lat * kDegToRad;
+      t.resolved = true;
+    } else if (!value.empty()) {
+      t.name = std::string(value);
+    } else {
+      error = StateLineError{"TARGET: expected a base or vessel name, or <lon> <lat> in degrees"};
+      return true;
+    }
+    target_ = t;
+    return true;
+  }
+  if (iequals(key, "DOORS")) {
+    set_engine_doors(value == "1");
+    return true;
+  }
+  return false;
+}
+
+void Drm1Lander::finish_load() {
+  auto& lander_tank = tanks()[kLanderTank];
+  const double before = lander_tank.capacity_kg;
+  lander_tank.capacity_kg = lander_tank_capacity_kg();
+  if (before != lander_tank.capacity_kg || lander_tank.mass_kg > lander_tank.capacity_kg)
+    lander_tank.mass_kg = lander_tank.capacity_kg;
+}
+
+void Drm1Lander::save_state(std::vector<std::pair<std::string, std::string>>& lines) const {
+  const auto cfg = current_config();
+  std::string v;
+  for (int i = 0; i < config_value_count(); ++i) {
+    if (i) v += ' ';
+    v += std::to_string(cfg[static_cast<std::size_t>(i)]);
+  }
+  lines.emplace_back(config_keyword_, v);
+  if (doors_open_) lines.emplace_back("DOORS", "1");
+  if (target_) {
+    if (!target_->name.empty()) {
+      lines.emplace_back("TARGET", target_->name);
+    } else {
+      std::ostringstream o;
+      o.precision(10);
+      o << target_->lon_rad * kRadToDeg << ' ' << target_->lat_rad * kRadToDeg;
+      lines.emplace_back("TARGET", o.str());
+    }
+  }
+}
+
+double Drm1Lander::contact_height_m() const {
+  return aeroshell_ == AeroshellState::Released ? 3.0 : 5.0;
+}
+
+AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
+  if (aeroshell_ == AeroshellState::Released) {
+    // The bare lander: a bluff body about 8 m across.
+    AeroForces f;
+    const double speed = in.airspeed_B.norm();
+    if (speed > 1e-6) f.force_B = -in.dynamic_pressure_pa * 50.0 * 1.0 * in.airspeed_B / speed;
+    return f;
+  }
+  return biconic_forces(in, false);
+}
+
+namespace {
+
+const std::array<KeyBinding, 2> kLanderKeys = {{
+    {"s", false, false, "magic fuel tank refill",
+     [](Vessel& v, StepContext&) {
+       static_cast<Drm1Lander&>(v).refill_tanks();
+       return KeyResult::ok("tanks refilled");
+     }},
+    {"n", false, false, "open/close the engine doors",
+     [](Vessel& v, StepContext&) {
+       auto& l = static_cast<Drm1Lander&>(v);
+       l.set_engine_doors(!l.engine_doors_open());
+       return KeyResult::ok(l.engine_doors_open() ? "engine doors open" : "engine doors closed");
+     }},
+}};
+
+}  // namespace
+
+std::span<const KeyBinding> Drm1Lander::class_keys() const { return kLanderKeys; }
+
+// ---- cargo lander --------------------------------------------------------------------------
+
+void Drm1CargoLander::add_payload_parts() {
+  auto& p = parts();
+  p.push_back({"lander", budget::kCargoLanderDryKg, Vec3(0, 0, 1.0), Vec3(2.5, 3.0, 3.0)});
+  p.push_back({"pressurised rover", budget::kPressurisedRoverKg, Vec3(1.5, 0, -0.5), Vec3(1.5, 2.0, 2.0)});
+  p.push_back({"MAV", budget::kMavKg, Vec3(-1.5, 0, -0.5), Vec3(1.2, 2.0, 2.0)});
+  p.push_back({"cargo", 0.0, Vec3(0, 0, 0), Vec3(1.5, 1.5, 1.5)});
+}
+
+void Drm1CargoLander::apply_config(const std::array<int, 4>& v) {
+  fuel_flag_ = v[0] == 1;
+  rover_stowed_ = v[1] == 1;
+  mav_stowed_ = v[2] == 1;
+  find_part(parts(), "pressurised rover")->present = rover_stowed_;
+  find_part(parts(), "MAV")->present = mav_stowed_;
+}
+
+std::array<int, 4> Drm1CargoLander::current_config() const {
+  return {tanks()[kLanderTank].mass_kg > 0.0 ? 1 : 0, rover_stowed_ ? 1 : 0, mav_stowed_ ? 1 : 0,
+          static_cast<int>(aeroshell())};
+}
+
+void Drm1CargoLander::finish_load() {
+  Drm1Lander::finish_load();
+  if (!fuel_flag_) tanks()[kLanderTank].mass_kg = 0.0;
+}
+
+void Drm1CargoLander::set_propellant_level(int tank, double level) {
+  if (tank == kLanderTank && !fuel_flag_) return;
+  Drm1Lander::set_propellant_level(tank, level);
+}
+
+double Drm1CargoLander::lander_tank_capacity_kg() const {
+  return budget::cargo_lander_fuel_kg(cargo_kg_, rover_stowed_, mav_stowed_);
+}
+
+// ---- habitat lander ------------------------------------------------------------------------
+
+void Drm1Habitat::add_payload_parts() {
+  parts().push_back({"habitat lander", budget::kHabitatDryKg, Vec3(0, 0, 0.5), Vec3(2.8, 3.2, 3.2)});
+}
+
+void Drm1Habitat::apply_config(const std::array<int, 4>& v) {
+  wheels_stowed_ = v[0] == 1;
+  passage_stowed_ = v[1] == 1;
+}
+
+std::array<int, 4> Drm1Habitat::current_config() const {
+  return {wheels_stowed_ ? 1 : 0, passage_stowed_ ? 1 : 0, static_cast<int>(aeroshell()), 0};
+}
+
+double Drm1Habitat::lander_tank_capacity_kg() const { return budget::kHabitatPropellantKg; }
+
+}  // namespace drm1

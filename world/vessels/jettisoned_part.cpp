@@ -1,0 +1,63 @@
+// Masses from the manual's section 4; drag areas from each part's size.
+#include "world/vessels/jettisoned_part.hpp"
+
+#include "world/vessels/drm1_mass_budget.hpp"
+
+namespace drm1 {
+
+JettisonedPart::JettisonedPart(std::string name, Kind kind) : Vessel(std::move(name)), kind_(kind) {}
+
+std::string_view JettisonedPart::class_name() const {
+  switch (kind_) {
+    case Kind::Connector:
+      return "DRM1_connector";
+    case Kind::Backplate:
+      return "DRM1_backplate";
+    case Kind::Aeroshell:
+      return "DRM1_aeroshell";
+    case Kind::Parachute:
+      return "DRM1_parachute";
+  }
+  return "DRM1_aeroshell";
+}
+
+void JettisonedPart::set_class_caps() {
+  double mass = 0, k = 1;
+  switch (kind_) {
+    case Kind::Connector:
+      mass = budget::kConnectorKg;
+      drag_area_m2_ = 1.0 * 20.0;
+      k = 2.0;
+      break;
+    case Kind::Backplate:
+      mass = budget::kBackplateKg;
+      drag_area_m2_ = 1.2 * 78.5;  // a 10 m disc
+      k = 3.0;
+      break;
+    case Kind::Aeroshell:
+      mass = budget::kAeroshellKg;
+      drag_area_m2_ = 0.8 * 110.0;  // the manual's 110 m^2 side-on area
+      k = 4.0;
+      break;
+    case Kind::Parachute:
+      // One of four 50 m canopies (CD 0.45), partly collapsed once cut loose.
+      mass = budget::kParachutesKg / 4.0;
+      drag_area_m2_ = 0.45 * 1963.5 * 0.3;
+      k = 5.0;
+      break;
+  }
+  parts().push_back({std::string(class_name()), mass, Vec3::Zero(), Vec3(k, k, k)});
+}
+
+AeroForces JettisonedPart::aerodynamics(const AeroInput& in) const {
+  AeroForces f;
+  const double speed = in.airspeed_B.norm();
+  if (speed > 1e-9) f.force_B = -in.dynamic_pressure_pa * drag_area_m2_ * in.airspeed_B / speed;
+  return f;
+}
+
+double JettisonedPart::contact_height_m() const {
+  return kind_ == Kind::Aeroshell ? 3.0 : 0.5;
+}
+
+}  // namespace drm1

@@ -1,0 +1,30 @@
+// Hardware a lander leaves behind (connector, backplate, aeroshell, parachutes): unpowered
+// vessels of their own that fly on under drag and come to rest on the ground.
+#pragma once
+
+#include <string>
+
+#include "world/vessels/vessel.hpp"
+
+namespace drm1 {
+
+class JettisonedPart final : public Vessel {
+ public:
+  enum class Kind { Connector, Backplate, Aeroshell, Parachute };
+
+  JettisonedPart(std::string name, Kind kind);
+
+  std::string_view class_name() const override;
+  void set_class_caps() override;
+  AeroForces aerodynamics(const AeroInput& in) const override;
+  double contact_height_m() const override;
+  /// Spent hardware only "crashes" if it hits far harder than its chutes or shell allow.
+  double crash_speed_mps() const override { return 60.0; }
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+  double drag_area_m2_ = 1.0;  // CD * A
+};
+
+}  // namespace drm1

@@ -1,0 +1,58 @@
+// The table of vessel classes; one line per class.
+#include "world/vessels/registry.hpp"
+
+#include <array>
+#include <functional>
+
+#include "world/vessels/drm1_lander.hpp"
+#include "world/vessels/jettisoned_part.hpp"
+
+namespace drm1 {
+namespace {
+
+using Factory = std::unique_ptr<Vessel> (*)(std::string);
+
+template <class T>
+std::unique_ptr<Vessel> make(std::string n) {
+  return std::make_unique<T>(std::move(n));
+}
+template <JettisonedPart::Kind K>
+std::unique_ptr<Vessel> make_part(std::string n) {
+  return std::make_unique<JettisonedPart>(std::move(n), K);
+}
+
+struct Entry {
+  std::string_view class_name;
+  Factory factory;
+};
+
+// The manual's classes; the rest (MAV, ERV, rovers, balloons ...) join with their issues.
+constexpr std::array<Entry, 6> kClasses = {{
+    {"DRM1_cargo", &make<Drm1CargoLander>},
+    {"DRM1_habitat", &make<Drm1Habitat>},
+    {"DRM1_connector", &make_part<JettisonedPart::Kind::Connector>},
+    {"DRM1_backplate", &make_part<JettisonedPart::Kind::Backplate>},
+    {"DRM1_aeroshell", &make_part<JettisonedPart::Kind::Aeroshell>},
+    {"DRM1_parachute", &make_part<JettisonedPart::Kind::Parachute>},
+}};
+
+}  // namespace
+
+std::unique_ptr<Vessel> create_vessel(std::string_view class_name, std::string name) {
+  for (const auto& e : kClasses) {
+    if (e.class_name == class_name) {
+      auto v = e.factory(std::move(name));
+      v->set_class_caps();
+      return v;
+    }
+  }
+  return nullptr;
+}
+
+std::vector<std::string_view> registered_classes() {
+  std::vector<std::string_view> out;
+  for (const auto& e : kClasses) out.push_back(e.class_name);
+  return out;
+}
+
+}  // namespace drm1

@@ -1,0 +1,157 @@
+// The vessel base: Orbiter's default flight keys, status, mass sums and attitude-mode hook.
+#include "world/vessels/vessel.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "world/mars/constants.hpp"
+
+namespace drm1 {
+
+std::string_view to_string(FlightStatus s) {
+  switch (s) {
+    case FlightStatus::Landed:
+      return "landed";
+    case FlightStatus::Orbiting:
+      return "orbiting";
+    case FlightStatus::Flying:
+      return "flying";
+    case FlightStatus::Crashed:
+      return "crashed";
+  }
+  return "flying";
+}
+
+Vessel::Vessel(std::string name) : name_(std::move(name)) {}
+Vessel::~Vessel() = default;
+
+bool Vessel::load_state_line(std::string_view, std::string_view, std::optional<StateLineError>&) {
+  return false;
+}
+void Vessel::set_propellant_level(int tank, double level) {
+  if (tank < 0 || tank >= static_cast<int>(tanks_.size())) return;
+  auto& t = tanks_[static_cast<std::size_t>(tank)];
+  t.mass_kg = std::clamp(level, 0.0, 1.0) * t.capacity_kg;
+}
+
+void Vessel::save_state(std::vector<std::pair<std::string, std::string>>&) const {}
+void Vessel::post_step(StepContext&) {}
+void Vessel::dock_event(int, Vessel*) {}
+AeroForces Vessel::aerodynamics(const AeroInput&) const { return {}; }
+
+void Vessel::pre_step(StepContext&) {
+  // Orbiter's attitude modes act through the RCS whatever the vessel class does on top.
+  if (nav_mode_ == NavMode::None || !rcs_.present || landed()) return;
+  const MassProperties mp = mass_properties();
+  NavInput in;
+  in.q_NB = state_.q_NB;
+  in.w_B = state_.w_B;
+  in.r_N = state_.r_N;
+  in.v_N = state_.v_N;
+  in.v_surface_N = state_.v_N - Vec3(0, 0, mars::kSiderealRateRadS).cross(state_.r_N);
+  in.inertia_B = mp.inertia_B;
+  in.max_torque_B = 2.0 * rcs_.jet_thrust_n * rcs_.moment_arm_m;
+  controls_.rcs_rotation = nav_rcs_command(nav_mode_, in);
+}
+
+FlightStatus Vessel::status() const {
+  if (crashed_) return FlightStatus::Crashed;
+  if (landed_) return FlightStatus::Landed;
+  // Orbiting: a closed orbit whose periapsis clears the atmosphere Orbiter models (100 km).
+  const double r = state_.r_N.norm();
+  const double v2 = state_.v_N.squaredNorm();
+  const double energy = 0.5 * v2 - mars::kGM / r;
+  if (energy >= 0.0) return FlightStatus::Flying;
+  const double a = -mars::kGM / (2.0 * energy);
+  const Vec3 e_vec =
+      ((v2 - mars::kGM / r) * state_.r_N - state_.r_N.dot(state_.v_N) * state_.v_N) / mars::kGM;
+  const double rp = a * (1.0 - e_vec.norm());
+  return rp - mars::kReferenceRadiusM > 100e3 ? FlightStatus::Orbiting : FlightStatus::Flying;
+}
+
+MassProperties Vessel::mass_properties() const { return drm1::mass_properties(parts_, tanks_); }
+
+double Vessel::propellant_kg() const {
+  double sum = 0.0;
+  for (const auto& t : tanks_)
+    if (t.present) sum += t.mass_kg;
+  return sum;
+}
+
+void Vessel::set_group_level(ThrusterGroup g, double level) {
+  for (auto& t : thrusters_)
+    if (t.group == g) t.level = std::clamp(level, 0.0, 1.0);
+}
+
+double Vessel::group_level(ThrusterGroup g) const {
+  for (const auto& t : thrusters_)
+    if (t.group == g) return t.level;
+  return 0.0;
+}
+
+bool Vessel::under_thrust() const {
+  for (const auto& t : thrusters_)
+    if (t.level > 0.0 && t.enabled) return true;
+  return controls_.rcs_rotation.squaredNorm() > 0.0 || controls_.rcs_translation.squaredNorm() > 0.0;
+}
+
+namespace {
+
+KeyResult toggle_nav(Vessel& v, NavMode m) {
+  v.set_nav_mode(v.nav_mode() == m ? NavMode::None : m);
+  if (v.nav_mode() == NavMode::None) v.controls().rcs_rotation.setZero();
+  return KeyResult::ok(std::string("nav mode ") + std::string(to_string(v.nav_mode())));
+}
+
+KeyResult step_group(Vessel& v, ThrusterGroup g, double delta) {
+  bool any = false;
+  for (const auto& t : v.thrusters()) any = any || t.group == g;
+  if (!any) return KeyResult::refused("this vessel has no such engines");
+  v.set_group_level(g, v.group_level(g) + delta);
+  return KeyResult::ok();
+}
+
+// Orbiter's default flight keys that a headless world can honour. Held keys (numpad RCS) become
+// the protocol's continuous `control` message instead.
+const std::array<KeyBinding, 13> kDefaultKeys = {{
+    {"[", false, false, "prograde attitude mode (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::Prograde); }},
+    {"]", false, false, "retrograde attitude mode (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::Retrograde); }},
+    {";", false, false, "orbit-normal (+) attitude mode (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::NormalPlus); }},
+    {"'", false, false, "orbit-antinormal (-) attitude mode (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::NormalMinus); }},
+    {"=", false, false, "radial-out (+) attitude mode (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::RadialPlus); }},
+    {"-", false, false, "radial-in (-) attitude mode (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::RadialMinus); }},
+    {"l", false, false, "hold level with the horizon (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::HoldLevel); }},
+    {"num5", false, false, "kill rotation (toggle)",
+     [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::KillRotation); }},
+    {"num+", false, false, "main engines +10%",
+     [](Vessel& v, StepContext&) { return step_group(v, ThrusterGroup::Main, 0.1); }},
+    {"num-", false, false, "main engines -10%",
+     [](Vessel& v, StepContext&) { return step_group(v, ThrusterGroup::Main, -0.1); }},
+    {"num*", false, false, "main engines off",
+     [](Vessel& v, StepContext&) { return step_group(v, ThrusterGroup::Main, -1.0); }},
+    {"num0", false, false, "hover engines +10%",
+     [](Vessel& v, StepContext&) { return step_group(v, ThrusterGroup::Hover, 0.1); }},
+    {"num.", false, false, "hover engines -10%",
+     [](Vessel& v, StepContext&) { return step_group(v, ThrusterGroup::Hover, -0.1); }},
+}};
+
+}  // namespace
+
+std::span<const KeyBinding> Vessel::default_flight_keys() { return kDefaultKeys; }
+
+KeyResult Vessel::consume_key(const KeyPress& key, StepContext& ctx) {
+  if (!is_valid_key_name(key.key)) return KeyResult::refused("unknown key name '" + key.key + "'");
+  if (const KeyBinding* b = find_binding(class_keys(), key)) return b->action(*this, ctx);
+  if (const KeyBinding* b = find_binding(default_flight_keys(), key)) return b->action(*this, ctx);
+  return KeyResult::refused("key '" + key.key + "' does nothing on a " + std::string(class_name()));
+}
+
+}  // namespace drm1

@@ -1,0 +1,212 @@
+// The vessel interface, modelled on Orbiter's VESSEL2 callbacks (class caps, load/save state,
+// pre/post step, buffered key, dock event), and the 6-DOF rigid body every vessel carries.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "world/gnc/nav_modes.hpp"
+#include "world/mars/frames.hpp"
+#include "world/math.hpp"
+#include "world/vessels/keys.hpp"
+#include "world/vessels/parts.hpp"
+
+namespace drm1 {
+
+namespace mars {
+class AtmosphereModel;
+}
+class Vessel;
+
+enum class FlightStatus { Landed, Orbiting, Flying, Crashed };
+std::string_view to_string(FlightStatus s);
+
+/// Translational and rotational state: body B relative to the inertial frame N.
+struct RigidState {
+  Vec3 r_N = Vec3::Zero();
+  Vec3 v_N = Vec3::Zero();
+  Quat q_NB = Quat::Identity();  // rotates body components into N components
+  Vec3 w_B = Vec3::Zero();       // angular rate of B relative to N, body components
+};
+
+/// Where a landed vessel stands: it rides the planet's rotation until it lifts off.
+struct SurfaceFix {
+  double lon_rad = 0.0;
+  double lat_rad = 0.0;
+  double heading_rad = 0.0;  // direction of the body x axis, from north, east positive
+};
+
+/// Air data a vessel's aerodynamic model sees.
+struct AeroInput {
+  Vec3 airspeed_B = Vec3::Zero();  // velocity of the vessel through the air, body axes
+  double density_kgm3 = 0.0;
+  double speed_of_sound_mps = 1.0;
+  double dynamic_pressure_pa = 0.0;
+  double mach = 0.0;
+};
+struct AeroForces {
+  Vec3 force_B = Vec3::Zero();
+  Vec3 torque_B = Vec3::Zero();  // about the centre of mass
+};
+
+/// Derived quantities after each step: what instruments read, what reports print.
+struct Telemetry {
+  mars::Geo geo;
+  double agl_m = 0.0;
+  double v_vertical_mps = 0.0;    // relative to the surface, up positive
+  double v_horizontal_mps = 0.0;  // relative to the surface
+  Vec3 v_surface_H = Vec3::Zero();  // north, east, up
+  double airspeed_mps = 0.0;
+  double dynamic_pressure_pa = 0.0;
+  double mach = 0.0;
+  double acceleration_g = 0.0;    // non-gravitational, as an accelerometer reads it
+};
+
+struct WorldEvent {
+  double t_s = 0.0;
+  std::string vessel;
+  std::string event;
+  double alt_m = 0.0;
+  double agl_m = 0.0;
+};
+
+/// What a vessel may ask of the world while it steps.
+class WorldServices {
+ public:
+  virtual ~WorldServices() = default;
+  virtual double mission_time_s() const = 0;
+  virtual double mjd() const = 0;
+  virtual const mars::MarsFrames& frames() const = 0;
+  virtual const mars::AtmosphereModel& atmosphere() const = 0;
+  virtual void emit_event(const Vessel& v, std::string_view event) = 0;
+  virtual Vessel* find_vessel(std::string_view name) = 0;
+  /// Adds a vessel (a jettisoned part) at the end of the current step.
+  virtual void spawn(std::unique_ptr<Vessel> v) = 0;
+};
+
+struct StepContext {
+  WorldServices& world;
+  double dt_s = 0.0;
+};
+
+/// Refusal of a scenario line by a vessel class; the loader adds file and line.
+struct StateLineError {
+  std::string message;
+};
+
+class Vessel {
+ public:
+  explicit Vessel(std::string name);
+  virtual ~Vessel();
+  Vessel(const Vessel&) = delete;
+  Vessel& operator=(const Vessel&) = delete;
+
+  // ---- the callbacks a vessel class implements -------------------------------------------
+  virtual std::string_view class_name() const = 0;
+  /// Defines parts, tanks, thrusters, RCS. Called once, before any state is loaded.
+  virtual void set_class_caps() {}
+  /// Consumes a class-specific scenario line (CARGO, CONFIG ...). Returns false when the key is
+  /// not the class's; sets `error` when the key is the class's but the value is bad.
+  virtual bool load_state_line(std::string_view key, std::string_view value,
+                               std::optional<StateLineError>& error);
+  /// Called when every line of the vessel's block has been read.
+  virtual void finish_load() {}
+  /// PRPLEVEL: fill tank `tank` to `level` (0..1) of its capacity. Classes may veto.
+  virtual void set_propellant_level(int tank, double level);
+  /// Appends the class-specific lines to a save.
+  virtual void save_state(std::vector<std::pair<std::string, std::string>>& lines) const;
+  virtual void pre_step(StepContext& ctx);
+  virtual void post_step(StepContext& ctx);
+  virtual void dock_event(int port, Vessel* mate);
+  /// The class's own keys, consulted before Orbiter's default flight keys.
+  virtual std::span<const KeyBinding> class_keys() const { return {}; }
+  virtual AeroForces aerodynamics(const AeroInput& in) const;
+  /// Height of the centre of mass above flat ground when the vessel stands on it.
+  virtual double contact_height_m() const { return 2.0; }
+  /// Touchdown speed (m/s, relative to the ground) above which a landing is a crash.
+  virtual double crash_speed_mps() const { return 5.0; }
+  /// Longest step the vessel's own logic tolerates while coasting.
+  virtual double max_coast_step_s() const { return 10.0; }
+
+  // ---- keys ------------------------------------------------------------------------------
+  /// Orbiter's buffered-key callback: class keys first, then the default flight keys.
+  KeyResult consume_key(const KeyPress& key, StepContext& ctx);
+  static std::span<const KeyBinding> default_flight_keys();
+
+  // ---- identity and scenario bookkeeping -------------------------------------------------
+  const std::string& name() const { return name_; }
+  void rename(std::string n) { name_ = std::move(n); }
+  /// Lines of the scenario block nobody understood; written back unchanged.
+  std::vector<std::pair<std::string, std::string>>& preserved_lines() { return preserved_; }
+  const std::vector<std::pair<std::string, std::string>>& preserved_lines() const {
+    return preserved_;
+  }
+
+  // ---- state -----------------------------------------------------------------------------
+  const RigidState& state() const { return state_; }
+  void set_state(const RigidState& s) { state_ = s; }
+  bool landed() const { return landed_.has_value(); }
+  const std::optional<SurfaceFix>& surface_fix() const { return landed_; }
+  void set_landed(const SurfaceFix& fix) { landed_ = fix; }
+  void lift_off() { landed_.reset(); }
+  bool crashed() const { return crashed_; }
+  void set_crashed() { crashed_ = true; }
+  FlightStatus status() const;
+  const Telemetry& telemetry() const { return telemetry_; }
+  Telemetry& telemetry() { return telemetry_; }
+
+  // ---- mass and propulsion ---------------------------------------------------------------
+  std::vector<MassPart>& parts() { return parts_; }
+  const std::vector<MassPart>& parts() const { return parts_; }
+  std::vector<PropellantTank>& tanks() { return tanks_; }
+  const std::vector<PropellantTank>& tanks() const { return tanks_; }
+  std::vector<Thruster>& thrusters() { return thrusters_; }
+  const std::vector<Thruster>& thrusters() const { return thrusters_; }
+  RcsSystem& rcs() { return rcs_; }
+  const RcsSystem& rcs() const { return rcs_; }
+  Controls& controls() { return controls_; }
+  const Controls& controls() const { return controls_; }
+  MassProperties mass_properties() const;
+  double mass_kg() const { return mass_properties().mass_kg; }
+  double propellant_kg() const;
+  /// Sets every thruster of a group to `level` (clamped to 0..1).
+  void set_group_level(ThrusterGroup g, double level);
+  double group_level(ThrusterGroup g) const;
+  /// True while any engine or RCS jet is commanded: such a vessel cannot coast.
+  bool under_thrust() const;
+
+  // ---- attitude modes --------------------------------------------------------------------
+  NavMode nav_mode() const { return nav_mode_; }
+  void set_nav_mode(NavMode m) { nav_mode_ = m; }
+  /// Orbiter's RCS mode: 0 off, 1 rotation, 2 translation.
+  int rcs_mode() const { return rcs_mode_; }
+  void set_rcs_mode(int m) { rcs_mode_ = m; }
+
+  /// Orbiter's AFCMODE and NAVFREQ values, carried through saves.
+  int afc_mode = 7;
+  std::string navfreq = "0 0";
+
+ protected:
+  RigidState state_;
+
+ private:
+  std::string name_;
+  std::optional<SurfaceFix> landed_;
+  bool crashed_ = false;
+  Telemetry telemetry_;
+  std::vector<MassPart> parts_;
+  std::vector<PropellantTank> tanks_;
+  std::vector<Thruster> thrusters_;
+  RcsSystem rcs_;
+  Controls controls_;
+  NavMode nav_mode_ = NavMode::None;
+  int rcs_mode_ = 0;
+  std::vector<std::pair<std::string, std::string>> preserved_;
+};
+
+}  // namespace drm1

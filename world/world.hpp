@@ -1,0 +1,86 @@
+// One authoritative Mars world: its clock, its vessels, its models, and the fixed-step loop that
+// advances them. Deterministic: same scenario and same key presses give the same trajectory.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "world/mars/atmosphere.hpp"
+#include "world/mars/frames.hpp"
+#include "world/vessels/vessel.hpp"
+
+namespace drm1 {
+
+struct WorldOptions {
+  /// Physics step. Warp only changes how many of these run per wall second.
+  double dt_s = 0.02;
+  std::uint64_t seed = 1;
+  mars::AtmosphereDispersion atmosphere;
+};
+
+/// Above this altitude drag is below 3e-6 m/s^2 for any vessel here, so unpowered flight there
+/// is vacuum coast and may be propagated in long exact chunks.
+inline constexpr double kDragCeilingM = 150e3;
+/// Longest coast chunk; short enough for events keyed to mission time and for flight software.
+inline constexpr double kMaxCoastChunkS = 10.0;
+
+class World final : public WorldServices {
+ public:
+  explicit World(double epoch_mjd, WorldOptions options = {});
+  ~World() override;
+
+  // ---- WorldServices ---------------------------------------------------------------------
+  double mission_time_s() const override { return static_cast<double>(step_count_) * options_.dt_s; }
+  double mjd() const override { return frames_.epoch_mjd() + mission_time_s() / 86400.0; }
+  const mars::MarsFrames& frames() const override { return frames_; }
+  const mars::AtmosphereModel& atmosphere() const override { return *atmosphere_; }
+  void emit_event(const Vessel& v, std::string_view event) override;
+  Vessel* find_vessel(std::string_view name) override;
+  void spawn(std::unique_ptr<Vessel> v) override;
+
+  // ---- building --------------------------------------------------------------------------
+  /// Adds a vessel; throws std::invalid_argument when the name is taken.
+  Vessel& add_vessel(std::unique_ptr<Vessel> v);
+  /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet.
+  void land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad);
+  void set_atmosphere(std::unique_ptr<mars::AtmosphereModel> atm) { atmosphere_ = std::move(atm); }
+
+  // ---- running ---------------------------------------------------------------------------
+  /// Presses a key on a vessel now (at the next step boundary).
+  KeyResult press_key(std::string_view vessel, const KeyPress& key);
+  /// Advances by whole steps covering `seconds` (rounded to the nearest step).
+  void advance(double seconds);
+  /// Exactly one fixed step for every vessel.
+  void step();
+
+  const WorldOptions& options() const { return options_; }
+  std::int64_t step_count() const { return step_count_; }
+  std::span<const std::unique_ptr<Vessel>> vessels() const { return vessels_; }
+  const std::vector<WorldEvent>& events() const { return events_; }
+  /// Refreshes every vessel's telemetry (after loading, before reporting).
+  void update_telemetry();
+
+ private:
+  bool can_coast(const Vessel& v, double h) const;
+  /// Returns the non-gravitational acceleration at the end of the step (accelerometer).
+  Vec3 step_vessel_fixed(Vessel& v, double h);
+  void coast_vessel(Vessel& v, double h);
+  void hold_landed(Vessel& v);
+  void check_ground_contact(Vessel& v);
+  void update_telemetry(Vessel& v, const Vec3& accel_nongrav_N);
+  void run_chunk(std::int64_t steps);
+
+  WorldOptions options_;
+  mars::MarsFrames frames_;
+  std::unique_ptr<mars::AtmosphereModel> atmosphere_;
+  std::vector<std::unique_ptr<Vessel>> vessels_;
+  std::vector<std::unique_ptr<Vessel>> spawned_;
+  std::vector<WorldEvent> events_;
+  std::int64_t step_count_ = 0;
+};
+
+}  // namespace drm1
