@@ -4,6 +4,7 @@ include(GoogleTest)
 file(GLOB DRM1_WORLD_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/world/*.cpp)
 add_executable(world_tests ${DRM1_WORLD_TESTS})
 target_link_libraries(world_tests PRIVATE drm1_world GTest::gtest_main drm1_warnings)
+target_compile_definitions(world_tests PRIVATE DRM1_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(world_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS world)
 
 file(GLOB DRM1_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server/*.cpp

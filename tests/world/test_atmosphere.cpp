@@ -25,9 +25,12 @@ struct TableRow {
 
 // Orbiter's printed layer bases (reference/orbiter-mars.md).
 constexpr TableRow kTable[] = {
-    {0.0, 195.0, 610.0, 0.02},           {2000.0, 200.0, 499.534, 1.59687e-2},
-    {4000.0, 200.0, 410.1, 1.31097e-2},  {14000.0, 180.0, 145.061, 5.1524e-3},
-    {20000.0, 180.0, 75.1564, 2.66947e-3}, {30000.0, 165.0, 23.9322, 9.27323e-4},
+    {0.0, 195.0, 610.0, 0.02},
+    {2000.0, 200.0, 499.534, 1.59687e-2},
+    {4000.0, 200.0, 410.1, 1.31097e-2},
+    {14000.0, 180.0, 145.061, 5.1524e-3},
+    {20000.0, 180.0, 75.1564, 2.66947e-3},
+    {30000.0, 165.0, 23.9322, 9.27323e-4},
 };
 
 TEST(AtmosphereTable, IntegratedLayerBasesMatchOrbiterTable) {
@@ -101,8 +104,8 @@ TEST(AtmosphereProfile, PositiveAndFiniteEverywhere) {
   const OrbiterMarsAtmosphere atm;
   const AtmosphereDispersion wild{3.0, 42, 0.8, 2000.0};
   const OrbiterMarsAtmosphere dispersed(wild);
-  std::vector<double> alts = {-1.0e9, -1.0e5, -10000.0, -4109.0, 0.0, 1.5e5, 1.0e6, 1.0e7, 1.0e9,
-                              INFINITY};
+  std::vector<double> alts = {-1.0e9, -1.0e5, -10000.0, -4109.0, 0.0,
+                              1.5e5,  1.0e6,  1.0e7,    1.0e9,   INFINITY};
   for (double z = -20000.0; z <= 1.0e6; z += 97.0) alts.push_back(z);
   for (const OrbiterMarsAtmosphere* model : {&atm, &dispersed}) {
     for (double z : alts) {
@@ -151,12 +154,11 @@ TEST(AtmosphereProfile, SpeedOfSoundAndGasLaw) {
   for (const OrbiterMarsAtmosphere* atm : {&nominal, &dispersed}) {
     for (double z = -8000.0; z <= 200000.0; z += 1234.5) {
       const AtmosphereSample s = atm->at_altitude(z);
-      EXPECT_NEAR(s.speed_of_sound_mps / std::sqrt(kHeatCapacityRatio * kGasConstant *
-                                                   s.temperature_k),
-                  1.0, 1e-12);
-      EXPECT_NEAR(s.pressure_pa /
-                      (s.density_kgm3 * OrbiterMarsAtmosphere::kDensityGasConstant *
-                       s.temperature_k),
+      EXPECT_NEAR(
+          s.speed_of_sound_mps / std::sqrt(kHeatCapacityRatio * kGasConstant * s.temperature_k),
+          1.0, 1e-12);
+      EXPECT_NEAR(s.pressure_pa / (s.density_kgm3 * OrbiterMarsAtmosphere::kDensityGasConstant *
+                                   s.temperature_k),
                   1.0, 1e-9)
           << z;
     }

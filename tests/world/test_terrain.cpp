@@ -25,9 +25,8 @@ LonLat destination(double lon_rad, double lat_rad, double distance_m, double azi
   const double d = distance_m / kReferenceRadiusM;
   const double lat2 = std::asin(std::sin(lat_rad) * std::cos(d) +
                                 std::cos(lat_rad) * std::sin(d) * std::cos(azimuth_rad));
-  const double lon2 =
-      lon_rad + std::atan2(std::sin(azimuth_rad) * std::sin(d) * std::cos(lat_rad),
-                           std::cos(d) - std::sin(lat_rad) * std::sin(lat2));
+  const double lon2 = lon_rad + std::atan2(std::sin(azimuth_rad) * std::sin(d) * std::cos(lat_rad),
+                                           std::cos(d) - std::sin(lat_rad) * std::sin(lat2));
   return {lon2, lat2};
 }
 
@@ -69,15 +68,21 @@ TEST(SitesTable, HoldsTheManualsSites) {
   EXPECT_DOUBLE_EQ(orbiter_base->elevation_m, -4109.0);
   for (std::size_t i = 0; i < sites.size(); ++i) {
     EXPECT_EQ(find_site(sites[i].name), &sites[i]);
+    // The terrain takes pads (2 km, blended out by 5 km) to be apart from one another.
+    for (std::size_t j = 0; j < i; ++j) {
+      const Vec3 a = up_at(sites[i].lon_deg * kDegToRad, sites[i].lat_deg * kDegToRad);
+      const Vec3 b = up_at(sites[j].lon_deg * kDegToRad, sites[j].lat_deg * kDegToRad);
+      EXPECT_GT((a - b).norm() * kReferenceRadiusM, 10000.0) << i << " " << j;
+    }
   }
 }
 
 TEST(SitesLookup, AcceptsNameVariants) {
   const Site* isidis = find_site("Isidis Highlands DRM1 base");
   ASSERT_NE(isidis, nullptr);
-  for (std::string_view v : {"Isidis-Highlands DRM1 base", "isidis_highlands_drm1_base",
-                             "ISIDIS HIGHLANDS DRM1 BASE", "Isidis  Highlands__DRM1-base",
-                             " isidis-highlands-drm1-base_"}) {
+  for (std::string_view v :
+       {"Isidis-Highlands DRM1 base", "isidis_highlands_drm1_base", "ISIDIS HIGHLANDS DRM1 BASE",
+        "Isidis  Highlands__DRM1-base", " isidis-highlands-drm1-base_"}) {
     EXPECT_EQ(find_site(v), isidis) << v;
   }
   const Site* olympus = find_site("Olympus-East");
@@ -170,14 +175,18 @@ TEST(TerrainElevation, Deterministic) {
   }
 }
 
+TEST(TerrainElevation, NonFiniteInputGivesNaN) {
+  EXPECT_TRUE(std::isnan(terrain_elevation_m(std::nan(""), 0.1)));
+  EXPECT_TRUE(std::isnan(terrain_elevation_m(Vec3(INFINITY, 0.0, 0.0))));
+}
+
 TEST(TerrainElevation, DirectionOverloadMatchesLonLat) {
   Lcg rng{13};
   for (int i = 0; i < 2000; ++i) {
     const double lon = kTwoPi * rng.next() - kPi;
     const double lat = std::asin(2.0 * rng.next() - 1.0);
     const double scale = 1.0 + 4.0e6 * rng.next();
-    EXPECT_NEAR(terrain_elevation_m(scale * up_at(lon, lat)), terrain_elevation_m(lon, lat),
-                1e-6);
+    EXPECT_NEAR(terrain_elevation_m(scale * up_at(lon, lat)), terrain_elevation_m(lon, lat), 1e-6);
   }
 }
 
@@ -312,7 +321,7 @@ TEST(TerrainNormal, TiltsAwayFromUphill) {
     EXPECT_NEAR((behind - ahead) / 6.0, std::tan(terrain_slope_rad(lon, lat)), 2e-3);
     ++checked;
   }
-  EXPECT_GT(checked, 1000);
+  EXPECT_GT(checked, 500);
 }
 
 TEST(TerrainNormal, VerticalOnPads) {

@@ -92,9 +92,18 @@ std::optional<Quat> nav_target_attitude(NavMode m, const NavInput& in) {
   return std::nullopt;
 }
 
+// The orbit-referenced frames turn at the orbital rate; the attitude loop follows it.
+Vec3 target_rate_N(NavMode m, const NavInput& in) {
+  if (m == NavMode::None || m == NavMode::KillRotation) return Vec3::Zero();
+  const double r2 = in.r_N.squaredNorm();
+  if (r2 <= 0.0) return Vec3::Zero();
+  const Vec3& v = m == NavMode::HoldLevel ? in.v_surface_N : in.v_N;
+  return in.r_N.cross(v) / r2;
+}
+
 NavError nav_error(NavMode m, const NavInput& in) {
   NavError e;
-  e.rate_rad_s = in.w_B.norm();
+  e.rate_rad_s = (in.w_B - in.q_NB.conjugate() * target_rate_N(m, in)).norm();
   if (auto target = nav_target_attitude(m, in)) e.angle_rad = in.q_NB.angularDistance(*target);
   return e;
 }
@@ -119,7 +128,9 @@ Vec3 nav_rcs_command(NavMode m, const NavInput& in) {
   } else if (m != NavMode::KillRotation) {
     return Vec3::Zero();
   }
-  if (angle_B.norm() < kAngleDeadbandRad && in.w_B.norm() < kRateDeadbandRadS) return Vec3::Zero();
+  const Vec3 w_ref_B = in.q_NB.conjugate() * target_rate_N(m, in);
+  if (angle_B.norm() < kAngleDeadbandRad && (in.w_B - w_ref_B).norm() < kRateDeadbandRadS)
+    return Vec3::Zero();
 
   Vec3 cmd;
   for (int i = 0; i < 3; ++i) {
@@ -128,7 +139,8 @@ Vec3 nav_rcs_command(NavMode m, const NavInput& in) {
     // available angular acceleration.
     const double theta = angle_B[i];
     const double w_brake = std::min(std::sqrt(alpha * std::abs(theta)), kAngleGain * std::abs(theta));
-    const double w_des = std::clamp(std::copysign(w_brake, theta), -kMaxRateRadS, kMaxRateRadS);
+    const double w_des =
+        w_ref_B[i] + std::clamp(std::copysign(w_brake, theta), -kMaxRateRadS, kMaxRateRadS);
     const double torque = in.inertia_B(i, i) * (w_des - in.w_B[i]) / kRateLoopTimeS;
     cmd[i] = std::clamp(torque / in.max_torque_B[i], -1.0, 1.0);
   }

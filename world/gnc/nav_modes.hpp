@@ -38,6 +38,9 @@ struct NavInput {
 /// Attitude the mode drives to, or nothing for kill rotation / none.
 std::optional<Quat> nav_target_attitude(NavMode m, const NavInput& in);
 
+/// Angular velocity (N) of the frame the mode holds: the orbit's rate for the orbit modes.
+Vec3 target_rate_N(NavMode m, const NavInput& in);
+
 /// RCS rotation command (-1..1 per body axis) that drives toward the mode's attitude.
 Vec3 nav_rcs_command(NavMode m, const NavInput& in);
 

@@ -59,8 +59,8 @@ double unit_interval(std::uint64_t bits) {
 AtmosphereModel::~AtmosphereModel() = default;
 
 OrbiterMarsAtmosphere::OrbiterMarsAtmosphere(AtmosphereDispersion d) : dispersion_(d) {
-  AtmosphereLayer base{kLayerBaseM[0], kSurfaceTemperatureK, kLayerLapseKpm[0],
-                       kSurfacePressurePa, kSurfaceDensityKgM3};
+  AtmosphereLayer base{kLayerBaseM[0], kSurfaceTemperatureK, kLayerLapseKpm[0], kSurfacePressurePa,
+                       kSurfaceDensityKgM3};
   layers_[0] = base;
   for (std::size_t i = 1; i < kLayerCount; ++i) {
     const GasState top = layer_state(layers_[i - 1], kLayerBaseM[i]);

@@ -17,9 +17,13 @@ constexpr std::array<Site, 3> kSites = {{
     {"Olympus-East", -128.19, 17.61, 0.0},
 }};
 
-bool is_separator(char c) { return c == ' ' || c == '_' || c == '-'; }
+bool is_separator(char c) {
+  return c == ' ' || c == '_' || c == '-';
+}
 
-char fold(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
+char fold(char c) {
+  return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+}
 
 constexpr int kEnd = -1;  // not a char value, so an embedded NUL cannot end a name early
 
@@ -48,7 +52,9 @@ bool same_name(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-std::span<const Site> known_sites() { return kSites; }
+std::span<const Site> known_sites() {
+  return kSites;
+}
 
 const Site* find_site(std::string_view name) {
   for (const Site& site : kSites) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <tuple>
 
 #include "world/mars/constants.hpp"
@@ -17,7 +18,8 @@ namespace {
 
 constexpr double kRadiusM = kReferenceRadiusM;
 
-// Site shaping, as distances along the ground.
+// Site shaping radii. They are compared with the straight chord, which at 150 km is only 12 m
+// short of the distance along the ground and costs no trigonometry.
 constexpr double kPadRadiusM = 2000.0;
 constexpr double kPadBlendEndM = 5000.0;
 constexpr double kPlainsRadiusM = 30000.0;
@@ -48,17 +50,17 @@ struct FeatureDef {
 // Named after what they imitate; sizes rounded from MOLA, heights tuned so that the sum with
 // the hemispheric step and the noise stays within Mars' real span (about -8 to +22 km).
 constexpr std::array<FeatureDef, 11> kFeatures = {{
-    {-105.0, 2.0, 2800.0e3, 5000.0, 2},     // Tharsis rise
-    {-133.8, 18.65, 300.0e3, 20000.0, 3},   // Olympus Mons
-    {-104.4, 11.9, 220.0e3, 12000.0, 3},    // Ascraeus Mons
-    {-113.4, 1.0, 200.0e3, 10000.0, 3},     // Pavonis Mons
-    {-120.5, -8.3, 230.0e3, 12000.0, 3},    // Arsia Mons
-    {-110.0, 40.5, 700.0e3, 4000.0, 2},     // Alba Mons
-    {146.9, 24.8, 250.0e3, 12000.0, 3},     // Elysium Mons
-    {70.0, -42.4, 1100.0e3, -8000.0, 2},    // Hellas
-    {-43.0, -49.7, 500.0e3, -4000.0, 2},    // Argyre
-    {87.0, 7.0, 1000.0e3, -7000.0, 2},      // Isidis (a low basin around the DRM1 base)
-    {-70.0, -10.0, 1500.0e3, -1000.0, 2},   // Valles Marineris region, a broad sag
+    {-105.0, 2.0, 2800.0e3, 5000.0, 2},    // Tharsis rise
+    {-133.8, 18.65, 300.0e3, 20000.0, 3},  // Olympus Mons
+    {-104.4, 11.9, 220.0e3, 12000.0, 3},   // Ascraeus Mons
+    {-113.4, 1.0, 200.0e3, 10000.0, 3},    // Pavonis Mons
+    {-120.5, -8.3, 230.0e3, 12000.0, 3},   // Arsia Mons
+    {-110.0, 40.5, 700.0e3, 4000.0, 2},    // Alba Mons
+    {146.9, 24.8, 250.0e3, 12000.0, 3},    // Elysium Mons
+    {70.0, -42.4, 1100.0e3, -8000.0, 2},   // Hellas
+    {-43.0, -49.7, 500.0e3, -4000.0, 2},   // Argyre
+    {87.0, 7.0, 1000.0e3, -7000.0, 2},     // Isidis (a low basin around the DRM1 base)
+    {-70.0, -10.0, 1500.0e3, -1000.0, 2},  // Valles Marineris region, a broad sag
 }};
 
 // The crustal dichotomy: southern highlands against northern lowlands, a step across a small
@@ -165,20 +167,23 @@ std::uint32_t hash3(std::uint32_t x, std::uint32_t y, std::uint32_t z, std::uint
 
 // Perlin's improved gradient set: the twelve cube edges, four of them twice so a 4-bit index
 // suffices. Output lies within about +-1.
-constexpr double kGrad[16][3] = {{1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0},
-                                 {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
-                                 {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1},
-                                 {1, 1, 0}, {-1, 1, 0}, {0, -1, 1}, {0, -1, -1}};
+constexpr double kGrad[16][3] = {
+    {1, 1, 0}, {-1, 1, 0}, {1, -1, 0}, {-1, -1, 0}, {1, 0, 1}, {-1, 0, 1}, {1, 0, -1}, {-1, 0, -1},
+    {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}, {1, 1, 0}, {-1, 1, 0}, {0, -1, 1}, {0, -1, -1}};
 
 double corner(std::uint32_t h, double x, double y, double z) {
   const double* g = kGrad[h];
   return g[0] * x + g[1] * y + g[2] * z;
 }
 
-double lerp(double a, double b, double t) { return a + t * (b - a); }
+double lerp(double a, double b, double t) {
+  return a + t * (b - a);
+}
 
 // Quintic fade: C2, so the relief has continuous curvature across lattice cells.
-double fade(double t) { return t * t * t * (t * (t * 6.0 - 15.0) + 10.0); }
+double fade(double t) {
+  return t * t * t * (t * (t * 6.0 - 15.0) + 10.0);
+}
 
 // std::floor is a library call on baseline x86-64; the lattice coordinate also has to become an
 // integer anyway. Coordinates stay within a few thousand cells, so int32 holds them.
@@ -244,6 +249,9 @@ double broad_relief(const Tables& t, const Vec3& p) {
 
 // p must be a unit vector.
 double elevation_unit(const Vec3& p) {
+  // A NaN would reach the float-to-int conversion of the lattice, which is undefined behaviour;
+  // answer NaN so that the caller's own bug stays visible.
+  if (!std::isfinite(p.x() + p.y() + p.z())) return std::numeric_limits<double>::quiet_NaN();
   const Tables& t = tables();
   constexpr double kFarChord2 = (kPlainsBlendEndM / kRadiusM) * (kPlainsBlendEndM / kRadiusM);
 
@@ -312,7 +320,9 @@ double terrain_elevation_m(double lon_rad, double lat_rad) {
   return elevation_unit(direction(lon_rad, lat_rad));
 }
 
-double terrain_elevation_m(const Vec3& dir_fixed) { return elevation_unit(dir_fixed.normalized()); }
+double terrain_elevation_m(const Vec3& dir_fixed) {
+  return elevation_unit(dir_fixed.normalized());
+}
 
 Vec3 terrain_normal_fixed(double lon_rad, double lat_rad) {
   Vec3 up;

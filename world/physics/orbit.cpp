@@ -20,16 +20,21 @@ constexpr double kEquatorialTol = 1e-10;
 // Root of an increasing function by Newton steps kept inside a shrinking bracket [lo, hi]. As in
 // Numerical Recipes' rtsafe, a bisection replaces any Newton step that would leave the bracket or
 // fails to halve the step before last: Newton alone crawls along exponentials (hyperbolic
-// anomalies) approached from their flat side. The callback writes f(x) and f'(x); a non-finite f
-// means x overshot so far that terms overflowed, which happens only on the side away from zero.
+// anomalies) approached from their flat side. The callback writes f(x), f'(x) and the rounding
+// noise of f (eps times the sum of the magnitudes of its terms); once f is down in that noise the
+// root is as exact as doubles allow, and further steps would only wander. A non-finite f means x
+// overshot so far that terms overflowed, which happens only on the side away from zero.
 template <class FDF>
 double solve_increasing(const FDF& fdf, double lo, double hi, double x) {
   double step_before_last = hi - lo;
   double last_step = hi - lo;
   for (int it = 0; it < 200; ++it) {
-    double f = 0.0, df = 0.0;
-    fdf(x, f, df);
-    if (f == 0.0) return x;
+    double f = 0.0, df = 0.0, noise = 0.0;
+    fdf(x, f, df, noise);
+    if (std::abs(f) <= noise) {
+      const double polished = x - f / df;
+      return polished >= lo && polished <= hi ? polished : x;
+    }
     if (!std::isfinite(f)) {
       (x > 0.0 ? hi : lo) = x;
     } else if (f < 0.0) {
@@ -44,9 +49,7 @@ double solve_increasing(const FDF& fdf, double lo, double hi, double x) {
     step_before_last = last_step;
     last_step = next - x;
     x = next;
-    if (std::abs(last_step) <= 2.0 * kEps * std::abs(x) || hi - lo <= 2.0 * kEps * std::abs(x)) {
-      break;
-    }
+    if (std::abs(last_step) <= kEps * std::abs(x) || hi - lo <= 2.0 * kEps * std::abs(x)) break;
   }
   return x;
 }
@@ -163,9 +166,11 @@ double true_from_mean(double mean_rad, double e) {
     // Newton from the upper end of the bracket walks down onto the root without overshooting.
     const double hi = std::min(m + e, kPi);
     const double ecc_anom = solve_increasing(
-        [&](double x, double& f, double& df) {
-          f = x - e * std::sin(x) - m;
+        [&](double x, double& f, double& df, double& noise) {
+          const double es = e * std::sin(x);
+          f = x - es - m;
           df = 1.0 - e * std::cos(x);
+          noise = 2.0 * kEps * (x + es + m);
         },
         m, hi, hi);
     const double half = 0.5 * std::copysign(ecc_anom, m0);
@@ -185,9 +190,11 @@ double true_from_mean(double mean_rad, double e) {
   // again, so Newton starts from the upper bound.
   const double hi = std::asinh(m / (e - 1.0));
   const double hyp_anom = solve_increasing(
-      [&](double x, double& f, double& df) {
-        f = e * std::sinh(x) - x - m;
+      [&](double x, double& f, double& df, double& noise) {
+        const double es = e * std::sinh(x);
+        f = es - x - m;
         df = e * std::cosh(x) - 1.0;
+        noise = 2.0 * kEps * (es + x + m);
       },
       std::asinh(m / e), hi, hi);
   const double nu = 2.0 * std::atan(std::sqrt((e + 1.0) / (e - 1.0)) * std::tanh(0.5 * hyp_anom));
@@ -261,20 +268,24 @@ KeplerState kepler_propagate(const Vec3& r0, const Vec3& v0, double dt_s, double
   if (!std::isfinite(guess) || guess * dt <= 0.0) guess = target / r0n;
 
   double c = 0.0, s = 0.0;
-  const auto kepler = [&](double chi, double& f, double& df) {
+  const auto kepler = [&](double chi, double& f, double& df, double& noise) {
     const double chi2 = chi * chi;
     const double z = alpha * chi2;
     stumpff(z, c, s);
-    f = sigma0 * chi2 * c + (1.0 - alpha * r0n) * chi2 * chi * s + r0n * chi - target;
+    const double t1 = sigma0 * chi2 * c;
+    const double t2 = (1.0 - alpha * r0n) * chi2 * chi * s;
+    const double t3 = r0n * chi;
+    f = t1 + t2 + t3 - target;
     df = chi2 * c + sigma0 * chi * (1.0 - z * s) + r0n * (1.0 - z * c);
+    noise = 2.0 * kEps * (std::abs(t1) + std::abs(t2) + std::abs(t3) + std::abs(target));
   };
 
   if (!std::isfinite(far)) {
     // Rectilinear orbit (no angular momentum, so no periapsis bound): grow one from the guess.
     far = guess;
     for (int k = 0; k < 1100; ++k) {
-      double f = 0.0, df = 0.0;
-      kepler(far, f, df);
+      double f = 0.0, df = 0.0, noise = 0.0;
+      kepler(far, f, df, noise);
       if (!std::isfinite(f) || (dt > 0.0 ? f >= 0.0 : f <= 0.0)) break;
       far *= 2.0;
     }

@@ -15,6 +15,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+constexpr double kMinRelTol = 1e-14;
 
 // Dormand & Prince's 8(5,3) pair as published by Hairer, Norsett & Wanner (DOP853): twelve
 // stages, an 8th-order solution, and an error estimate blended from embedded 5th- and 3rd-order
@@ -98,8 +99,10 @@ KeplerState propagate_coast(const Vec3& r0, const Vec3& v0, double dt_s,
 
   const double direction = dt_s > 0.0 ? 1.0 : -1.0;
   const double duration = std::abs(dt_s);
-  const double rtol = options.rel_tol;
-  const double atol_r = options.abs_tol_m;
+  // Tighter than this the error estimate is rounding noise and the controller would shrink the
+  // step without end.
+  const double rtol = std::max(options.rel_tol, kMinRelTol);
+  const double atol_r = std::max(options.abs_tol_m, 0.0);
   const double max_step = options.max_step_s > 0.0 ? options.max_step_s : duration;
 
   Vec3 r = r0, v = v0;

@@ -10,13 +10,14 @@ namespace drm1 {
 
 struct CoastOptions {
   bool with_j2 = true;
-  /// Local error allowed per step, relative to the size of position and velocity.
+  /// Local error allowed per step, relative to the size of position and velocity; values below
+  /// 1e-14 are taken as 1e-14, where rounding starts to dominate the error estimate.
   double rel_tol = 1e-12;
   /// Absolute position error allowed per step [m]; velocity gets abs_tol_m divided by the
   /// orbit's time scale sqrt(r^3 / mu), so that both mean the same thing.
   double abs_tol_m = 1e-6;
-  /// Longest step [s]: keeps the integrator sampling the field even when the error estimate of a
-  /// nearly Keplerian arc would allow more.
+  /// Longest step [s] (0 or less: no limit): keeps the integrator sampling the field even where
+  /// the error estimate of a nearly Keplerian arc would allow more.
   double max_step_s = 600.0;
 };
 
