@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -360,7 +362,7 @@ TEST(Propagator, ZeroTinyAndKeplerCases) {
   const KeplerState expect = kepler_propagate(s0.r, s0.v, 5000.0);
   EXPECT_EQ(kep.r, expect.r);
   EXPECT_EQ(kep.v, expect.v);
-  const KeplerState bad = propagate_coast(Vec3(NAN, 0, 0), s0.v, 10.0);
+  const KeplerState bad = propagate_coast(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0), s0.v, 10.0);
   EXPECT_TRUE(std::isnan(bad.r.x()));
 }
 
@@ -389,7 +391,7 @@ TEST(Propagator, TenOrbitsConserveEnergyAndPolarAngularMomentum) {
   RecordProperty("rejected", std::to_string(stats.rejected));
   std::printf("coast: %.1f steps per orbit, %d rejected, energy %.2e, hz %.2e\n", steps_per_orbit,
               stats.rejected, coast_energy(s) / e0 - 1.0, s.r.cross(s.v).z() / hz0 - 1.0);
-  EXPECT_LT(steps_per_orbit, 1000.0);
+  EXPECT_LT(steps_per_orbit, 150.0);
   EXPECT_LT(stats.rejected, stats.steps / 10 + 2);
 }
 

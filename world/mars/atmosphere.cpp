@@ -17,7 +17,6 @@ constexpr std::array<double, OrbiterMarsAtmosphere::kLayerCount> kLayerBaseM = {
     0.0, 2000.0, 4000.0, 14000.0, 20000.0, 30000.0};
 constexpr std::array<double, OrbiterMarsAtmosphere::kLayerCount> kLayerLapseKpm = {
     2.5e-3, 0.0, -2.0e-3, 0.0, -1.5e-3, 0.0};
-constexpr double kSurfaceTemperatureK = 195.0;
 
 // The factor never falls below this, so a large sigma cannot make the air vanish or go negative.
 constexpr double kMinNoiseFactor = 0.2;

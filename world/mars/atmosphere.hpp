@@ -47,15 +47,20 @@ struct AtmosphereLayer {
 };
 
 /// Orbiter's "2006 Mars model" (MarsAtm2006): the atmosphere the DRM1 add-on was tuned in.
+/// Orbiter cuts this module at 100 km; here the top isothermal layer runs on without a cut, so
+/// drag fades away instead of stepping to zero, and every value stays positive and finite.
 class OrbiterMarsAtmosphere final : public AtmosphereModel {
  public:
   static constexpr std::size_t kLayerCount = 6;
   /// Below this the bottom layer is not extrapolated further: deep enough for any basin floor.
   static constexpr double kMinAltitudeM = -10000.0;
+  /// Temperature at the base of the bottom layer (h = 0).
+  static constexpr double kSurfaceTemperatureK = 195.0;
   /// Orbiter's density is rho0 * (p / p0) * (T0 / T), and its rho0 (0.020) is about 21 % above
   /// p0 / (kGasConstant T0). So the table obeys the gas law with this constant, not with
   /// kGasConstant; kGasConstant (with gamma) still sets the speed of sound.
-  static constexpr double kDensityGasConstant = kSurfacePressurePa / (kSurfaceDensityKgM3 * 195.0);
+  static constexpr double kDensityGasConstant =
+      kSurfacePressurePa / (kSurfaceDensityKgM3 * kSurfaceTemperatureK);
 
   explicit OrbiterMarsAtmosphere(AtmosphereDispersion d = {});
 

@@ -18,6 +18,7 @@ namespace drm1 {
 ///   latitude, measured from the node (from +x for circular equatorial orbits).
 /// - true_anomaly_rad in [0, 2 pi) for closed orbits, in (-pi, pi) for open ones (negative on
 ///   the inbound leg).
+/// - A rectilinear state (r parallel to v) has no orbital plane: its angles come out NaN.
 struct OrbitalElements {
   double a_m = 0.0;
   double e = 0.0;
@@ -34,7 +35,8 @@ void state_from_elements(const OrbitalElements& el, Vec3& r, Vec3& v, double mu 
 
 /// Mean anomaly from true anomaly: M = E - e sin E (e < 1, on the same revolution as nu),
 /// M = e sinh H - H (e > 1), and Barker's M = tan(nu/2) + tan^3(nu/2) / 3 (e == 1), so that
-/// dM/dt = sqrt(mu / a^3), sqrt(mu / -a^3) and 2 sqrt(mu / p^3) respectively.
+/// dM/dt = sqrt(mu / a^3), sqrt(mu / -a^3) and 2 sqrt(mu / p^3) respectively. On an open orbit
+/// nu must lie between the asymptotes (|nu| < acos(-1/e)); beyond them the result is NaN.
 double mean_from_true(double nu_rad, double e);
 /// Inverse of mean_from_true, by bracketed Newton iteration to machine precision for any e >= 0.
 /// For e < 1 the result lies on the same revolution as M.

@@ -106,7 +106,8 @@ KeplerState propagate_coast(const Vec3& r0, const Vec3& v0, double dt_s,
   const double max_step = options.max_step_s > 0.0 ? options.max_step_s : duration;
 
   Vec3 r = r0, v = v0;
-  std::array<Vec3, kStages + 1> kr, kv;  // stage velocities and accelerations; last is the FSAL
+  // Stage velocities and accelerations; stage 0 carries over from the end of the last step.
+  std::array<Vec3, kStages> kr, kv;
   kr[0] = v;
   kv[0] = gravity_accel(r, true);
   // Time scale of the orbit, which sets both the velocity tolerance and the first trial step:
@@ -171,9 +172,9 @@ KeplerState propagate_coast(const Vec3& r0, const Vec3& v0, double dt_s,
       if (stats) ++stats->steps;
       r = r_new;
       v = v_new;
+      if (last) break;
       kr[0] = v;
       kv[0] = gravity_accel(r, true);
-      if (last) break;
       t += h;
       double grow = std::clamp(1.0 / fac, kMinShrink, kMaxGrow);
       if (rejected_last) grow = std::min(grow, 1.0);

@@ -21,7 +21,8 @@ struct CoastOptions {
   double max_step_s = 600.0;
 };
 
-/// Work counters; propagate_coast adds to them, so one object can total many calls.
+/// Work counters; propagate_coast adds to them, so one object can total many calls. A Kepler
+/// solution (with_j2 false) counts as one step.
 struct CoastStats {
   int steps = 0;
   int rejected = 0;
