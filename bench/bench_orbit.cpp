@@ -15,8 +15,8 @@ using drm1::Vec3;
 constexpr double kLowOrbitA = drm1::mars::kJ2RadiusM + 200e3;
 
 KeplerState low_orbit() {
-  const drm1::OrbitalElements el{kLowOrbitA, 0.01, 30 * drm1::kDegToRad, 40 * drm1::kDegToRad,
-                                 60 * drm1::kDegToRad, 0.0};
+  const drm1::OrbitalElements el{
+      kLowOrbitA, 0.01, 30 * drm1::kDegToRad, 40 * drm1::kDegToRad, 60 * drm1::kDegToRad, 0.0};
   KeplerState s;
   drm1::state_from_elements(el, s.r, s.v);
   return s;
@@ -44,7 +44,8 @@ void BM_TenOrbitsCoast(benchmark::State& state) {
   }
   state.counters["calls"] = chunks;
   state.counters["steps_per_call"] =
-      static_cast<double>(stats.steps) / (static_cast<double>(chunks) * static_cast<double>(state.iterations()));
+      static_cast<double>(stats.steps) /
+      (static_cast<double>(chunks) * static_cast<double>(state.iterations()));
 }
 BENCHMARK(BM_TenOrbitsCoast)->Unit(benchmark::kMillisecond);
 

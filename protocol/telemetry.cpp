@@ -10,7 +10,15 @@ void to_json(nlohmann::json& j, const ElementsReport& r) {
 }
 
 void to_json(nlohmann::json& j, const EventReport& r) {
-  j = {{"t_s", r.t_s}, {"event", r.event}, {"alt_m", r.alt_m}, {"agl_m", r.agl_m}};
+  j = {{"t_s", r.t_s}, {"event", r.event}, {"alt_m", r.alt_m}, {"agl_m", r.agl_m}, {"speed_mps", r.speed_mps}};
+}
+
+void to_json(nlohmann::json& j, const TargetReport& r) {
+  j = {{"name", r.name}, {"lon_deg", r.lon_deg}, {"lat_deg", r.lat_deg}};
+}
+
+void to_json(nlohmann::json& j, const TouchdownReport& r) {
+  j = {{"miss_m", r.miss_m}, {"v_vertical_mps", r.v_vertical_mps}, {"v_horizontal_mps", r.v_horizontal_mps}};
 }
 
 void to_json(nlohmann::json& j, const VesselReport& r) {
@@ -25,8 +33,12 @@ void to_json(nlohmann::json& j, const VesselReport& r) {
        {"v_horizontal_mps", r.v_horizontal_mps},
        {"mass_kg", r.mass_kg},
        {"propellant_kg", r.propellant_kg},
-       {"events", r.events}};
+       {"events", r.events},
+       {"peak_g", r.peak_g}};
   if (r.elements) j["elements"] = *r.elements;
+  if (r.target) j["target"] = *r.target;
+  if (r.release_miss_m) j["release_miss_m"] = *r.release_miss_m;
+  if (r.touchdown) j["touchdown"] = *r.touchdown;
 }
 
 void to_json(nlohmann::json& j, const RunReport& r) {

@@ -25,6 +25,20 @@ struct EventReport {
   std::string event;
   double alt_m = 0.0;
   double agl_m = 0.0;
+  double speed_mps = 0.0;  // over the ground, when it happened
+};
+
+/// A lander's landing target.
+struct TargetReport {
+  std::string name;  // empty for a target given by coordinates
+  double lon_deg = 0.0;
+  double lat_deg = 0.0;
+};
+
+struct TouchdownReport {
+  double miss_m = 0.0;
+  double v_vertical_mps = 0.0;
+  double v_horizontal_mps = 0.0;
 };
 
 struct VesselReport {
@@ -41,6 +55,11 @@ struct VesselReport {
   double propellant_kg = 0.0;
   std::optional<ElementsReport> elements;  // while orbiting
   std::vector<EventReport> events;
+  double peak_g = 0.0;  // largest non-gravitational acceleration so far
+  // Landers only:
+  std::optional<TargetReport> target;
+  std::optional<double> release_miss_m;
+  std::optional<TouchdownReport> touchdown;
 };
 
 struct RunReport {
@@ -54,6 +73,8 @@ struct RunReport {
 
 void to_json(nlohmann::json& j, const ElementsReport& r);
 void to_json(nlohmann::json& j, const EventReport& r);
+void to_json(nlohmann::json& j, const TargetReport& r);
+void to_json(nlohmann::json& j, const TouchdownReport& r);
 void to_json(nlohmann::json& j, const VesselReport& r);
 void to_json(nlohmann::json& j, const RunReport& r);
 

@@ -2,6 +2,7 @@
 #include "server/report.hpp"
 
 #include "world/physics/orbit.hpp"
+#include "world/vessels/drm1_lander.hpp"
 
 namespace drm1::server {
 
@@ -26,7 +27,22 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
                                           wrap_two_pi(el.argp_rad) * kRadToDeg};
   }
   for (const WorldEvent& e : world.events())
-    if (e.vessel == v.name()) r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m});
+    if (e.vessel == v.name()) r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps});
+  r.peak_g = t.peak_g;
+  if (const auto* lander = dynamic_cast<const Drm1Lander*>(&v)) {
+    if (const auto& tgt = lander->target()) {
+      protocol::TargetReport tr;
+      tr.name = tgt->name;
+      if (auto g = lander->ground_target(world)) {
+        tr.lon_deg = g->lon_rad * kRadToDeg;
+        tr.lat_deg = g->lat_rad * kRadToDeg;
+      }
+      r.target = tr;
+    }
+    r.release_miss_m = lander->release_miss_m();
+    if (const auto& td = lander->touchdown_record())
+      r.touchdown = protocol::TouchdownReport{td->miss_m, td->v_vertical_mps, td->v_horizontal_mps};
+  }
   return r;
 }
 

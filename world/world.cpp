@@ -90,7 +90,7 @@ World::~World() = default;
 
 void World::emit_event(const Vessel& v, std::string_view event) {
   events_.push_back({mission_time_s(), v.name(), std::string(event), v.telemetry().geo.alt_m,
-                     v.telemetry().agl_m});
+                     v.telemetry().agl_m, v.telemetry().v_surface_H.norm()});
 }
 
 Vessel* World::find_vessel(std::string_view name) {
@@ -99,6 +99,10 @@ Vessel* World::find_vessel(std::string_view name) {
   for (auto& v : spawned_)
     if (v->name() == name) return v.get();
   return nullptr;
+}
+
+const Vessel* World::vessel_named(std::string_view name) const {
+  return const_cast<World*>(this)->find_vessel(name);  // lookup only; nothing is modified
 }
 
 void World::spawn(std::unique_ptr<Vessel> v) { spawned_.push_back(std::move(v)); }
@@ -176,6 +180,8 @@ Vec3 World::step_vessel_fixed(Vessel& v, double h) {
     in.speed_of_sound_mps = air.speed_of_sound_mps;
     in.dynamic_pressure_pa = 0.5 * air.density_kgm3 * v_air_B.squaredNorm();
     in.mach = v_air_B.norm() / std::max(air.speed_of_sound_mps, 1.0);
+    in.w_B = s.w_B;
+    in.up_B = s.q_NB.conjugate() * s.r_N.normalized();
     const AeroForces aero = v.aerodynamics(in);
     force_B += aero.force_B;
     torque_B += aero.torque_B;
@@ -226,12 +232,11 @@ void World::check_ground_contact(Vessel& v) {
   // Report the touchdown speeds the vessel hit the ground with, not the resting ones.
   v.telemetry().v_vertical_mps = impact.v_vertical_mps;
   v.telemetry().v_horizontal_mps = impact.v_horizontal_mps;
-  if (speed > v.crash_speed_mps()) {
-    v.set_crashed();
-    emit_event(v, "crash");
-  } else {
-    emit_event(v, "touchdown");
-  }
+  const bool crashed = speed > v.crash_speed_mps();
+  if (crashed) v.set_crashed();
+  emit_event(v, crashed ? "crash" : "touchdown");
+  StepContext ctx{*this, options_.dt_s};
+  v.on_touchdown(crashed, impact, ctx);
 }
 
 void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
@@ -251,6 +256,10 @@ void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
   t.dynamic_pressure_pa = 0.5 * air.density_kgm3 * t.airspeed_mps * t.airspeed_mps;
   t.mach = t.airspeed_mps / std::max(air.speed_of_sound_mps, 1.0);
   t.acceleration_g = accel_nongrav_N.norm() / kG0;
+  if (t.acceleration_g > t.peak_g) {
+    t.peak_g = t.acceleration_g;
+    t.peak_g_t_s = mission_time_s();
+  }
 }
 
 void World::update_telemetry() {

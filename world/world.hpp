@@ -40,6 +40,7 @@ class World final : public WorldServices {
   const mars::AtmosphereModel& atmosphere() const override { return *atmosphere_; }
   void emit_event(const Vessel& v, std::string_view event) override;
   Vessel* find_vessel(std::string_view name) override;
+  const Vessel* vessel_named(std::string_view name) const override;
   void spawn(std::unique_ptr<Vessel> v) override;
 
   // ---- building --------------------------------------------------------------------------

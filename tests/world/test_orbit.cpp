@@ -20,8 +20,12 @@ constexpr double kMu = mars::kGM;
 constexpr double kR = mars::kJ2RadiusM;
 constexpr double kLowOrbitA = kR + 200e3;
 
-Vec3 point_mass_accel(const Vec3& r, const Vec3& /*v*/) { return gravity_accel(r, false); }
-Vec3 j2_accel(const Vec3& r, const Vec3& /*v*/) { return gravity_accel(r, true); }
+Vec3 point_mass_accel(const Vec3& r, const Vec3& /*v*/) {
+  return gravity_accel(r, false);
+}
+Vec3 j2_accel(const Vec3& r, const Vec3& /*v*/) {
+  return gravity_accel(r, true);
+}
 
 double coast_energy(const KeplerState& s) {
   return 0.5 * s.v.squaredNorm() + gravity_potential(s.r, true);
@@ -53,9 +57,8 @@ KeplerState rk4_reference(KeplerState s, double t, double h,
 
 TEST(Gravity, NegativeGradientOfPotentialIsAcceleration) {
   const std::vector<Vec3> points = {
-      {kLowOrbitA, 0.0, 0.0},           {0.0, 0.0, kLowOrbitA},
-      {2.1e6, -1.7e6, 2.4e6},           {-3.0e6, 1.2e6, -1.9e6},
-      {8.0e6, 5.0e6, -6.0e6},           {3.3e6, 0.9e6, 0.05e6},
+      {kLowOrbitA, 0.0, 0.0},  {0.0, 0.0, kLowOrbitA}, {2.1e6, -1.7e6, 2.4e6},
+      {-3.0e6, 1.2e6, -1.9e6}, {8.0e6, 5.0e6, -6.0e6}, {3.3e6, 0.9e6, 0.05e6},
   };
   const double step = 10.0;  // m: balances rounding of a 1e7 J/kg potential against curvature
   for (const bool with_j2 : {false, true}) {
@@ -143,9 +146,9 @@ TEST(Orbit, ElementsRoundTrip) {
       EXPECT_NEAR(wrap_pi(back.true_anomaly_rad - c.el.true_anomaly_rad), 0.0, 1e-10);
     }
     // Angle from the node to the craft is defined for every orbit.
-    EXPECT_NEAR(wrap_pi(back.argp_rad + back.true_anomaly_rad - c.el.argp_rad -
-                        c.el.true_anomaly_rad),
-                0.0, 1e-10);
+    EXPECT_NEAR(
+        wrap_pi(back.argp_rad + back.true_anomaly_rad - c.el.argp_rad - c.el.true_anomaly_rad), 0.0,
+        1e-10);
     const KeplerState again = state_of(back);
     EXPECT_LT((again.r - s.r).norm(), 1e-12 * s.r.norm());
     EXPECT_LT((again.v - s.v).norm(), 1e-12 * s.v.norm());
@@ -328,21 +331,28 @@ TEST(Kepler, BackwardUndoesForwardAndZeroIsIdentity) {
 }
 
 TEST(Kepler, RectilinearFallAndEscape) {
-  // No angular momentum: straight up at below and above escape speed.
-  const Vec3 r0(kR + 100e3, 0.0, 0.0);
-  for (const double v_up : {2000.0, 6000.0}) {
-    const KeplerState s0{r0, Vec3(v_up, 0.0, 0.0)};
-    const KeplerState s = kepler_propagate(s0.r, s0.v, 300.0);
-    const KeplerState ref = rk4_reference(s0, 300.0, 0.1, point_mass_accel);
-    EXPECT_LT((s.r - ref.r).norm(), 1e-3) << v_up;
-    EXPECT_NEAR(specific_energy(s.r, s.v), specific_energy(s0.r, s0.v), 1e-6) << v_up;
+  // No angular momentum: straight up at below and above escape speed, along a direction whose
+  // components do not round exactly, so the state is radial only to within rounding.
+  const Vec3 up = Vec3(0.6, 0.8, 0.0).normalized();
+  for (const double radius : {kR + 100e3, 7.3e6}) {
+    for (const double v_up : {100.0, 2000.0, 6000.0}) {
+      const KeplerState s0{radius * up, v_up * up};
+      const KeplerState s = kepler_propagate(s0.r, s0.v, 300.0);
+      const KeplerState ref = rk4_reference(s0, 300.0, 0.1, point_mass_accel);
+      EXPECT_LT((s.r - ref.r).norm(), 1e-3) << radius << " " << v_up;
+      EXPECT_NEAR(specific_energy(s.r, s.v), specific_energy(s0.r, s0.v), 1e-6) << v_up;
+      const KeplerState back = kepler_propagate(s.r, s.v, -300.0);
+      EXPECT_LT((back.r - s0.r).norm(), 1e-6) << radius << " " << v_up;
+    }
   }
 }
 
 // ---------------------------------------------------------------------------------------------
 // Coast propagator
 
-KeplerState low_orbit_state() { return state_of(make_elements(kLowOrbitA, 0.01, 30, 40, 60, 0)); }
+KeplerState low_orbit_state() {
+  return state_of(make_elements(kLowOrbitA, 0.01, 30, 40, 60, 0));
+}
 
 TEST(Propagator, ZeroTinyAndKeplerCases) {
   const KeplerState s0 = low_orbit_state();
@@ -362,7 +372,8 @@ TEST(Propagator, ZeroTinyAndKeplerCases) {
   const KeplerState expect = kepler_propagate(s0.r, s0.v, 5000.0);
   EXPECT_EQ(kep.r, expect.r);
   EXPECT_EQ(kep.v, expect.v);
-  const KeplerState bad = propagate_coast(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0), s0.v, 10.0);
+  const KeplerState bad =
+      propagate_coast(Vec3(std::numeric_limits<double>::quiet_NaN(), 0, 0), s0.v, 10.0);
   EXPECT_TRUE(std::isnan(bad.r.x()));
 }
 

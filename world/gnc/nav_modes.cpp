@@ -113,10 +113,10 @@ bool nav_settled(NavMode m, const NavInput& in) {
   return e.angle_rad < 0.5 * kDegToRad && e.rate_rad_s < 0.05 * kDegToRad;
 }
 
-Vec3 nav_rcs_command(NavMode m, const NavInput& in) {
-  if (m == NavMode::None) return Vec3::Zero();
+Vec3 attitude_rcs_command(const std::optional<Quat>& target, const Vec3& target_rate_N,
+                          const NavInput& in, double max_rate_rad_s) {
   Vec3 angle_B = Vec3::Zero();  // rotation that takes the body onto the target, body axes
-  if (auto target = nav_target_attitude(m, in)) {
+  if (target) {
     const Eigen::AngleAxisd err(in.q_NB.conjugate() * *target);
     double a = err.angle();
     Vec3 axis = err.axis();
@@ -125,10 +125,8 @@ Vec3 nav_rcs_command(NavMode m, const NavInput& in) {
       axis = -axis;
     }
     angle_B = a * axis;
-  } else if (m != NavMode::KillRotation) {
-    return Vec3::Zero();
   }
-  const Vec3 w_ref_B = in.q_NB.conjugate() * target_rate_N(m, in);
+  const Vec3 w_ref_B = in.q_NB.conjugate() * target_rate_N;
   if (angle_B.norm() < kAngleDeadbandRad && (in.w_B - w_ref_B).norm() < kRateDeadbandRadS)
     return Vec3::Zero();
 
@@ -140,12 +138,19 @@ Vec3 nav_rcs_command(NavMode m, const NavInput& in) {
     const double theta = angle_B[i];
     const double w_brake = std::min(std::sqrt(alpha * std::abs(theta)), kAngleGain * std::abs(theta));
     const double w_des =
-        w_ref_B[i] + std::clamp(std::copysign(w_brake, theta), -kMaxRateRadS, kMaxRateRadS);
+        w_ref_B[i] + std::clamp(std::copysign(w_brake, theta), -max_rate_rad_s, max_rate_rad_s);
     const double torque = in.inertia_B(i, i) * (w_des - in.w_B[i]) / kRateLoopTimeS;
     cmd[i] = std::clamp(torque / in.max_torque_B[i], -1.0, 1.0);
   }
   // Gyroscopic coupling is small at these rates; the per-axis loop absorbs it.
   return cmd;
+}
+
+Vec3 nav_rcs_command(NavMode m, const NavInput& in) {
+  if (m == NavMode::None) return Vec3::Zero();
+  const auto target = nav_target_attitude(m, in);
+  if (!target && m != NavMode::KillRotation) return Vec3::Zero();
+  return attitude_rcs_command(target, target_rate_N(m, in), in, kMaxRateRadS);
 }
 
 }  // namespace drm1

@@ -41,6 +41,11 @@ std::optional<Quat> nav_target_attitude(NavMode m, const NavInput& in);
 /// Angular velocity (N) of the frame the mode holds: the orbit's rate for the orbit modes.
 Vec3 target_rate_N(NavMode m, const NavInput& in);
 
+/// RCS rotation command (-1..1 per body axis) that drives the body to `target` (or, with no
+/// target, only to the rate of the target frame), turning at most `max_rate_rad_s`.
+Vec3 attitude_rcs_command(const std::optional<Quat>& target, const Vec3& target_rate_N,
+                          const NavInput& in, double max_rate_rad_s);
+
 /// RCS rotation command (-1..1 per body axis) that drives toward the mode's attitude.
 Vec3 nav_rcs_command(NavMode m, const NavInput& in);
 

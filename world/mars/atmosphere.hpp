@@ -72,6 +72,7 @@ class OrbiterMarsAtmosphere final : public AtmosphereModel {
   double density_factor(double alt_m) const;
 
   std::span<const AtmosphereLayer> layers() const { return layers_; }
+  /// As applied: a non-positive scale, sigma or correlation length is raised to a safe minimum.
   const AtmosphereDispersion& dispersion() const { return dispersion_; }
 
   /// h = z R / (R + z) with R = kAtmosphereModelRadiusM.

@@ -18,7 +18,7 @@ AeroForces biconic_forces(const AeroInput& in, bool flipped, double lift_scale, 
   const double qS = in.dynamic_pressure_pa * kBiconicReferenceAreaM2;
   if (flipped) {
     // Backplate forward: a blunt body, drag only (the manual's simplification).
-    out.force_B = -qS * drag_scale * 1.2 * v_hat;
+    out.force_B = -in.dynamic_pressure_pa * drag_scale * kFlippedDragAreaM2 * v_hat;
     return out;
   }
   // Angle of attack in the body x-z plane: positive when the nose is above the flight path.

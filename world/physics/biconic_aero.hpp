@@ -6,8 +6,13 @@
 
 namespace drm1 {
 
-/// Reference area for every coefficient below: the manual's "wing area" of 171 m^2.
-inline constexpr double kBiconicReferenceAreaM2 = 171.0;
+/// Reference area for every coefficient below: the 110 m^2 the manual's section 11.2 uses with
+/// its coefficient charts (length times width of the biconic). Its table's "wing area" of
+/// 171 m^2 with these coefficients would make the shell far draggier than its flight figures.
+inline constexpr double kBiconicReferenceAreaM2 = 110.0;
+
+/// Once flipped (backplate forward) the shell is a blunt 10 m disc: CD 1.2 on 78.5 m^2.
+inline constexpr double kFlippedDragAreaM2 = 1.2 * 78.54;
 
 struct AeroCoefficients {
   double cl = 0.0;

@@ -62,8 +62,10 @@ constexpr std::array<double, kStumpffTerms> stumpff_coefficients(int offset) {
   for (int n = 1; n < offset; ++n) fact *= n;
   for (int k = 0; k < kStumpffTerms; ++k) {
     const int n = 2 * k + offset;
-    if (k > 0) fact *= static_cast<double>(n - 1) * static_cast<double>(n);
-    else fact *= n;
+    if (k > 0)
+      fact *= static_cast<double>(n - 1) * static_cast<double>(n);
+    else
+      fact *= n;
     c[static_cast<std::size_t>(k)] = 1.0 / fact;
   }
   return c;
@@ -121,15 +123,16 @@ OrbitalElements elements_from_state(const Vec3& r, const Vec3& v, double mu) {
   const Vec3 h_hat = h / hn;
   const Vec3 node_hat(std::cos(el.node_rad), std::sin(el.node_rad), 0.0);
   const Vec3 node_perp = h_hat.cross(node_hat);  // 90 degrees past the node, along the motion
-  double u_rad = std::atan2(r.dot(node_perp), r.dot(node_hat));  // argument of latitude
+  double nu = 0.0;
   if (el.e > kCircularTol) {
     el.argp_rad = wrap_two_pi(std::atan2(e_vec.dot(node_perp), e_vec.dot(node_hat)));
     const Vec3 e_hat = e_vec / el.e;
-    u_rad = std::atan2(r.dot(h_hat.cross(e_hat)), r.dot(e_hat));
+    nu = std::atan2(r.dot(h_hat.cross(e_hat)), r.dot(e_hat));
   } else {
     el.argp_rad = 0.0;
+    nu = std::atan2(r.dot(node_perp), r.dot(node_hat));  // the argument of latitude
   }
-  el.true_anomaly_rad = el.e < 1.0 ? wrap_two_pi(u_rad) : wrap_pi(u_rad);
+  el.true_anomaly_rad = el.e < 1.0 ? wrap_two_pi(nu) : wrap_pi(nu);
   return el;
 }
 
@@ -201,7 +204,9 @@ double true_from_mean(double mean_rad, double e) {
   return std::copysign(nu, mean_rad);
 }
 
-double periapsis_radius(const OrbitalElements& el) { return el.a_m * (1.0 - el.e); }
+double periapsis_radius(const OrbitalElements& el) {
+  return el.a_m * (1.0 - el.e);
+}
 
 double apoapsis_radius(const OrbitalElements& el) {
   return el.e < 1.0 ? el.a_m * (1.0 + el.e) : kInf;
@@ -243,30 +248,7 @@ KeplerState kepler_propagate(const Vec3& r0, const Vec3& v0, double dt_s, double
     if (dt == 0.0) return {r0, v0};
   }
 
-  // dt/dchi = r / sqrt(mu) and rp <= r <= ra bound the root: chi = sqrt(mu) dt / r for some r on
-  // the orbit between the two instants.
-  double p = 0.0, e = 0.0;
-  conic_shape(r0, v0, mu, p, e);
-  const double rp = p / (1.0 + e);
-  const double ra = alpha > 0.0 && e < 1.0 ? p / (1.0 - e) : kInf;
   const double target = sqrt_mu * dt;
-  double near = target / ra;  // the bound nearer zero
-  double far = rp > 0.0 ? target / rp : std::copysign(kInf, dt);
-
-  double guess = 0.0;
-  if (alpha > 0.0) {
-    guess = target * alpha;  // chi = sqrt(a) (E - E0), and E - E0 ~ mean motion * dt
-  } else {
-    // Large-time asymptote of the hyperbolic Kepler equation.
-    const double a = 1.0 / alpha;
-    const double sign = dt > 0.0 ? 1.0 : -1.0;
-    const double arg = -2.0 * mu * alpha * dt /
-                       (r0.dot(v0) + sign * std::sqrt(-mu * a) * (1.0 - r0n * alpha));
-    guess = (std::isfinite(arg) && arg > 0.0) ? sign * std::sqrt(-a) * std::log(arg) : target / r0n;
-  }
-  // The asymptote can point the wrong way for short arcs; the local rate never does.
-  if (!std::isfinite(guess) || guess * dt <= 0.0) guess = target / r0n;
-
   double c = 0.0, s = 0.0;
   const auto kepler = [&](double chi, double& f, double& df, double& noise) {
     const double chi2 = chi * chi;
@@ -280,19 +262,49 @@ KeplerState kepler_propagate(const Vec3& r0, const Vec3& v0, double dt_s, double
     noise = 2.0 * kEps * (std::abs(t1) + std::abs(t2) + std::abs(t3) + std::abs(target));
   };
 
-  if (!std::isfinite(far)) {
-    // Rectilinear orbit (no angular momentum, so no periapsis bound): grow one from the guess.
-    far = guess;
+  // Bracket the root by magnitude, |chi| in [near, far]. dt/dchi = r / sqrt(mu), so
+  // chi = sqrt(mu) dt / r for some r on the arc, and rp <= r <= ra.
+  double p = 0.0, e = 0.0;
+  conic_shape(r0, v0, mu, p, e);
+  const double rp = p / (1.0 + e);
+  const double abs_target = std::abs(target);
+  double near = 0.0, far = 0.0;
+  double guess = 0.0;
+  if (alpha > 0.0) {
+    // ra from a rather than from p / (1 - e), which is rounding noise on near-radial ellipses.
+    near = abs_target / (2.0 / alpha - rp);
+    far = rp > 0.0 ? abs_target / rp : kInf;
+    // chi = sqrt(a) (E1 - E0), and Kepler's equation keeps E1 - E0 within 2 e of the mean
+    // anomaly swept, which bounds chi even for radial ellipses, whose rp is zero.
+    const double sqrt_a = 1.0 / std::sqrt(alpha);
+    const double swept = abs_target * alpha / sqrt_a;  // mean motion times |dt|
+    near = std::max(near, (swept - 2.0) * sqrt_a);
+    far = std::min(far, (swept + 2.0) * sqrt_a);
+    guess = swept * sqrt_a;
+  } else {
+    // Open orbit: double a probe from the local rate until it passes the root. Cheaper than
+    // bisecting down from the periapsis bound, which is useless on near-radial paths.
+    double probe = abs_target / r0n;
     for (int k = 0; k < 1100; ++k) {
       double f = 0.0, df = 0.0, noise = 0.0;
-      kepler(far, f, df, noise);
-      if (!std::isfinite(f) || (dt > 0.0 ? f >= 0.0 : f <= 0.0)) break;
-      far *= 2.0;
+      kepler(std::copysign(probe, dt), f, df, noise);
+      if (!std::isfinite(f) || std::abs(f) <= noise || (dt > 0.0) == (f > 0.0)) break;
+      near = probe;
+      probe *= 2.0;
     }
+    far = probe;
+    // Large-time asymptote of the hyperbolic Kepler equation, where it is defined.
+    const double a = 1.0 / alpha;
+    const double sign = dt > 0.0 ? 1.0 : -1.0;
+    const double arg =
+        -2.0 * mu * alpha * dt / (r0.dot(v0) + sign * std::sqrt(-mu * a) * (1.0 - r0n * alpha));
+    guess = std::isfinite(arg) && arg > 1.0 ? std::sqrt(-a) * std::log(arg) : far;
   }
-  const double lo = dt > 0.0 ? near : far;
-  const double hi = dt > 0.0 ? far : near;
-  guess = std::clamp(guess, lo, hi);
+  far = std::max(far, near);
+  guess = std::clamp(guess, near, far);
+  const double lo = dt > 0.0 ? near : -far;
+  const double hi = dt > 0.0 ? far : -near;
+  guess = std::copysign(guess, dt);
   const double chi = solve_increasing(kepler, lo, hi, guess);
 
   const double chi2 = chi * chi;

@@ -17,6 +17,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr double kMinRelTol = 1e-14;
 
+KeplerState nan_state() {
+  return {Vec3::Constant(kNaN), Vec3::Constant(kNaN)};
+}
+
 // Dormand & Prince's 8(5,3) pair as published by Hairer, Norsett & Wanner (DOP853): twelve
 // stages, an 8th-order solution, and an error estimate blended from embedded 5th- and 3rd-order
 // ones. The step ends at the new 8th-order point, whose field is the next step's first stage
@@ -33,8 +37,8 @@ constexpr double kA[kStages][kStages] = {
      9.24834003261792003115737966543e-1},
     {3.7037037037037037037037037037e-2, 0.0, 0.0, 1.70828608729473871279604482173e-1,
      1.25467687566822425016691814123e-1},
-    {3.7109375e-2, 0.0, 0.0, 1.70252211019544039314978060272e-1,
-     6.02165389804559606850219397283e-2, -1.7578125e-2},
+    {3.7109375e-2, 0.0, 0.0, 1.70252211019544039314978060272e-1, 6.02165389804559606850219397283e-2,
+     -1.7578125e-2},
     {3.70920001185047927108779319836e-2, 0.0, 0.0, 1.70383925712239993810214054705e-1,
      1.07262030446373284651809199168e-1, -1.53194377486244017527936158236e-2,
      8.27378916381402288758473766002e-3},
@@ -57,21 +61,33 @@ constexpr double kA[kStages][kStages] = {
 };
 // 8th-order weights.
 constexpr double kB[kStages] = {
-    5.42937341165687622380535766363e-2,  0.0,
-    0.0,                                 0.0,
-    0.0,                                 4.45031289275240888144113950566e0,
-    1.89151789931450038304281599044e0,   -5.8012039600105847814672114227e0,
-    3.1116436695781989440891606237e-1,   -1.52160949662516078556178806805e-1,
-    2.01365400804030348374776537501e-1,  4.47106157277725905176885569043e-2,
+    5.42937341165687622380535766363e-2,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    4.45031289275240888144113950566e0,
+    1.89151789931450038304281599044e0,
+    -5.8012039600105847814672114227e0,
+    3.1116436695781989440891606237e-1,
+    -1.52160949662516078556178806805e-1,
+    2.01365400804030348374776537501e-1,
+    4.47106157277725905176885569043e-2,
 };
 // 8th- minus 5th-order weights.
 constexpr double kE5[kStages] = {
-    0.1312004499419488073250102996e-01,  0.0,
-    0.0,                                 0.0,
-    0.0,                                 -0.1225156446376204440720569753e+01,
-    -0.4957589496572501915214079952e+00, 0.1664377182454986536961530415e+01,
-    -0.3503288487499736816886487290e+00, 0.3341791187130174790297318841e+00,
-    0.8192320648511571246570742613e-01,  -0.2235530786388629525884427845e-01,
+    0.1312004499419488073250102996e-01,
+    0.0,
+    0.0,
+    0.0,
+    0.0,
+    -0.1225156446376204440720569753e+01,
+    -0.4957589496572501915214079952e+00,
+    0.1664377182454986536961530415e+01,
+    -0.3503288487499736816886487290e+00,
+    0.3341791187130174790297318841e+00,
+    0.8192320648511571246570742613e-01,
+    -0.2235530786388629525884427845e-01,
 };
 // Weights of the 3rd-order solution; kB minus these estimates its error.
 constexpr double kBhh1 = 0.244094488188976377952755905512e+00;
@@ -89,8 +105,7 @@ constexpr double kMaxGrow = 6.0;
 
 KeplerState propagate_coast(const Vec3& r0, const Vec3& v0, double dt_s,
                             const CoastOptions& options, CoastStats* stats) {
-  const KeplerState nan_state{Vec3::Constant(kNaN), Vec3::Constant(kNaN)};
-  if (!r0.allFinite() || !v0.allFinite() || !std::isfinite(dt_s)) return nan_state;
+  if (!r0.allFinite() || !v0.allFinite() || !std::isfinite(dt_s)) return nan_state();
   if (dt_s == 0.0) return {r0, v0};
   if (!options.with_j2) {
     if (stats) ++stats->steps;
@@ -162,7 +177,7 @@ KeplerState propagate_coast(const Vec3& r0, const Vec3& v0, double dt_s,
     double deno = s5 + 0.01 * s3;
     if (deno <= 0.0) deno = 1.0;
     const double err = h * s5 / std::sqrt(6.0 * deno);
-    if (!std::isfinite(err)) return nan_state;
+    if (!std::isfinite(err)) return nan_state();
 
     // A step this short relative to the elapsed time cannot be refined further; taking it keeps
     // the loop finite near a singularity instead of shrinking forever.

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "world/gnc/edl_autopilot.hpp"
+
 #include "world/physics/biconic_aero.hpp"
 #include "world/vessels/drm1_mass_budget.hpp"
 
@@ -128,7 +130,14 @@ bool Drm1Lander::load_state_line(std::string_view key, std::string_view value,
     std::array<int, 4> vals{};
     for (int i = 0; i < n; ++i) vals[static_cast<std::size_t>(i)] = v[static_cast<std::size_t>(i)];
     apply_config(vals);
-    set_aeroshell(static_cast<AeroshellState>(vals[static_cast<std::size_t>(n - 1)]));
+    const auto shell = static_cast<AeroshellState>(vals[static_cast<std::size_t>(n - 1)]);
+    if (shell == AeroshellState::Released && aeroshell() != AeroshellState::Released) {
+      set_aeroshell(shell);
+      rebase_to_lander_axes(false);
+      legs_deployed_on_load();
+    } else {
+      set_aeroshell(shell);
+    }
     return true;
   }
   if (iequals(key, "TARGET")) {
@@ -188,34 +197,68 @@ void Drm1Lander::save_state(std::vector<std::pair<std::string, std::string>>& li
   }
 }
 
-double Drm1Lander::contact_height_m() const {
-  return aeroshell_ == AeroshellState::Released ? 3.0 : 5.0;
-}
-
-AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
-  if (aeroshell_ == AeroshellState::Released) {
-    // The bare lander: a bluff body about 8 m across.
-    AeroForces f;
-    const double speed = in.airspeed_B.norm();
-    if (speed > 1e-6) f.force_B = -in.dynamic_pressure_pa * 50.0 * 1.0 * in.airspeed_B / speed;
-    return f;
-  }
-  return biconic_forces(in, false);
-}
-
 namespace {
 
-const std::array<KeyBinding, 2> kLanderKeys = {{
+Drm1Lander& lander(Vessel& v) { return static_cast<Drm1Lander&>(v); }
+
+// The manual's lander keys (section 1) that this lander has. Crew (p b m 7 8 9), cargo (c 9)
+// and surface keys (6 0) arrive with the crew, cargo and base work.
+const std::array<KeyBinding, 19> kLanderKeys = {{
+    {"o", false, false, "perform the aeroshell back-flip",
+     [](Vessel& v, StepContext& c) { return lander(v).start_backflip(c); }},
+    {"k", false, false, "deploy the parachutes",
+     [](Vessel& v, StepContext& c) { return lander(v).deploy_chutes(c); }},
+    {"j", false, false, "jettison connector, backplate, aeroshell (release the lander), deploy legs",
+     [](Vessel& v, StepContext& c) { return lander(v).jettison_next(c); }},
+    {"u", false, false, "deorbit burn, entry, descent and landing autopilot on/off",
+     [](Vessel& v, StepContext& c) { return lander(v).autopilot().toggle(c); }},
+    {"e", false, false, "entry / powered-descent flight computer on the HUD",
+     [](Vessel& v, StepContext& c) { return lander(v).autopilot().show_entry_hud(c); }},
+    {"q", false, false, "deorbit flight computer: set the target and start the program",
+     [](Vessel& v, StepContext& c) { return lander(v).autopilot().activate_deorbit_program(c); }},
+    {"w", false, false, "cycle what the arrow keys do",
+     [](Vessel& v, StepContext&) {
+       lander(v).cycle_arrow_function();
+       return KeyResult::ok("arrow keys: " + std::string(to_string(lander(v).arrow_function())));
+     }},
     {"s", false, false, "magic fuel tank refill",
      [](Vessel& v, StepContext&) {
-       static_cast<Drm1Lander&>(v).refill_tanks();
+       lander(v).refill_tanks();
        return KeyResult::ok("tanks refilled");
      }},
     {"n", false, false, "open/close the engine doors",
      [](Vessel& v, StepContext&) {
-       auto& l = static_cast<Drm1Lander&>(v);
+       auto& l = lander(v);
        l.set_engine_doors(!l.engine_doors_open());
        return KeyResult::ok(l.engine_doors_open() ? "engine doors open" : "engine doors closed");
+     }},
+    {"up", false, false, "increase what w selected (CoM, chute altitude, descent rate, target)",
+     [](Vessel& v, StepContext& c) { return lander(v).arrow(+1, false, c); }},
+    {"down", false, false, "decrease what w selected",
+     [](Vessel& v, StepContext& c) { return lander(v).arrow(-1, false, c); }},
+    {"right", false, false, "next target / larger step of what w selected",
+     [](Vessel& v, StepContext& c) { return lander(v).arrow(+1, true, c); }},
+    {"left", false, false, "previous target / smaller step of what w selected",
+     [](Vessel& v, StepContext& c) { return lander(v).arrow(-1, true, c); }},
+    {"1", false, false, "entry: null down-range with the CoM; descent: P1 descent rate",
+     [](Vessel& v, StepContext& c) { return lander(v).autopilot().toggle_programme(1, c); }},
+    {"2", false, false, "entry: null cross-range with bank; descent: P2 null translation",
+     [](Vessel& v, StepContext& c) { return lander(v).autopilot().toggle_programme(2, c); }},
+    {"3", false, false, "entry: null cross-range with RCS; descent: P3 heading to target",
+     [](Vessel& v, StepContext& c) { return lander(v).autopilot().toggle_programme(3, c); }},
+    {"4", false, false, "descent: P4 fly the glide path to the landing point",
+     [](Vessel& v, StepContext& c) { return lander(v).autopilot().toggle_programme(4, c); }},
+    {"num2", false, false, "pitch down (RCS pulse) / trim angle of attack -1 deg",
+     [](Vessel& v, StepContext&) {
+       auto& l = lander(v);
+       l.set_com_offset(l.com_offset_m() - 1.0 * kDegToRad / (30.0 * kDegToRad));
+       return KeyResult::ok();
+     }},
+    {"num8", false, false, "pitch up (RCS pulse) / trim angle of attack +1 deg",
+     [](Vessel& v, StepContext&) {
+       auto& l = lander(v);
+       l.set_com_offset(l.com_offset_m() + 1.0 * kDegToRad / (30.0 * kDegToRad));
+       return KeyResult::ok();
      }},
 }};
 

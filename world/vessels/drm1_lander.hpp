@@ -7,9 +7,12 @@
 #include <optional>
 #include <string>
 
+#include "world/gnc/nav_state.hpp"
 #include "world/vessels/vessel.hpp"
 
 namespace drm1 {
+
+class EdlAutopilot;
 
 /// Fourth CARGO value of the cargo lander, third of the habitat: section 6.
 enum class AeroshellState { Released = 0, Attached = 1, WithConnector = 2 };
@@ -22,13 +25,82 @@ struct LandingTarget {
   bool resolved = false;   // coordinates known (a vessel target is resolved by the world)
 };
 
+/// What the arrow keys change (key w cycles): section 8 and 9 of the manual.
+enum class ArrowFunction { Camera, CentreOfMass, ChuteAltitude, DescentRate, TargetBase, TargetVessel };
+std::string_view to_string(ArrowFunction f);
+
+/// Where the lander stands when it reaches the ground, for the run report.
+struct TouchdownRecord {
+  double miss_m = 0.0;
+  double v_vertical_mps = 0.0;
+  double v_horizontal_mps = 0.0;
+  bool crashed = false;
+};
+
 class Drm1Lander : public Vessel {
  public:
   // Tank indices, as PRPLEVEL numbers them.
   static constexpr int kLanderTank = 0;
   static constexpr int kAeroshellTank = 1;
 
-  explicit Drm1Lander(std::string name) : Vessel(std::move(name)) {}
+  explicit Drm1Lander(std::string name);
+  ~Drm1Lander() override;
+
+  void pre_step(StepContext& ctx) override;
+  void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx) override;
+  double max_coast_step_s() const override;
+
+  // ---- EDL hardware ------------------------------------------------------------------------
+  /// Centre-of-mass shift along the heat shield (m): it sets the aerodynamic trim angle.
+  double com_offset_m() const { return com_offset_m_; }
+  void set_com_offset(double m);
+  /// Trim angle of attack for the current CoM shift (about 40 deg at the nominal -0.2 m).
+  double trim_aoa_rad() const;
+  static double trim_aoa_for_com(double com_offset_m);
+  static double com_for_trim_aoa(double aoa_rad);
+  bool flipping() const { return flip_started_s_ >= 0.0 && !flipped_; }
+  bool flipped() const { return flipped_; }
+  bool chutes_deployed() const { return chute_deployed_s_ >= 0.0; }
+  bool backplate_attached() const;
+  bool legs_deployed() const { return legs_deployed_; }
+  /// Each press of j jettisons the next item: connector, backplate, aeroshell (releasing the
+  /// lander), then deploys the legs.
+  KeyResult jettison_next(StepContext& ctx);
+  KeyResult start_backflip(StepContext& ctx);
+  KeyResult deploy_chutes(StepContext& ctx);
+  KeyResult jettison_connector(StepContext& ctx);
+  KeyResult jettison_backplate(StepContext& ctx);
+  KeyResult release_lander(StepContext& ctx);
+  KeyResult deploy_legs(StepContext& ctx);
+
+  // ---- attitude during entry and descent ---------------------------------------------------
+  /// Current angle of attack and bank (lift to the right positive) against the air.
+  double angle_of_attack_rad() const;
+  double bank_angle_rad() const;
+  /// Holds a bank angle about the air-relative velocity with the RCS (entry guidance).
+  void set_bank_command(std::optional<double> bank_rad) { bank_command_ = bank_rad; }
+  const std::optional<double>& bank_command() const { return bank_command_; }
+  /// Holds an attitude with the RCS (powered descent).
+  void set_attitude_command(std::optional<Quat> q_NB) { attitude_command_ = q_NB; }
+  /// Lateral RCS translation request (entry programme 3), -1..1 along body y.
+  void set_lateral_rcs(double u) { lateral_rcs_ = u; }
+
+  // ---- flight computers --------------------------------------------------------------------
+  EdlAutopilot& autopilot() { return *autopilot_; }
+  const EdlAutopilot& autopilot() const { return *autopilot_; }
+  ArrowFunction arrow_function() const { return arrow_function_; }
+  void cycle_arrow_function();
+  /// Arrow keys: +1 up/right, -1 down/left.
+  KeyResult arrow(int direction, bool horizontal, StepContext& ctx);
+  /// Which HUD the lander shows: 'q' deorbit, 'e' entry/descent, 0 none.
+  char hud_page() const { return hud_page_; }
+  void set_hud_page(char page) { hud_page_ = page; }
+  /// Target as the flight software sees it: coordinates and the ground elevation there.
+  std::optional<GroundTarget> ground_target(const WorldServices& world) const;
+
+  // ---- what the run report adds for a lander -----------------------------------------------
+  std::optional<double> release_miss_m() const { return release_miss_m_; }
+  const std::optional<TouchdownRecord>& touchdown_record() const { return touchdown_; }
 
   void set_class_caps() override;
   bool load_state_line(std::string_view key, std::string_view value,
@@ -38,7 +110,7 @@ class Drm1Lander : public Vessel {
   std::span<const KeyBinding> class_keys() const override;
   AeroForces aerodynamics(const AeroInput& in) const override;
   double contact_height_m() const override;
-  double crash_speed_mps() const override { return 4.0; }
+  double crash_speed_mps() const override;
 
   AeroshellState aeroshell() const { return aeroshell_; }
   void set_aeroshell(AeroshellState s);
@@ -61,9 +133,32 @@ class Drm1Lander : public Vessel {
   std::string config_keyword_ = "CARGO";  // the manual uses both CARGO and CONFIG
 
  private:
+  std::string part_name(std::string_view suffix, WorldServices& world) const;
+  void spawn_part(int kind, std::string_view suffix, const Vec3& dv_B, StepContext& ctx);
+  /// After release the lander's own axes become the body axes (engines down, along -z);
+  /// `rotate_state` also turns the attitude (in flight; a loaded vessel gets its own).
+  void rebase_to_lander_axes(bool rotate_state);
+  void control_attitude(StepContext& ctx);
+  /// A lander loaded on the surface out of its shell stands on its legs.
+  void legs_deployed_on_load() { legs_deployed_ = true; }
+
   AeroshellState aeroshell_ = AeroshellState::Attached;
   bool doors_open_ = false;
   std::optional<LandingTarget> target_;
+  double com_offset_m_ = -0.2;
+  double flip_started_s_ = -1.0;
+  bool flipped_ = false;
+  double chute_deployed_s_ = -1.0;
+  double now_s_ = 0.0;  // mission time at the start of the step (aerodynamics reads it)
+  bool legs_deployed_ = false;
+  std::optional<double> bank_command_;
+  std::optional<Quat> attitude_command_;
+  double lateral_rcs_ = 0.0;
+  std::unique_ptr<EdlAutopilot> autopilot_;
+  ArrowFunction arrow_function_ = ArrowFunction::Camera;
+  char hud_page_ = 0;
+  std::optional<double> release_miss_m_;
+  std::optional<TouchdownRecord> touchdown_;
 };
 
 class Drm1CargoLander final : public Drm1Lander {

@@ -1,6 +1,8 @@
 // Masses from the manual's section 4; drag areas from each part's size.
 #include "world/vessels/jettisoned_part.hpp"
 
+#include "world/mars/constants.hpp"
+#include "world/vessels/drm1_edl_figures.hpp"
 #include "world/vessels/drm1_mass_budget.hpp"
 
 namespace drm1 {
@@ -52,8 +54,28 @@ void JettisonedPart::set_class_caps() {
 AeroForces JettisonedPart::aerodynamics(const AeroInput& in) const {
   AeroForces f;
   const double speed = in.airspeed_B.norm();
-  if (speed > 1e-9) f.force_B = -in.dynamic_pressure_pa * drag_area_m2_ * in.airspeed_B / speed;
+  double area = drag_area_m2_;
+  if (chutes_deployed_s_ >= 0.0) area += edl::chute_drag_area_m2(now_s_ - chutes_deployed_s_);
+  if (speed > 1e-9) f.force_B = -in.dynamic_pressure_pa * area * in.airspeed_B / speed;
   return f;
+}
+
+void JettisonedPart::pre_step(StepContext& ctx) { now_s_ = ctx.world.mission_time_s(); }
+
+void JettisonedPart::on_touchdown(bool, const Telemetry&, StepContext& ctx) {
+  if (chutes_deployed_s_ < 0.0) return;
+  chutes_deployed_s_ = -1.0;
+  // The canopies settle around the shell, one to each side.
+  for (int i = 0; i < edl::kChuteCount; ++i) {
+    auto chute = std::make_unique<JettisonedPart>(owner_ + "_chute" + std::to_string(i + 1), Kind::Parachute);
+    chute->set_class_caps();
+    const double a = i * kPi / 2;
+    const double d = 40.0 / mars::kReferenceRadiusM;
+    chute->set_landed({surface_fix()->lon_rad + d * std::cos(a) / std::cos(surface_fix()->lat_rad),
+                       surface_fix()->lat_rad + d * std::sin(a), a});
+    chute->set_state(state());
+    ctx.world.spawn(std::move(chute));
+  }
 }
 
 double JettisonedPart::contact_height_m() const {

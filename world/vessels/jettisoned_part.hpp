@@ -21,10 +21,21 @@ class JettisonedPart final : public Vessel {
   /// Spent hardware only "crashes" if it hits far harder than its chutes or shell allow.
   double crash_speed_mps() const override { return 60.0; }
   Kind kind() const { return kind_; }
+  /// The aeroshell leaves with the four parachutes still on it (opened at `deployed_s`);
+  /// on the ground they separate as vessels of their own.
+  void attach_chutes(double deployed_s, std::string owner) {
+    chutes_deployed_s_ = deployed_s;
+    owner_ = std::move(owner);
+  }
+  void pre_step(StepContext& ctx) override;
+  void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx) override;
 
  private:
   Kind kind_;
   double drag_area_m2_ = 1.0;  // CD * A
+  double chutes_deployed_s_ = -1.0;
+  double now_s_ = 0.0;
+  std::string owner_;  // the lander the chutes are named after
 };
 
 }  // namespace drm1

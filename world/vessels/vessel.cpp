@@ -38,6 +38,7 @@ void Vessel::set_propellant_level(int tank, double level) {
 void Vessel::save_state(std::vector<std::pair<std::string, std::string>>&) const {}
 void Vessel::post_step(StepContext&) {}
 void Vessel::dock_event(int, Vessel*) {}
+void Vessel::on_touchdown(bool, const Telemetry&, StepContext&) {}
 AeroForces Vessel::aerodynamics(const AeroInput&) const { return {}; }
 
 void Vessel::pre_step(StepContext&) {

@@ -48,6 +48,8 @@ struct AeroInput {
   double speed_of_sound_mps = 1.0;
   double dynamic_pressure_pa = 0.0;
   double mach = 0.0;
+  Vec3 w_B = Vec3::Zero();         // body rates, for aerodynamic damping
+  Vec3 up_B = Vec3::Zero();        // local vertical in body axes
 };
 struct AeroForces {
   Vec3 force_B = Vec3::Zero();
@@ -65,6 +67,8 @@ struct Telemetry {
   double dynamic_pressure_pa = 0.0;
   double mach = 0.0;
   double acceleration_g = 0.0;    // non-gravitational, as an accelerometer reads it
+  double peak_g = 0.0;            // the largest acceleration_g so far
+  double peak_g_t_s = 0.0;
 };
 
 struct WorldEvent {
@@ -73,6 +77,7 @@ struct WorldEvent {
   std::string event;
   double alt_m = 0.0;
   double agl_m = 0.0;
+  double speed_mps = 0.0;  // relative to the surface
 };
 
 /// What a vessel may ask of the world while it steps.
@@ -85,6 +90,7 @@ class WorldServices {
   virtual const mars::AtmosphereModel& atmosphere() const = 0;
   virtual void emit_event(const Vessel& v, std::string_view event) = 0;
   virtual Vessel* find_vessel(std::string_view name) = 0;
+  virtual const Vessel* vessel_named(std::string_view name) const = 0;
   /// Adds a vessel (a jettisoned part) at the end of the current step.
   virtual void spawn(std::unique_ptr<Vessel> v) = 0;
 };
@@ -123,6 +129,8 @@ class Vessel {
   virtual void pre_step(StepContext& ctx);
   virtual void post_step(StepContext& ctx);
   virtual void dock_event(int port, Vessel* mate);
+  /// The world found the vessel on the ground: `impact` holds the speeds it arrived with.
+  virtual void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx);
   /// The class's own keys, consulted before Orbiter's default flight keys.
   virtual std::span<const KeyBinding> class_keys() const { return {}; }
   virtual AeroForces aerodynamics(const AeroInput& in) const;

@@ -1,0 +1,364 @@
+// Powered descent flown closed loop: a point-mass lander over flat ground with dispersed engines,
+// wind drag and a lagging attitude loop, steered by the descent software.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "world/gnc/powered_descent.hpp"
+#include "world/vessels/drm1_edl_figures.hpp"
+
+using namespace drm1;
+
+namespace {
+
+constexpr double kG = 3.71;
+constexpr double kRho = 0.02;
+constexpr double kDt = 0.02;
+constexpr double kMaxThrustN = edl::kHoverEngineCount * edl::kHoverEngineThrustN;
+constexpr double kCargoMassKg = 72890.0;
+constexpr double kCargoPropKg = 44670.0;
+constexpr double kHabitatMassKg = 72680.0;
+constexpr double kHabitatPropKg = 11970.0;
+
+struct Case {
+  double mass_kg = kCargoMassKg;
+  double prop_kg = kCargoPropKg;
+  Vec3 r0_H = Vec3(600.0, 0.0, 4000.0);  // lander relative to the target
+  Vec3 v0_H = Vec3(0.0, 20.0, -110.0);
+  double thrust_error = 0.0;  // true thrust = commanded * (1 + error)
+  double isp_error = 0.0;
+  Vec3 wind_H = Vec3::Zero();  // air velocity over the ground
+  double heading0_rad = 0.0;
+  double tilt0_rad = 8.0 * kDegToRad;  // swinging a little at release
+  double max_time_s = 400.0;
+};
+
+struct Result {
+  bool touched_down = false;
+  double miss_m = 0.0;
+  double vz_mps = 0.0;  // at touchdown, positive down
+  double vh_mps = 0.0;
+  double prop_left_kg = 0.0;
+  double ignition_alt_m = 0.0;
+  double thrust_scale = 1.0;
+  double max_tilt_low_deg = 0.0;  // largest true tilt below 100 m
+  std::string stages;
+  std::vector<double> hud_ignition_alts;  // "eng ign@" through stage A
+  std::vector<double> hud_heights;
+};
+
+// Rotates `from` toward `to` by at most `angle` (both unit).
+Vec3 turn_toward(const Vec3& from, const Vec3& to, double angle) {
+  const double full = std::acos(std::clamp(from.dot(to), -1.0, 1.0));
+  if (full <= angle || full < 1e-12) return to;
+  Vec3 axis = from.cross(to);
+  if (axis.norm() < 1e-12) axis = from.unitOrthogonal();
+  return Eigen::AngleAxisd(angle, axis.normalized()) * from;
+}
+
+double tilt_of(const Vec3& dir) { return std::acos(std::clamp(dir.z(), -1.0, 1.0)); }
+
+// The truth model: point mass, flat ground, drag on the air-relative velocity, the thrust axis
+// following the command through a 1 s first-order lag with a 15 deg/s rate limit, the nose
+// through a 10 deg/s rate limit. The flight computer's mass estimate integrates nominal flow.
+Result fly(const Case& c, PoweredDescentGuidance& gd) {
+  Result res;
+  Vec3 r = c.r0_H;
+  Vec3 v = c.v0_H;
+  double m = c.mass_kg;
+  double m_est = c.mass_kg;
+  double prop = c.prop_kg;
+  double heading = c.heading0_rad;
+  Vec3 axis(std::sin(c.tilt0_rad), 0.0, std::cos(c.tilt0_rad));
+  Vec3 accel_meas = -0.5 * kRho * edl::kLanderDragAreaM2 * (v - c.wind_H).norm() *
+                    (v - c.wind_H) / m;
+  const double isp_true = edl::kHoverIspS * (1.0 + c.isp_error);
+  char last_stage = 0;
+  for (double t = 0.0; t < c.max_time_s; t += kDt) {
+    PoweredDescentInput in;
+    in.r_H = r;
+    in.v_H = v;
+    in.mass_kg = m_est;
+    in.max_thrust_n = kMaxThrustN;
+    in.isp_s = edl::kHoverIspS;
+    in.g_mps2 = kG;
+    in.accel_meas_H = accel_meas;
+    in.heading_rad = heading;
+    in.t_s = t;
+    const PoweredDescentCommand cmd = gd.update(in, kDt);
+    if (cmd.stage != last_stage) {
+      res.stages.push_back(cmd.stage);
+      last_stage = cmd.stage;
+    }
+    if (gd.ignited() && res.ignition_alt_m == 0.0) res.ignition_alt_m = cmd.ignition_alt_m;
+    if (!gd.ignited()) {
+      res.hud_ignition_alts.push_back(cmd.ignition_alt_m);
+      res.hud_heights.push_back(r.z());
+    }
+
+    const double lag_step = std::acos(std::clamp(axis.dot(cmd.thrust_dir_H), -1.0, 1.0)) * kDt;
+    axis = turn_toward(axis, cmd.thrust_dir_H.normalized(),
+                       std::min(lag_step, 15.0 * kDegToRad * kDt)).normalized();
+    const double dh = wrap_pi(cmd.heading_rad - heading);
+    heading = wrap_two_pi(heading + std::clamp(dh, -10.0 * kDegToRad * kDt, 10.0 * kDegToRad * kDt));
+
+    const double throttle = cmd.engines_on ? cmd.throttle : 0.0;
+    double thrust = throttle * kMaxThrustN * (1.0 + c.thrust_error);
+    if (prop <= 0.0) thrust = 0.0;
+    const Vec3 v_air = v - c.wind_H;
+    const Vec3 drag = -0.5 * kRho * edl::kLanderDragAreaM2 * v_air.norm() * v_air;
+    const Vec3 f_ng = thrust * axis + drag;
+    accel_meas = f_ng / m;
+    const Vec3 a = accel_meas - kG * Vec3::UnitZ();
+    const double mdot = thrust / (isp_true * kG0);
+    m -= mdot * kDt;
+    prop -= mdot * kDt;
+    m_est -= throttle * kMaxThrustN / (edl::kHoverIspS * kG0) * kDt;
+    v += a * kDt;
+    r += v * kDt;
+    if (r.z() < 100.0 && thrust > 0.0) {
+      res.max_tilt_low_deg = std::max(res.max_tilt_low_deg, tilt_of(axis) * kRadToDeg);
+    }
+    if (r.z() <= 0.0) {
+      res.touched_down = true;
+      gd.notify_touchdown();
+      break;
+    }
+  }
+  res.miss_m = std::hypot(r.x(), r.y());
+  res.vz_mps = -v.z();
+  res.vh_mps = std::hypot(v.x(), v.y());
+  res.prop_left_kg = prop;
+  res.thrust_scale = gd.thrust_scale();
+  return res;
+}
+
+Result fly(const Case& c) {
+  PoweredDescentGuidance gd;
+  return fly(c, gd);
+}
+
+Vec3 horizontal(double magnitude, double bearing_deg) {
+  return {magnitude * std::cos(bearing_deg * kDegToRad),
+          magnitude * std::sin(bearing_deg * kDegToRad), 0.0};
+}
+
+}  // namespace
+
+TEST(PoweredDescent, NominalLandsOnTarget) {
+  const Result r = fly(Case{});
+  std::printf("nominal: ignition %.0f m, miss %.2f m, vz %.2f m/s, vh %.3f m/s, prop left %.0f kg\n",
+              r.ignition_alt_m, r.miss_m, r.vz_mps, r.vh_mps, r.prop_left_kg);
+  ASSERT_TRUE(r.touched_down);
+  EXPECT_LT(r.miss_m, 2.0);
+  EXPECT_LE(r.vz_mps, 1.0);
+  EXPECT_GE(r.vz_mps, 0.0);
+  EXPECT_LE(r.vh_mps, 0.3);
+  EXPECT_LT(r.max_tilt_low_deg, 15.0);
+}
+
+TEST(PoweredDescent, StagesRunAThroughFInOrder) {
+  const Result r = fly(Case{});
+  EXPECT_EQ(r.stages, "ABCDEF");
+}
+
+TEST(PoweredDescent, IgnitionAltitudeGrowsToMeetTheLander) {
+  const Result r = fly(Case{});
+  ASSERT_GT(r.hud_ignition_alts.size(), 10u);
+  EXPECT_GT(r.ignition_alt_m, 1500.0);
+  EXPECT_LT(r.ignition_alt_m, 3500.0);
+  // "eng ign@" rises as the lander falls faster, and the engines light where the two meet.
+  EXPECT_GT(r.hud_ignition_alts.back(), r.hud_ignition_alts.front() + 100.0);
+  for (size_t i = 1; i < r.hud_ignition_alts.size(); ++i) {
+    EXPECT_GE(r.hud_ignition_alts[i], r.hud_ignition_alts[i - 1] - 1.0) << i;
+  }
+  EXPECT_NEAR(r.hud_heights.back(), r.hud_ignition_alts.back(), 5.0);
+}
+
+TEST(PoweredDescent, ThrustEstimateFindsAWeakEngine) {
+  Case c;
+  c.thrust_error = -0.03;
+  const Result r = fly(c);
+  ASSERT_TRUE(r.touched_down);
+  // The estimate also carries the mass estimate's error, a fraction of a percent here.
+  EXPECT_NEAR(r.thrust_scale, 0.97, 0.01);
+  EXPECT_LT(r.miss_m, 2.0);
+}
+
+TEST(PoweredDescent, DispersionSweepLandsSafely) {
+  struct Geometry {
+    double offset_m, offset_bearing_deg, speed_mps, speed_bearing_deg, descent_mps;
+    double wind_mps, wind_from_deg;
+  };
+  // Offsets to 1.5 km, drift to 40 m/s in every direction relative to the target, winds to
+  // 30 m/s from all quarters.
+  const std::vector<Geometry> geometries = {
+      {0.0, 0.0, 0.0, 0.0, 110.0, 0.0, 0.0},
+      {600.0, 0.0, 20.0, 90.0, 110.0, 15.0, 45.0},
+      {1000.0, 135.0, 40.0, 135.0, 120.0, 30.0, 270.0},  // drifting away
+      {1500.0, 250.0, 20.0, 70.0, 100.0, 30.0, 180.0},   // drifting toward
+      {1500.0, 40.0, 40.0, 130.0, 115.0, 15.0, 90.0},    // drifting across
+      {800.0, 300.0, 30.0, 300.0, 105.0, 30.0, 0.0},
+      {300.0, 200.0, 40.0, 20.0, 120.0, 30.0, 135.0},
+      {1200.0, 90.0, 10.0, 270.0, 110.0, 0.0, 0.0},
+  };
+  double worst_miss = 0.0, worst_vz = 0.0, worst_vh = 0.0;
+  double min_prop_hab = 1e9, min_prop_cargo = 1e9;
+  int runs = 0;
+  for (const bool habitat : {false, true}) {
+    for (const double te : {-0.03, 0.03}) {
+      for (const double ie : {-0.01, 0.01}) {
+        for (const Geometry& g : geometries) {
+          Case c;
+          c.mass_kg = habitat ? kHabitatMassKg : kCargoMassKg;
+          c.prop_kg = habitat ? kHabitatPropKg : kCargoPropKg;
+          c.thrust_error = te;
+          c.isp_error = ie;
+          // The offset is where the lander is from the target: a bearing from the target.
+          c.r0_H = horizontal(g.offset_m, g.offset_bearing_deg) + Vec3(0, 0, 4000.0);
+          c.v0_H = horizontal(g.speed_mps, g.speed_bearing_deg) + Vec3(0, 0, -g.descent_mps);
+          c.wind_H = -horizontal(g.wind_mps, g.wind_from_deg);
+          c.heading0_rad = g.speed_bearing_deg * kDegToRad;
+          const Result r = fly(c);
+          ++runs;
+          if (std::getenv("PD_VERBOSE")) std::printf("hab %d te %+.2f ie %+.2f off %4.0f@%3.0f v %2.0f@%3.0f w %2.0f: ign %5.0f miss %7.2f vz %5.2f vh %5.2f prop %6.0f\n", habitat, te, ie, g.offset_m, g.offset_bearing_deg, g.speed_mps, g.speed_bearing_deg, g.wind_mps, r.ignition_alt_m, r.miss_m, r.vz_mps, r.vh_mps, r.prop_left_kg);
+          SCOPED_TRACE(testing::Message() << "habitat " << habitat << " thrust " << te << " isp "
+                                          << ie << " offset " << g.offset_m << " speed "
+                                          << g.speed_mps << " wind " << g.wind_mps);
+          ASSERT_TRUE(r.touched_down);
+          EXPECT_LT(r.miss_m, 10.0);
+          EXPECT_LE(r.vz_mps, 1.0);
+          EXPECT_LE(r.vh_mps, 0.3);
+          EXPECT_GT(r.prop_left_kg, 0.0);
+          if (habitat) {
+            EXPECT_GE(r.prop_left_kg, 2000.0);
+          }
+          worst_miss = std::max(worst_miss, r.miss_m);
+          worst_vz = std::max(worst_vz, r.vz_mps);
+          worst_vh = std::max(worst_vh, r.vh_mps);
+          (habitat ? min_prop_hab : min_prop_cargo) =
+              std::min(habitat ? min_prop_hab : min_prop_cargo, r.prop_left_kg);
+        }
+      }
+    }
+  }
+  std::printf("sweep of %d: worst miss %.2f m, worst vz %.2f m/s, worst vh %.3f m/s, "
+              "min propellant left: habitat %.0f kg, cargo %.0f kg\n",
+              runs, worst_miss, worst_vz, worst_vh, min_prop_hab, min_prop_cargo);
+}
+
+TEST(PoweredDescent, P1AloneHoldsTheSetDescentRate) {
+  PoweredDescentGuidance gd;
+  gd.set_autopilot(false);
+  gd.set_programmes(true, false, false, false);
+  gd.set_descent_rate(3.0);
+  gd.step_descent_rate(-4);  // four presses down: 2 m/s faster
+  EXPECT_DOUBLE_EQ(gd.descent_rate(), 5.0);
+  Case c;
+  c.r0_H = Vec3(0.0, 0.0, 1500.0);
+  c.v0_H = Vec3(0.0, 0.0, -20.0);
+  c.thrust_error = -0.03;
+  c.tilt0_rad = 0.0;
+  c.max_time_s = 60.0;
+  // Fly 60 s, then check the last 30 s by replaying: the rate is read off a second run's steps.
+  PoweredDescentGuidance probe = gd;
+  double worst = 0.0;
+  {
+    Vec3 r = c.r0_H, v = c.v0_H;
+    double m = c.mass_kg;
+    Vec3 acc = Vec3::Zero();
+    for (double t = 0.0; t < 60.0; t += kDt) {
+      PoweredDescentInput in;
+      in.r_H = r;
+      in.v_H = v;
+      in.mass_kg = m;
+      in.max_thrust_n = kMaxThrustN;
+      in.isp_s = edl::kHoverIspS;
+      in.g_mps2 = kG;
+      in.accel_meas_H = acc;
+      in.t_s = t;
+      const PoweredDescentCommand cmd = probe.update(in, kDt);
+      EXPECT_TRUE(cmd.p1 && !cmd.p2 && !cmd.p3 && !cmd.p4);
+      EXPECT_NEAR(cmd.thrust_dir_H.z(), 1.0, 1e-9);  // P1 alone thrusts straight up
+      const double thrust = (cmd.engines_on ? cmd.throttle : 0.0) * kMaxThrustN * 0.97;
+      const Vec3 drag = -0.5 * kRho * edl::kLanderDragAreaM2 * v.norm() * v;
+      acc = (thrust * cmd.thrust_dir_H + drag) / m;
+      m -= thrust / (edl::kHoverIspS * kG0) * kDt;
+      v += (acc - kG * Vec3::UnitZ()) * kDt;
+      r += v * kDt;
+      if (t > 30.0) worst = std::max(worst, std::abs(-v.z() - 5.0));
+    }
+    EXPECT_GT(r.z(), 0.0);
+  }
+  EXPECT_LT(worst, 0.2);
+}
+
+TEST(PoweredDescent, P2AloneNullsHorizontalVelocity) {
+  PoweredDescentGuidance gd;
+  gd.set_autopilot(false);
+  gd.set_programmes(false, true, false, false);
+  Case c;
+  c.r0_H = Vec3(200.0, -300.0, 2000.0);
+  c.v0_H = Vec3(12.0, -9.0, -5.0);
+  c.tilt0_rad = 0.0;
+  Vec3 r = c.r0_H, v = c.v0_H;
+  Vec3 axis = Vec3::UnitZ();
+  double m = c.mass_kg;
+  Vec3 acc = Vec3::Zero();
+  for (double t = 0.0; t < 40.0; t += kDt) {
+    PoweredDescentInput in;
+    in.r_H = r;
+    in.v_H = v;
+    in.mass_kg = m;
+    in.max_thrust_n = kMaxThrustN;
+    in.isp_s = edl::kHoverIspS;
+    in.g_mps2 = kG;
+    in.accel_meas_H = acc;
+    in.t_s = t;
+    const PoweredDescentCommand cmd = gd.update(in, kDt);
+    EXPECT_TRUE(!cmd.p1 && cmd.p2 && !cmd.p3 && !cmd.p4);
+    const double lag_step = std::acos(std::clamp(axis.dot(cmd.thrust_dir_H), -1.0, 1.0)) * kDt;
+    axis = turn_toward(axis, cmd.thrust_dir_H, std::min(lag_step, 15.0 * kDegToRad * kDt));
+    const double thrust = (cmd.engines_on ? cmd.throttle : 0.0) * kMaxThrustN;
+    acc = thrust * axis / m;
+    m -= thrust / (edl::kHoverIspS * kG0) * kDt;
+    v += (acc - kG * Vec3::UnitZ()) * kDt;
+    r += v * kDt;
+  }
+  EXPECT_LT(std::hypot(v.x(), v.y()), 0.3);
+  // Without P1 the engines carry the weight: the descent rate stays about where it was.
+  EXPECT_NEAR(v.z(), -5.0, 1.5);
+}
+
+TEST(PoweredDescent, P4AloneWithP1FliesToTheTargetAndLands) {
+  PoweredDescentGuidance gd;
+  gd.set_autopilot(false);
+  gd.set_programmes(true, false, true, true);
+  Case c;
+  c.r0_H = Vec3(-400.0, 250.0, 800.0);
+  c.v0_H = Vec3(5.0, 0.0, -10.0);
+  c.tilt0_rad = 0.0;
+  c.heading0_rad = 0.0;
+  const Result r = fly(c, gd);
+  ASSERT_TRUE(r.touched_down);
+  EXPECT_LT(r.miss_m, 10.0);
+  EXPECT_LE(r.vz_mps, 1.0);
+  EXPECT_LE(r.vh_mps, 0.5);
+}
+
+TEST(PoweredDescent, EnginesStayOffAfterTouchdown) {
+  PoweredDescentGuidance gd;
+  gd.notify_touchdown();
+  PoweredDescentInput in;
+  in.mass_kg = kCargoMassKg;
+  in.max_thrust_n = kMaxThrustN;
+  in.isp_s = edl::kHoverIspS;
+  const PoweredDescentCommand cmd = gd.update(in, kDt);
+  EXPECT_FALSE(cmd.engines_on);
+  EXPECT_DOUBLE_EQ(cmd.throttle, 0.0);
+}

@@ -1,0 +1,235 @@
+// Sequencing of the section 10.4 events, from the deorbit burn to touchdown.
+#include "world/gnc/edl_autopilot.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "world/gnc/nav_modes.hpp"
+#include "world/mars/constants.hpp"
+#include "world/physics/orbit.hpp"
+#include "world/vessels/drm1_edl_figures.hpp"
+#include "world/vessels/drm1_lander.hpp"
+
+namespace drm1 {
+
+std::string_view EdlAutopilot::phase_name(Phase p) {
+  switch (p) {
+    case Phase::Off: return "Off";
+    case Phase::AwaitBurn: return "Deorbit";
+    case Phase::DeorbitBurn: return "Deorbit burn";
+    case Phase::Coast: return "Coast";
+    case Phase::EntryPrograde: return "Entry preparation";
+    case Phase::HoldLevel: return "Entry (level)";
+    case Phase::GuidedEntry: return "Entry";
+    case Phase::Backflip: return "Back-flip";
+    case Phase::Parachutes: return "Parachutes";
+    case Phase::Released: return "Powered descent (A: level)";
+    case Phase::PoweredDescent: return "Powered descent";
+    case Phase::Landed: return "Landed";
+  }
+  return "Off";
+}
+
+EdlAutopilot::EdlAutopilot(Drm1Lander& lander) : lander_(lander) {}
+EdlAutopilot::~EdlAutopilot() = default;
+
+double EdlAutopilot::chute_agl_m() const { return edl::kNominalChuteAglM + chute_offset_m_; }
+
+KeyResult EdlAutopilot::adjust_chute_altitude(double delta_m) {
+  chute_offset_m_ = std::clamp(chute_offset_m_ + delta_m, -4000.0, 4000.0);
+  return KeyResult::ok("chute altitude " + std::to_string(static_cast<int>(chute_agl_m())) + " m");
+}
+
+KeyResult EdlAutopilot::adjust_descent_rate(double delta_mps) {
+  descent_rate_set_mps_ = std::clamp(descent_rate_set_mps_ + delta_mps, 0.5, 50.0);
+  return KeyResult::ok();
+}
+
+NavState EdlAutopilot::navigate(StepContext& ctx) const {
+  // The navigation state: the lander's inertial platform and radar altimeter, which we take to
+  // be perfect; the flight software never sees the truth atmosphere or aerodynamics.
+  NavState n;
+  const RigidState& s = lander_.state();
+  const Telemetry& t = lander_.telemetry();
+  n.t_s = ctx.world.mission_time_s();
+  n.mjd = ctx.world.mjd();
+  n.r_N = s.r_N;
+  n.v_N = s.v_N;
+  n.q_NB = s.q_NB;
+  n.w_B = s.w_B;
+  n.geo = t.geo;
+  n.agl_m = t.agl_m;
+  n.v_surface_H = t.v_surface_H;
+  n.mass_kg = lander_.mass_kg();
+  return n;
+}
+
+void EdlAutopilot::event(StepContext& ctx, std::string_view name) { ctx.world.emit_event(lander_, name); }
+
+KeyResult EdlAutopilot::toggle(StepContext& ctx) {
+  engaged_ = !engaged_;
+  if (!engaged_) {
+    lander_.set_group_level(ThrusterGroup::Main, 0.0);
+    lander_.set_bank_command(std::nullopt);
+    lander_.set_attitude_command(std::nullopt);
+    return KeyResult::ok("Landing autopilot off");
+  }
+  // Pick up the flight where it is.
+  nav_ = navigate(ctx);
+  if (lander_.landed()) {
+    phase_ = Phase::Landed;
+  } else if (lander_.aeroshell() == AeroshellState::Released) {
+    phase_ = Phase::Released;
+  } else if (lander_.chutes_deployed()) {
+    phase_ = Phase::Parachutes;
+  } else if (lander_.flipped() || lander_.flipping()) {
+    phase_ = Phase::Backflip;
+  } else if (nav_.geo.alt_m < edl::kTrimReleaseAltM) {
+    phase_ = Phase::GuidedEntry;
+  } else if (nav_.geo.alt_m < edl::kHoldLevelAltM) {
+    phase_ = Phase::HoldLevel;
+    lander_.set_nav_mode(NavMode::HoldLevel);
+  } else if (nav_.geo.alt_m < edl::kEntryInterfaceAltM) {
+    phase_ = Phase::EntryPrograde;
+    lander_.set_nav_mode(NavMode::Prograde);
+  } else if (deorbit_active_) {
+    phase_ = Phase::AwaitBurn;
+  } else if (periapsis_radius(nav_.r_N, nav_.v_N) - mars::kReferenceRadiusM < edl::kEntryInterfaceAltM) {
+    phase_ = Phase::Coast;
+  } else {
+    engaged_ = false;
+    return KeyResult::refused("press q first: the deorbit program sets the target and the burn");
+  }
+  return KeyResult::ok("Landing autopilot on");
+}
+
+KeyResult EdlAutopilot::activate_deorbit_program(StepContext& ctx) {
+  target_ = lander_.ground_target(ctx.world);
+  if (!target_) return KeyResult::refused("no landing target: set TARGET in the scenario or pick one with w and the arrows");
+  if (lander_.landed()) return KeyResult::refused("the lander is on the ground");
+  nav_ = navigate(ctx);
+  deorbit_active_ = true;
+  lander_.set_hud_page('q');
+  plan_deorbit(ctx);
+  return KeyResult::ok("deorbit program on");
+}
+
+KeyResult EdlAutopilot::show_entry_hud(StepContext& ctx) {
+  if (!target_) target_ = lander_.ground_target(ctx.world);
+  lander_.set_hud_page(lander_.hud_page() == 'e' ? 0 : 'e');
+  return KeyResult::ok();
+}
+
+KeyResult EdlAutopilot::toggle_programme(int n, StepContext&) {
+  const bool descent = lander_.aeroshell() == AeroshellState::Released || lander_.chutes_deployed();
+  if (!descent) {
+    bool* p = n == 1 ? &prog_com_ : n == 2 ? &prog_bank_ : n == 3 ? &prog_rcs_ : nullptr;
+    if (!p) return KeyResult::refused("programme 4 is a powered-descent programme");
+    *p = !*p;
+    return KeyResult::ok();
+  }
+  return KeyResult::refused("powered-descent programmes arrive with the descent guidance");
+}
+
+void EdlAutopilot::plan_deorbit(StepContext&) {
+  burn_time_s_ = nav_.t_s + 300.0;  // EXPERIMENT
+}
+
+double EdlAutopilot::max_coast_step_s() const {
+  if (!engaged_ && !deorbit_active_) return 10.0;
+  if (phase_ == Phase::AwaitBurn && burn_time_s_ > 0.0) {
+    const double to_go = burn_time_s_ - nav_.t_s;
+    return std::clamp(to_go / 4.0, 0.02, 10.0);
+  }
+  return 10.0;
+}
+
+void EdlAutopilot::on_touchdown() {
+  phase_ = Phase::Landed;
+  lander_.set_group_level(ThrusterGroup::Hover, 0.0);
+  lander_.set_attitude_command(std::nullopt);
+}
+
+void EdlAutopilot::update(StepContext& ctx) {
+  nav_ = navigate(ctx);
+  if (engaged_) sequence(ctx);
+}
+
+void EdlAutopilot::sequence(StepContext& ctx) {
+  const double alt = nav_.geo.alt_m;
+  const double agl = nav_.agl_m;
+  switch (phase_) {
+    case Phase::Off:
+    case Phase::Landed:
+      return;
+    case Phase::AwaitBurn:
+      if (burn_time_s_ < 0.0) return;
+      if (!lander_.engine_doors_open()) lander_.set_engine_doors(true);
+      if (burn_time_s_ - nav_.t_s < 200e3 / nav_.v_N.norm()) lander_.set_nav_mode(NavMode::Retrograde);
+      if (nav_.t_s >= burn_time_s_) {
+        lander_.set_group_level(ThrusterGroup::Main, 1.0);
+        event(ctx, "deorbit_burn_start");
+        deorbit_active_ = false;
+        enter(Phase::DeorbitBurn);
+      }
+      return;
+    case Phase::DeorbitBurn:
+      if (periapsis_radius(nav_.r_N, nav_.v_N) - mars::kReferenceRadiusM <= edl::kDeorbitPeriapsisAltM ||
+          lander_.tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0) {
+        lander_.set_group_level(ThrusterGroup::Main, 0.0);
+        lander_.set_nav_mode(NavMode::None);
+        event(ctx, "deorbit_burn_end");
+        enter(Phase::Coast);
+      }
+      return;
+    case Phase::Coast:
+      if (alt < edl::kEntryInterfaceAltM) {
+        lander_.set_nav_mode(NavMode::Prograde);
+        event(ctx, "entry_interface");
+        enter(Phase::EntryPrograde);
+      }
+      return;
+    case Phase::EntryPrograde:
+      if (alt < edl::kHoldLevelAltM) {
+        lander_.set_nav_mode(NavMode::HoldLevel);
+        event(ctx, "hold_level");
+        enter(Phase::HoldLevel);
+      }
+      return;
+    case Phase::HoldLevel:
+      if (alt < edl::kTrimReleaseAltM || lander_.tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0) {
+        lander_.set_nav_mode(NavMode::None);
+        lander_.set_com_offset(Drm1Lander::com_for_trim_aoa(edl::kNominalEntryAoaRad));
+        lander_.set_bank_command(0.0);
+        event(ctx, "trim_release");
+        enter(Phase::GuidedEntry);
+      }
+      return;
+    case Phase::GuidedEntry:
+      if (agl < chute_agl_m() + edl::kBackflipAboveChuteM) {
+        lander_.set_bank_command(std::nullopt);
+        lander_.start_backflip(ctx);
+        enter(Phase::Backflip);
+      }
+      return;
+    case Phase::Backflip:
+      if (agl < chute_agl_m()) {
+        lander_.deploy_chutes(ctx);
+        enter(Phase::Parachutes);
+      }
+      return;
+    case Phase::Parachutes:
+      if (agl < edl::kBackplateJettisonAglM && lander_.backplate_attached()) lander_.jettison_backplate(ctx);
+      if (agl < edl::kLanderReleaseAglM && !lander_.backplate_attached()) {
+        lander_.release_lander(ctx);
+        enter(Phase::Released);
+      }
+      return;
+    case Phase::Released:
+    case Phase::PoweredDescent:
+      if (agl < edl::kLegsDeployAglM && !lander_.legs_deployed()) lander_.deploy_legs(ctx);
+      return;
+  }
+}
+
+}  // namespace drm1

@@ -1,0 +1,85 @@
+// The DRM1 deorbit burn, entry, descent and landing autopilot (key u) and the flight computers
+// it drives: the deorbit program (q), the entry programmes (1-3) and powered descent (P1-P4).
+// It sequences the events of the manual's section 10.4 and acts only through the lander's
+// controls: attitude modes, bank, centre of mass, throttles and pyros.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string_view>
+
+#include "world/gnc/nav_state.hpp"
+#include "world/vessels/keys.hpp"
+
+namespace drm1 {
+
+class Drm1Lander;
+struct StepContext;
+class DeorbitProgram;
+class EntryGuidance;
+class PoweredDescentGuidance;
+
+class EdlAutopilot {
+ public:
+  enum class Phase {
+    Off,
+    AwaitBurn,      // deorbit program counting down; retrograde 200 km before the burn point
+    DeorbitBurn,    // main engines until periapsis is 20 km under the surface
+    Coast,          // to the entry interface
+    EntryPrograde,  // 120 km: prograde
+    HoldLevel,      // 100 km: level, heat shield down
+    GuidedEntry,    // 50 km: released to trim; bank and CoM guidance
+    Backflip,
+    Parachutes,
+    Released,       // stage A: level the lander
+    PoweredDescent,  // stages B-F
+    Landed,
+  };
+  static std::string_view phase_name(Phase p);
+
+  explicit EdlAutopilot(Drm1Lander& lander);
+  ~EdlAutopilot();
+
+  // keys
+  KeyResult toggle(StepContext& ctx);                   // u
+  KeyResult activate_deorbit_program(StepContext& ctx);  // q
+  KeyResult show_entry_hud(StepContext& ctx);            // e
+  KeyResult toggle_programme(int n, StepContext& ctx);   // 1-4
+  KeyResult adjust_chute_altitude(double delta_m);
+  KeyResult adjust_descent_rate(double delta_mps);
+
+  /// Runs every step while the lander flies: flight computers always, the sequencer when on.
+  void update(StepContext& ctx);
+  void on_touchdown();
+  double max_coast_step_s() const;
+
+  bool engaged() const { return engaged_; }
+  Phase phase() const { return phase_; }
+  double chute_agl_m() const;
+  double chute_offset_m() const { return chute_offset_m_; }
+  const NavState& nav() const { return nav_; }
+  bool deorbit_program_active() const { return deorbit_active_; }
+  double burn_time_s() const { return burn_time_s_; }
+
+ private:
+  NavState navigate(StepContext& ctx) const;
+  void sequence(StepContext& ctx);
+  void event(StepContext& ctx, std::string_view name);
+  void enter(Phase p) { phase_ = p; }
+  void plan_deorbit(StepContext& ctx);
+
+  Drm1Lander& lander_;
+  bool engaged_ = false;
+  Phase phase_ = Phase::Off;
+  NavState nav_;
+  std::optional<GroundTarget> target_;
+  bool deorbit_active_ = false;
+  double burn_time_s_ = -1.0;
+  double chute_offset_m_ = 0.0;
+  double descent_rate_set_mps_ = 2.0;
+  bool prog_com_ = true, prog_bank_ = true, prog_rcs_ = false;  // entry programmes
+  bool engines_lit_ = false;
+  double next_guidance_s_ = 0.0;
+};
+
+}  // namespace drm1

@@ -1,0 +1,72 @@
+// The on-board entry predictor: integrates the lander's flight from its navigation state through
+// the hypersonic glide, the back-flip and the parachutes to the lander's release, on the flight
+// software's own models (exponential atmosphere, nominal biconic aerodynamics, J2 gravity).
+#pragma once
+
+#include "world/gnc/nav_state.hpp"
+#include "world/mars/frames.hpp"
+
+namespace drm1 {
+
+struct EntryPredictorConfig {
+  double mass_kg = 0.0;
+  double alpha_rad = 0.0;
+  /// Bank about the air-relative velocity: 0 = lift up, positive = lift to the right. It runs
+  /// linearly in specific energy from bank_start_rad now to bank_end_rad at the back-flip.
+  double bank_start_rad = 0.0;
+  double bank_end_rad = 0.0;
+  /// Parachute deployment height above the target's ground; the back-flip starts 2500 m above.
+  double chute_agl_m = 10000.0;
+  /// Estimates of the truth's departures from the on-board models (guidance filters them).
+  double density_scale = 1.0;
+  double lift_scale = 1.0;
+  double drag_scale = 1.0;
+  /// Base step [s]: taken as is between 30 and 80 km, coarser above, finer below and under the
+  /// canopies, where the dynamics are quicker.
+  double step_s = 1.0;
+  /// false: stop at parachute deployment (the release fields then repeat the chute point).
+  bool include_chute_descent = true;
+  /// false: the lift's out-of-plane part is dropped and only its vertical part (cos bank) acts,
+  /// which is how guidance predicts a flight whose bank reversals cancel sideways on average.
+  bool lateral_lift = true;
+  /// false: the planet and its air do not turn (the manual's section 11.2 glide simulation).
+  bool rotating_planet = true;
+  /// Seconds since the back-flip / the parachute deployment began; negative: not yet.
+  double flip_elapsed_s = -1.0;
+  double chute_elapsed_s = -1.0;
+};
+
+struct EntryPrediction {
+  bool reached_chute = false;
+  double time_to_chute_s = 0.0;
+  mars::Geo chute_geo;
+  double chute_speed_mps = 0.0;  // air-relative, at deployment
+  double max_g = 0.0;            // non-gravitational acceleration, in standard g
+  double time_to_max_g_s = 0.0;
+  double glide_m = 0.0;  // ground distance from now to the chute point
+  mars::Geo release_geo;  // under the canopies at 4 km above the target's ground
+  double time_to_release_s = 0.0;
+  /// Of the release point w.r.t. the target: downrange along the great circle from the current
+  /// position to the target (+ = long), crossrange + = right of that line.
+  double downrange_m = 0.0;
+  double crossrange_m = 0.0;
+  double miss_m = 0.0;
+  double time_to_flip_s = 0.0;
+  int steps = 0;  // integration steps taken (cost)
+};
+
+/// Predicts the flight from `nav` to the release point (or the chute, see the config).
+/// Cost (Release build, one core of the development machine): about 25 us per call from
+/// 120 km through release, about 5 us from 17 km; see the figures in test_entry.cpp.
+EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frames,
+                              const GroundTarget& target, const EntryPredictorConfig& cfg);
+
+/// Downrange (+ = beyond) and crossrange (+ = right) of `point` w.r.t. `target`, along the great
+/// circle from `from` to `target` (all longitude/latitude on the reference sphere).
+struct RangeSplit {
+  double downrange_m = 0.0;
+  double crossrange_m = 0.0;
+};
+RangeSplit split_range(const mars::Geo& from, const GroundTarget& target, const mars::Geo& point);
+
+}  // namespace drm1

@@ -1,0 +1,460 @@
+// Powered descent: ignition prediction, polynomial steering to the aim point, terminal descent,
+// thrust estimation and the pilot's programmes.
+//
+// The polynomial law is the Apollo lunar-descent E-guidance: the acceleration that reaches a
+// position and velocity in a time to go while varying linearly in time. Its time to go is the
+// shortest whose whole profile stays inside the thrust, tilt and altitude limits, chosen afresh
+// each cycle; that keeps the burn short (little gravity loss) while the re-planning absorbs
+// thrust errors, drag and attitude lag.
+#include "world/gnc/powered_descent.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace drm1 {
+namespace {
+
+// Limits the polynomial profile must respect, at its start and at its end.
+struct PlanLimits {
+  double accel_start = 0.0;  // thrust acceleration magnitude
+  double accel_end = 0.0;
+  double accel_min = 0.0;    // vertical thrust acceleration: the minimum throttle, upright
+  double tan_tilt_start = 0.0;
+  double tan_tilt_end = 0.0;
+};
+
+struct Plan {
+  Vec3 a0_H = Vec3::Zero();  // thrust acceleration now
+  Vec3 jerk_H = Vec3::Zero();
+  double violation = 0.0;    // zero when every limit holds
+};
+
+// The E-guidance profile from (dr = r_f - r, v) to v_f in t_go, and how far it breaks the limits.
+Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
+                   const PlanLimits& lim) {
+  const double t2 = t_go * t_go;
+  const Vec3 a0_kin = 6.0 * dr / t2 - 2.0 * (2.0 * v + v_f) / t_go;
+  const Vec3 af_kin = -6.0 * dr / t2 + 2.0 * (v + 2.0 * v_f) / t_go;
+  const Vec3 up = Vec3::UnitZ();
+  Plan p;
+  p.a0_H = a0_kin + g * up;
+  p.jerk_H = (af_kin - a0_kin) / t_go;
+  const Vec3 af = af_kin + g * up;
+
+  // The magnitude and the tilt excess |a_h| - tan * a_z are convex in time along a linear
+  // profile, and the vertical part is linear, so checking both ends covers the whole burn.
+  const auto horiz = [](const Vec3& a) { return std::hypot(a.x(), a.y()); };
+  double viol = 0.0;
+  viol += std::max(0.0, p.a0_H.norm() - lim.accel_start);
+  viol += std::max(0.0, af.norm() - lim.accel_end);
+  viol += std::max(0.0, lim.accel_min - p.a0_H.z());
+  viol += std::max(0.0, lim.accel_min - af.z());
+  viol += std::max(0.0, horiz(p.a0_H) - lim.tan_tilt_start * p.a0_H.z());
+  viol += std::max(0.0, horiz(af) - lim.tan_tilt_end * af.z());
+
+  // The path must come down onto the aim point from above, never through it.
+  const double z0 = -dr.z();
+  for (int k = 1; k < 8; ++k) {
+    const double tau = t_go * k / 8.0;
+    const double z = z0 + v.z() * tau + 0.5 * a0_kin.z() * tau * tau +
+                     (af_kin.z() - a0_kin.z()) / t_go * tau * tau * tau / 6.0;
+    viol += 0.05 * std::max(0.0, -0.5 - z);
+  }
+  p.violation = viol;
+  return p;
+}
+
+constexpr double kMinTgoS = 1.0;
+constexpr double kMaxTgoS = 300.0;
+constexpr double kTgoGrowth = 1.04;
+
+struct TgoChoice {
+  bool feasible = false;
+  double t_go = 0.0;
+  Plan plan;
+};
+
+// Shortest feasible time to go: a geometric scan, then bisection on the first feasible step.
+// Without any feasible one it returns the least-violating time to go.
+TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
+                       const PlanLimits& lim) {
+  double prev = 0.0;
+  double best_t = kMinTgoS;
+  double best_v = 1e300;
+  Plan best_plan;
+  for (double t = kMinTgoS; t <= kMaxTgoS; t *= kTgoGrowth) {
+    const Plan p = evaluate_plan(dr, v, v_f, g, t, lim);
+    if (p.violation <= 0.0) {
+      double lo = prev > 0.0 ? prev : t;
+      double hi = t;
+      Plan ph = p;
+      if (prev > 0.0) {
+        for (int i = 0; i < 12; ++i) {
+          const double mid = 0.5 * (lo + hi);
+          const Plan pm = evaluate_plan(dr, v, v_f, g, mid, lim);
+          if (pm.violation <= 0.0) {
+            hi = mid;
+            ph = pm;
+          } else {
+            lo = mid;
+          }
+        }
+      }
+      return {true, hi, ph};
+    }
+    if (p.violation < best_v) {
+      best_v = p.violation;
+      best_t = t;
+      best_plan = p;
+    }
+    prev = t;
+  }
+  return {false, best_t, best_plan};
+}
+
+double heading_to(const Vec3& from_H, const Vec3& to_H) {
+  return wrap_two_pi(std::atan2(to_H.y() - from_H.y(), to_H.x() - from_H.x()));
+}
+
+double horizontal_norm(const Vec3& a) { return std::hypot(a.x(), a.y()); }
+
+// Below this the polynomial's gains grow too stiff for the attitude loop: stop re-planning.
+constexpr double kFreezeTgoS = 4.0;
+// Hand over to the terminal descent this close to the aim point.
+constexpr double kTerminalTgoS = 1.0;
+// Stage B lasts while the engines come up to thrust.
+constexpr double kStageBS = 2.0;
+constexpr double kStageCMaxS = 15.0;
+constexpr double kStageDMaxS = 10.0;
+// Closer than this the bearing to the target is too jumpy to steer the nose by.
+constexpr double kHeadingRangeM = 20.0;
+
+}  // namespace
+
+PoweredDescentGuidance::PoweredDescentGuidance(PoweredDescentConfig cfg) : cfg_(cfg) {}
+
+void PoweredDescentGuidance::set_programmes(bool p1, bool p2, bool p3, bool p4) {
+  pilot_p1_ = p1;
+  pilot_p2_ = p2;
+  pilot_p3_ = p3;
+  pilot_p4_ = p4;
+}
+
+void PoweredDescentGuidance::set_descent_rate(double rate_mps) {
+  set_rate_mps_ = std::clamp(rate_mps, 0.0, 100.0);
+}
+
+void PoweredDescentGuidance::step_descent_rate(int steps) {
+  // Up arrow (positive) means "slower down": the rate is positive downward.
+  set_descent_rate(set_rate_mps_ - 0.5 * steps);
+}
+
+void PoweredDescentGuidance::set_autopilot(bool on) {
+  if (on && !autopilot_) {
+    // Re-engaging: the polynomial picks up from wherever the pilot left the lander.
+    terminal_ = false;
+    t_go_s_ = 0.0;
+  }
+  autopilot_ = on;
+}
+
+void PoweredDescentGuidance::notify_touchdown() { landed_ = true; }
+
+double PoweredDescentGuidance::tilt_limit(double height_m) const {
+  // Full tilt only well above the ground, where an attitude error has time to be corrected.
+  const double f = std::clamp((height_m - cfg_.aim_height_m) / 300.0, 0.0, 1.0);
+  return cfg_.low_tilt_rad + f * (cfg_.max_tilt_rad - cfg_.low_tilt_rad);
+}
+
+void PoweredDescentGuidance::estimate_thrust(const PoweredDescentInput& in, double dt_s) {
+  // The accelerometer sees thrust (and a little drag) produced by last cycle's throttle. Their
+  // ratio to the nominal figure also absorbs the error of the mass estimate, which is what the
+  // guidance needs: the acceleration a throttle setting really gives.
+  if (!ignited_ || last_throttle_ < 0.15 || lit_time_s_ < 0.5 || in.mass_kg <= 0.0 ||
+      in.max_thrust_n <= 0.0) {
+    return;
+  }
+  const double nominal = last_throttle_ * in.max_thrust_n / in.mass_kg;
+  const double ratio = std::clamp(in.accel_meas_H.norm() / nominal, 0.7, 1.3);
+  const double alpha = dt_s / (cfg_.thrust_filter_time_s + dt_s);
+  thrust_scale_ += alpha * (ratio - thrust_scale_);
+}
+
+double PoweredDescentGuidance::predict_ignition_alt(const PoweredDescentInput& in) const {
+  // The lowest height from which a burn lit now, at the present velocity, is feasible with the
+  // ignition margin. It grows as the lander falls faster; the engines light when it meets the
+  // present height.
+  const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
+  PlanLimits lim;
+  lim.accel_start = lim.accel_end = cfg_.ignition_thrust_fraction * a_max;
+  lim.accel_min = cfg_.min_throttle * a_max * 1.05;
+  lim.tan_tilt_start = std::tan(cfg_.max_tilt_rad);
+  lim.tan_tilt_end = std::tan(cfg_.low_tilt_rad);
+  const Vec3 v_f(0.0, 0.0, -cfg_.aim_descent_rate_mps);
+  const auto feasible = [&](double height) {
+    const Vec3 dr(-in.r_H.x(), -in.r_H.y(), cfg_.aim_height_m - height);
+    return shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim).feasible;
+  };
+  double lo = cfg_.aim_height_m;
+  double hi = 10000.0;
+  if (feasible(lo)) return lo;
+  if (!feasible(hi)) return hi;
+  for (int i = 0; i < 22; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (feasible(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
+    const PoweredDescentInput& in, double dt_s) {
+  const Vec3 r_f(0.0, 0.0, cfg_.aim_height_m);
+  const Vec3 v_f(0.0, 0.0, -cfg_.aim_descent_rate_mps);
+  const Vec3 dr = r_f - in.r_H;
+  Plan plan;
+  if (t_go_s_ > 0.0 && t_go_s_ < kFreezeTgoS) {
+    t_go_s_ = std::max(t_go_s_ - dt_s, 1e-3);
+    plan = evaluate_plan(dr, in.v_H, v_f, in.g_mps2, t_go_s_, PlanLimits{});
+  } else {
+    const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
+    PlanLimits lim;
+    lim.accel_start = cfg_.run_thrust_fraction * a_max;
+    // The lander is lighter at the end of the burn; plan with the mass it will have then.
+    const double t_guess = t_go_s_ > 0.0 ? t_go_s_ : 40.0;
+    const double mdot =
+        cfg_.run_thrust_fraction * thrust_scale_ * in.max_thrust_n / (in.isp_s * kG0);
+    const double m_end = std::max(0.6 * in.mass_kg, in.mass_kg - mdot * t_guess);
+    lim.accel_end = cfg_.run_thrust_fraction * thrust_scale_ * in.max_thrust_n / m_end;
+    lim.accel_min = cfg_.min_throttle * a_max * 1.05;
+    lim.tan_tilt_start = std::tan(tilt_limit(in.r_H.z()));
+    lim.tan_tilt_end = std::tan(cfg_.low_tilt_rad);
+    TgoChoice c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim);
+    if (!c.feasible) {
+      // Behind the plan: allow the full thrust before settling for the least-bad profile.
+      lim.accel_start = a_max;
+      lim.accel_end = a_max * in.mass_kg / m_end;
+      c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim);
+    }
+    t_go_s_ = c.t_go;
+    plan = c.plan;
+  }
+  if (t_go_s_ <= kTerminalTgoS) terminal_ = true;
+  // "set@": the descent rate the plan holds a second from now.
+  const double tau = std::min(1.0, t_go_s_);
+  const double vz = in.v_H.z() + (plan.a0_H.z() - in.g_mps2) * tau + 0.5 * plan.jerk_H.z() * tau * tau;
+  return {plan.a0_H, -vz};
+}
+
+PoweredDescentGuidance::Accel PoweredDescentGuidance::terminal_guidance(
+    const PoweredDescentInput& in) const {
+  // Descent rate eases from the aim point's down to the touchdown rate as the ground nears.
+  const double h = std::max(0.0, in.r_H.z());
+  const double sloped = cfg_.touchdown_rate_mps + cfg_.terminal_rate_gain_per_m * h;
+  const double rate = std::min(cfg_.aim_descent_rate_mps, sloped);
+  // Feed forward the schedule's own deceleration, d(rate)/dt, while on the sloped part.
+  const double ff = sloped < cfg_.aim_descent_rate_mps
+                        ? -cfg_.terminal_rate_gain_per_m * in.v_H.z()
+                        : 0.0;
+  constexpr double kRateGain = 0.8;
+  // Position hold: about 0.3 rad/s, critically damped, slow enough for the attitude loop.
+  constexpr double kPosGain = 0.09;
+  constexpr double kVelGain = 0.6;
+  Vec3 a;
+  a.z() = in.g_mps2 + ff + kRateGain * (-rate - in.v_H.z());
+  a.x() = -kPosGain * in.r_H.x() - kVelGain * in.v_H.x();
+  a.y() = -kPosGain * in.r_H.y() - kVelGain * in.v_H.y();
+  return {a, rate};
+}
+
+PoweredDescentGuidance::Accel PoweredDescentGuidance::manual_programmes(
+    const PoweredDescentInput& in) const {
+  constexpr double kRateGain = 0.8;
+  constexpr double kVelGain = 0.5;
+  constexpr double kApproachTimeS = 20.0;
+  constexpr double kApproachSpeedMps = 20.0;
+  const double h = std::max(0.0, in.r_H.z());
+  const Vec3 r_h(in.r_H.x(), in.r_H.y(), 0.0);
+  const Vec3 v_h(in.v_H.x(), in.v_H.y(), 0.0);
+  const double range = r_h.norm();
+
+  double rate = set_rate_mps_;
+  Vec3 a_h = Vec3::Zero();
+  if (pilot_p4_) {
+    // Glide path: fly toward the target at a speed that shrinks with range, and come down so
+    // the height above the aim point runs out when the range does.
+    Vec3 v_des = -r_h / kApproachTimeS;
+    if (v_des.norm() > kApproachSpeedMps) v_des *= kApproachSpeedMps / v_des.norm();
+    a_h = kVelGain * (v_des - v_h);
+    const double schedule = std::min(cfg_.aim_descent_rate_mps,
+                                     cfg_.touchdown_rate_mps + cfg_.terminal_rate_gain_per_m * h);
+    if (h > cfg_.aim_height_m) {
+      const double t_range = range / std::max(v_des.norm(), 1.0);
+      rate = (h - cfg_.aim_height_m) / std::max(t_range, 1.0);
+      rate = std::clamp(rate, schedule, 15.0);
+    } else {
+      rate = (range < 3.0 && v_h.norm() < 0.5) ? schedule : 0.0;
+    }
+  } else if (pilot_p2_) {
+    a_h = -kVelGain * v_h;
+  }
+  Vec3 a = a_h;
+  // Without P1 the engines only carry the weight, so a tilt for P2 or P4 does not sink the lander.
+  a.z() = in.g_mps2 + (pilot_p1_ ? kRateGain * (-rate - in.v_H.z()) : 0.0);
+  return {a, rate};
+}
+
+void PoweredDescentGuidance::advance_stage(const PoweredDescentInput& in) {
+  // One stage per cycle at most, so the sequence is always A, B, C, D, E, F in order.
+  const double in_stage = in.t_s - stage_t_s_;
+  const Vec3 r_h(in.r_H.x(), in.r_H.y(), 0.0);
+  const Vec3 v_h(in.v_H.x(), in.v_H.y(), 0.0);
+  const double range = r_h.norm();
+  bool next = false;
+  switch (stage_) {
+    case 'A':
+      next = ignited_;
+      break;
+    case 'B':
+      next = in.t_s - ignition_t_s_ >= kStageBS || terminal_;
+      break;
+    case 'C': {
+      // Forward velocity nulled: what is left of it points at the target.
+      const Vec3 u = range > 1e-6 ? Vec3(-r_h / range) : Vec3::Zero();
+      const double along = v_h.dot(u);
+      const double across = (v_h - along * u).norm();
+      next = (along >= -0.5 && across <= 2.0 + 0.2 * std::abs(along)) ||
+             range < kHeadingRangeM || in_stage >= kStageCMaxS || terminal_;
+      break;
+    }
+    case 'D': {
+      const double err = std::abs(wrap_pi(heading_to(in.r_H, Vec3::Zero()) - in.heading_rad));
+      next = err < 10.0 * kDegToRad || range < kHeadingRangeM || in_stage >= kStageDMaxS ||
+             terminal_;
+      break;
+    }
+    case 'E':
+      next = terminal_;
+      break;
+    default:
+      break;
+  }
+  if (next) {
+    stage_ = static_cast<char>(stage_ + 1);
+    stage_t_s_ = in.t_s;
+  }
+}
+
+PoweredDescentCommand PoweredDescentGuidance::to_command(const PoweredDescentInput& in,
+                                                         const Accel& a,
+                                                         double tilt_max_rad) const {
+  PoweredDescentCommand cmd;
+  const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
+  Vec3 acc = a.a_H;
+  // Tilt limit: keep the vertical part, trim the horizontal one.
+  acc.z() = std::max(acc.z(), cfg_.min_throttle * a_max);
+  const double h = horizontal_norm(acc);
+  const double h_max = std::tan(tilt_max_rad) * acc.z();
+  if (h > h_max) {
+    acc.x() *= h_max / h;
+    acc.y() *= h_max / h;
+  }
+  // Saturation: the vertical part has priority, the horizontal one gets what is left.
+  if (acc.norm() > a_max) {
+    acc.z() = std::min(acc.z(), a_max);
+    const double h_left = std::sqrt(std::max(0.0, a_max * a_max - acc.z() * acc.z()));
+    const double hn = horizontal_norm(acc);
+    if (hn > h_left && hn > 0.0) {
+      acc.x() *= h_left / hn;
+      acc.y() *= h_left / hn;
+    }
+  }
+  cmd.engines_on = true;
+  cmd.thrust_dir_H = acc.normalized();
+  cmd.throttle = std::clamp(acc.norm() / a_max, cfg_.min_throttle, 1.0);
+  cmd.set_descent_rate_mps = a.set_rate_mps;
+  return cmd;
+}
+
+PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& in, double dt_s) {
+  if (!heading_held_) {
+    hold_heading_rad_ = in.heading_rad;
+    heading_held_ = true;
+  }
+  estimate_thrust(in, dt_s);
+
+  PoweredDescentCommand cmd;
+  const double range = std::hypot(in.r_H.x(), in.r_H.y());
+  const double bearing = heading_to(in.r_H, Vec3::Zero());
+
+  if (landed_ || in.mass_kg <= 0.0 || in.max_thrust_n <= 0.0) {
+    cmd.stage = stage_;
+    cmd.heading_rad = hold_heading_rad_;
+    last_throttle_ = 0.0;
+    return cmd;
+  }
+
+  if (autopilot_) {
+    if (!ignited_) {
+      ignition_alt_m_ = predict_ignition_alt(in);
+      // Light when the required height meets the present one (a cycle's fall of lead).
+      if (in.r_H.z() <= ignition_alt_m_ + std::max(0.0, -in.v_H.z()) * dt_s) {
+        ignited_ = true;
+        ignition_t_s_ = in.t_s;
+        ignition_alt_m_ = in.r_H.z();
+      }
+    }
+    advance_stage(in);
+    if (!ignited_) {
+      // Stage A: level the lander, nose held, engines cold.
+      cmd.thrust_dir_H = Vec3::UnitZ();
+      cmd.heading_rad = hold_heading_rad_;
+      cmd.stage = stage_;
+      cmd.ignition_alt_m = ignition_alt_m_;
+      cmd.set_descent_rate_mps = -in.v_H.z();
+      last_throttle_ = 0.0;
+      return cmd;
+    }
+    const Accel a = terminal_ ? terminal_guidance(in) : polynomial_guidance(in, dt_s);
+    cmd = to_command(in, a, terminal_ ? cfg_.low_tilt_rad : tilt_limit(in.r_H.z()));
+    cmd.ignition_alt_m = ignition_alt_m_;
+    cmd.stage = stage_;
+    cmd.p1 = true;
+    cmd.p2 = stage_ == 'C' || stage_ == 'D';
+    cmd.p3 = stage_ == 'D' || stage_ == 'E';
+    cmd.p4 = stage_ == 'E' || stage_ == 'F';
+    if (cmd.p3 && range > kHeadingRangeM) hold_heading_rad_ = bearing;
+    cmd.heading_rad = hold_heading_rad_;
+  } else {
+    const bool thrusting = pilot_p1_ || pilot_p2_ || pilot_p4_;
+    if (thrusting) {
+      if (!ignited_) {
+        ignition_t_s_ = in.t_s;
+        ignition_alt_m_ = in.r_H.z();
+      }
+      ignited_ = true;
+      cmd = to_command(in, manual_programmes(in), tilt_limit(in.r_H.z()));
+    } else {
+      // Nothing of ours acts: the engines are the pilot's.
+      cmd.set_descent_rate_mps = set_rate_mps_;
+    }
+    if (pilot_p3_ && range > kHeadingRangeM) hold_heading_rad_ = bearing;
+    cmd.heading_rad = hold_heading_rad_;
+    cmd.p1 = pilot_p1_;
+    cmd.p2 = pilot_p2_;
+    cmd.p3 = pilot_p3_;
+    cmd.p4 = pilot_p4_;
+    cmd.stage = stage_;
+    cmd.ignition_alt_m = ignited_ ? ignition_alt_m_ : std::max(0.0, in.r_H.z());
+  }
+
+  if (cmd.engines_on) {
+    lit_time_s_ += dt_s;
+  } else {
+    lit_time_s_ = 0.0;
+  }
+  last_throttle_ = cmd.engines_on ? cmd.throttle : 0.0;
+  cmd.touchdown_imminent = cmd.engines_on && in.r_H.z() < 0.5 && in.v_H.z() <= 0.0;
+  return cmd;
+}
+
+}  // namespace drm1

@@ -1,0 +1,145 @@
+// Ground contact near a surface site (touchdown, standing, tip-over): a Bullet world in a local frame.
+#pragma once
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "world/math.hpp"
+
+namespace drm1 {
+
+/// What the contact model needs to know of a body. Body axes B: x forward, y right, z down, origin
+/// at the centre of mass.
+struct ContactBodyShape {
+  double mass_kg = 0.0;
+  /// About the centre of mass, B axes. Need not be diagonal: the model uses its principal axes.
+  Mat3 inertia_B = Mat3::Identity();
+  /// Where each foot pad touches level ground when the body stands upright (the pad's lowest
+  /// point), relative to the CoM. Each pad is a sphere of foot_radius_m whose centre lies
+  /// foot_radius_m above that point (along -z_B), so an upright body rests with its feet' z_B
+  /// at the ground.
+  std::vector<Vec3> feet_B;
+  double foot_radius_m = 0.4;
+  /// A box around the body, for belly landings and tip-overs; all zero means no hull.
+  Vec3 hull_half_extents_B = Vec3::Zero();
+  Vec3 hull_centre_B = Vec3::Zero();
+  /// The legs are springs and dampers, not rigid struts: a landing's energy goes into a stroke
+  /// and the foot loads are forces a leg would see, not one-substep impulses. They are sized by
+  /// the bounce of the body on all its feet (vertical frequency, damping ratio), which scales
+  /// with the mass as propellant burns; 3 Hz sinks a body ~1 cm in Mars gravity and strokes
+  /// ~0.2 m at 6 m/s, and 0.6 of critical damping returns ~10% of the approach speed (the
+  /// restitution of a crushable leg). The hull shares the same per-point stiffness.
+  double leg_frequency_hz = 3.0;
+  double leg_damping_ratio = 0.6;
+  /// Coulomb friction against the ground.
+  double friction = 0.8;
+};
+
+/// Kinematic state in the local site frame L; v_L is relative to the ground.
+struct ContactBodyState {
+  Vec3 r_L = Vec3::Zero();              // CoM position
+  Vec3 v_L = Vec3::Zero();              // CoM velocity
+  Quat q_LB = Quat::Identity();         // rotates B components into L components
+  Vec3 w_B = Vec3::Zero();              // angular rate relative to L, B components
+};
+
+/// What touched down and how, since the body was added or reset_report() was last called.
+struct ContactReport {
+  /// Feet (and the hull) touching the ground or another body at the end of the last substep.
+  int feet_in_contact = 0;
+  bool hull_in_contact = false;
+  /// The hull touched at any time since the reset: the caller's crash criterion.
+  bool hull_touched = false;
+  /// Largest normal approach speed at the first contact of any foot or the hull (a contact is
+  /// "first" after at least one substep without it).
+  double max_impact_speed_mps = 0.0;
+  /// Largest normal force on one foot in one substep.
+  double max_foot_load_n = 0.0;
+  /// All feet down, speed < 0.05 m/s and rate < 0.5 deg/s, continuously for 1 s.
+  bool resting = false;
+  /// Angle of the body's up axis (-z_B) from the local vertical at its position.
+  double tilt_rad = 0.0;
+};
+
+/// A Bullet world at a surface site. Local site frame L: origin on the ground at the anchor
+/// (lon, lat, terrain elevation there), x east, y north, z up (right-handed). L is fixed to the
+/// planet; the caller's forces may include the Coriolis and centrifugal terms if it wants them
+/// (at a few m/s they are ~1e-4 of gravity). The ground is a heightfield of the terrain model over
+/// a square of +-half_size_m around the anchor; bodies that leave it fall through the world's
+/// edge, so the caller hands them back before that (see covers()).
+class SurfaceContact {
+ public:
+  /// Substeps are at most this long: the stiffest leg the defaults make (3 Hz) gets ~65 substeps
+  /// a period, and a foot at 30 m/s moves less than half its radius in one.
+  static constexpr double kMaxSubstepS = 1.0 / 200.0;
+  /// covers() keeps this far inside the heightfield's edge: a lander's footprint and a hand-over
+  /// with hysteresis both fit.
+  static constexpr double kCoverMarginM = 15.0;
+
+  /// half_size_m: half the side of the ground square; cell_m: its grid spacing. Throws
+  /// std::invalid_argument for a size or cell that is not positive, a grid of more than 2049
+  /// points a side, or a latitude beyond +-89.9 deg (east and north degenerate at the pole).
+  SurfaceContact(double anchor_lon_rad, double anchor_lat_rad, double half_size_m = 150.0,
+                 double cell_m = 1.0);
+  ~SurfaceContact();
+  SurfaceContact(const SurfaceContact&) = delete;
+  SurfaceContact& operator=(const SurfaceContact&) = delete;
+
+  double anchor_lon_rad() const;
+  double anchor_lat_rad() const;
+  /// Ground height above the reference sphere at the anchor (the origin of L).
+  double anchor_elevation_m() const;
+  /// The half side of the ground square actually built (half_size_m rounded up to whole cells).
+  double half_size_m() const;
+  double cell_m() const;
+
+  /// Geometry: local frame L <-> the planet-fixed frame P (z north pole, x lon 0) in which the
+  /// terrain is defined.
+  Vec3 local_to_fixed(const Vec3& r_L) const;
+  Vec3 fixed_to_local(const Vec3& r_P) const;
+  /// Rotation taking L components to P components (columns: east, north, up at the anchor).
+  Mat3 R_PL() const;
+  /// Unit local vertical at a point of L (differs from z_L by the sphere's curvature: 1 mrad
+  /// per 3.4 km).
+  Vec3 up_L(const Vec3& r_L) const;
+
+  /// Returns the body's id: 0, 1, 2, ... in order of addition, never reused. Throws
+  /// std::invalid_argument for a shape without positive mass and inertia or with a foot radius
+  /// that is not positive.
+  int add_body(const ContactBodyShape& shape, const ContactBodyState& s);
+  /// Unknown or already removed ids are ignored.
+  void remove_body(int id);
+  bool has_body(int id) const;
+  /// Mass changes as propellant burns; feet change when legs deploy. A change of mass alone keeps
+  /// the contacts (and the report's contact history); new geometry or principal axes rebuild the
+  /// body in place, so the contacts start afresh (a resting foot then reports a ~0 impact).
+  void set_body_shape(int id, const ContactBodyShape& shape);
+  /// Puts a body at a new state (a hand-over from the world's own integrator).
+  void set_body_state(int id, const ContactBodyState& s);
+
+  /// Advances every body by dt, in equal substeps of at most kMaxSubstepS, under the given
+  /// external force (L axes, at the CoM; gravity included: the caller passes m*g_L) and torque
+  /// (B axes), held over dt. The vector is indexed by body id and must hold an entry for every id
+  /// handed out so far (removed ones are ignored); throws std::invalid_argument when it is
+  /// shorter or dt is not positive.
+  void step(double dt, const std::vector<std::pair<Vec3, Vec3>>& force_L_torque_B_per_body);
+
+  /// These throw std::out_of_range for an unknown or removed id.
+  ContactBodyState state(int id) const;
+  ContactReport report(int id) const;
+  /// Clears the latched figures (hull_touched, the maxima); the current contacts stay.
+  void reset_report(int id);
+
+  /// Ground height in L at (x, y) as the heightfield has it (bilinear between its grid points,
+  /// which are on the terrain model's ground); clamped to the heightfield's edge outside it.
+  double ground_height_L(double x, double y) const;
+  /// Inside the heightfield with kCoverMarginM to spare (horizontally; any height).
+  bool covers(const Vec3& r_L) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace drm1
