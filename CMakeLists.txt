@@ -18,6 +18,8 @@ find_package(PkgConfig REQUIRED)
 # Double-precision Bullet: the surface contact model lives in a local frame but still wants doubles.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+find_package(Threads REQUIRED)
 
 add_library(drm1_warnings INTERFACE)
 target_compile_options(drm1_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -6,6 +6,12 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "server/montecarlo.hpp"
 #include "server/runner.hpp"
 #include "world/scenario/scenario_text.hpp"
 
@@ -18,6 +24,8 @@ constexpr const char* kUsage =
     "commands:\n"
     "  run --scenario FILE [--until SECONDS|landed] [--key VESSEL:KEY[@SIMTIME]]...\n"
     "      [--seed N] [--report FILE.json]   step a scenario headless, as fast as possible\n"
+    "  montecarlo --scenario FILE --vessel NAME --runs N [--seed S] [--threads T]\n"
+    "      --report FILE.json [--plot FILE.png]   N dispersed landings in parallel\n"
     "  help                                   this text\n";
 
 int run_command(const std::vector<std::string>& args) {
@@ -84,6 +92,55 @@ int run_command(const std::vector<std::string>& args) {
   }
 }
 
+int montecarlo_command(const std::vector<std::string>& args) {
+  po::options_description desc("drm1-server montecarlo");
+  drm1::server::MonteCarloOptions opts;
+  std::string report_path, plot_path;
+  desc.add_options()("scenario", po::value(&opts.scenario_path)->required(), "scenario file")(
+      "vessel", po::value(&opts.vessel)->required(), "the lander to fly")(
+      "runs", po::value(&opts.runs)->required(), "number of dispersed runs")(
+      "seed", po::value(&opts.seed)->default_value(1), "master seed")(
+      "threads", po::value(&opts.threads)->default_value(0), "worker threads (0: all cores)")(
+      "report", po::value(&report_path)->required(), "JSON report file")(
+      "plot", po::value(&plot_path), "PNG plot of the touchdown points");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "drm1-server montecarlo: " << e.what() << "\n" << desc;
+    return 2;
+  }
+  if (opts.runs < 1 || opts.runs > 1000000 || opts.threads < 0 || opts.threads > 1024) {
+    std::cerr << "drm1-server montecarlo: --runs must be 1..1000000 and --threads 0..1024\n";
+    return 2;
+  }
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  auto progress = [&](int done, int total) {
+    if (!tty) return;
+    const int width = 40;
+    const int filled = width * done / total;
+    std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+  try {
+    const auto result = drm1::server::run_montecarlo(opts, progress);
+    const nlohmann::json report = drm1::server::montecarlo_report(opts, result);
+    drm1::server::write_text_file_atomic(report_path, report.dump(2) + "\n");
+    if (!plot_path.empty()) drm1::server::write_touchdown_plot(result, plot_path);
+    std::cout << "runs " << report["runs"] << ", landed " << report["landed"] << ", crashed "
+              << report["crashed"] << ", touchdown miss p99 " << report["touchdown_miss_m"]["p99"]
+              << " m, release miss p99 " << report["release_miss_m"]["p99"] << " m, "
+              << report["wall_time_s"] << " s wall\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "drm1-server montecarlo: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,6 +152,7 @@ int main(int argc, char** argv) {
   const std::string cmd = args[0];
   args.erase(args.begin());
   if (cmd == "run") return run_command(args);
+  if (cmd == "montecarlo") return montecarlo_command(args);
   std::cerr << "drm1-server: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
 }

@@ -82,7 +82,8 @@ Quat level_attitude_N(const mars::MarsFrames& frames, double mjd, double lon, do
 World::World(double epoch_mjd, WorldOptions options)
     : options_(options),
       frames_(epoch_mjd),
-      atmosphere_(std::make_unique<mars::OrbiterMarsAtmosphere>(options.atmosphere)) {
+      atmosphere_(std::make_unique<mars::OrbiterMarsAtmosphere>(options.atmosphere)),
+      wind_(std::make_unique<mars::CalmWind>()) {
   if (!(options_.dt_s > 0.0)) throw std::invalid_argument("world step must be positive");
 }
 
@@ -167,13 +168,17 @@ Vec3 World::step_vessel_fixed(Vessel& v, double h) {
   const double t_mjd = mjd();
   const mars::Geo geo0 = mars::geo_from_fixed(frames_.position_N_to_P(s0.r_N, t_mjd));
   Vec3 nongrav_N = Vec3::Zero();
+  // Wind is sampled once a step, where the step starts: it varies over kilometres, not metres.
+  const double agl0 = geo0.alt_m - mars::terrain_elevation_m(geo0.lon_rad, geo0.lat_rad);
+  const Vec3 wind_N = frames_.R_NP(t_mjd) * mars::R_PH(geo0.lon_rad, geo0.lat_rad) *
+                      wind_->wind_H(agl0, geo0.lon_rad, geo0.lat_rad, mission_time_s());
 
   const BodyAccelFn accel = [&](const RigidState& s) {
     Vec3 force_B = firing.force_B;
     Vec3 torque_B = firing.torque_B;
     const double alt = s.r_N.norm() - mars::kReferenceRadiusM;
     const mars::AtmosphereSample air = atmosphere_->sample(alt, geo0.lon_rad, geo0.lat_rad);
-    const Vec3 v_air_B = s.q_NB.conjugate() * surface_velocity_N(s);
+    const Vec3 v_air_B = s.q_NB.conjugate() * (surface_velocity_N(s) - wind_N);
     AeroInput in;
     in.airspeed_B = v_air_B;
     in.density_kgm3 = air.density_kgm3;

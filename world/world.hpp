@@ -11,6 +11,7 @@
 
 #include "world/mars/atmosphere.hpp"
 #include "world/mars/frames.hpp"
+#include "world/mars/wind.hpp"
 #include "world/vessels/vessel.hpp"
 
 namespace drm1 {
@@ -49,6 +50,8 @@ class World final : public WorldServices {
   /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet.
   void land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad);
   void set_atmosphere(std::unique_ptr<mars::AtmosphereModel> atm) { atmosphere_ = std::move(atm); }
+  void set_wind(std::unique_ptr<mars::WindModel> wind) { wind_ = std::move(wind); }
+  const mars::WindModel& wind() const { return *wind_; }
 
   // ---- running ---------------------------------------------------------------------------
   /// Presses a key on a vessel now (at the next step boundary).
@@ -78,6 +81,7 @@ class World final : public WorldServices {
   WorldOptions options_;
   mars::MarsFrames frames_;
   std::unique_ptr<mars::AtmosphereModel> atmosphere_;
+  std::unique_ptr<mars::WindModel> wind_;
   std::vector<std::unique_ptr<Vessel>> vessels_;
   std::vector<std::unique_ptr<Vessel>> spawned_;
   std::vector<WorldEvent> events_;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,11 @@ double tilt_of(const Vec3& dir) { return std::acos(std::clamp(dir.z(), -1.0, 1.0
 // The truth model: point mass, flat ground, drag on the air-relative velocity, the thrust axis
 // following the command through a 1 s first-order lag with a 15 deg/s rate limit, the nose
 // through a 10 deg/s rate limit. The flight computer's mass estimate integrates nominal flow.
-Result fly(const Case& c, PoweredDescentGuidance& gd) {
+// Called after each guidance cycle; the pilot's hand on the switches.
+using Hook = std::function<void(PoweredDescentGuidance&, const Vec3& r_H,
+                                const PoweredDescentCommand&)>;
+
+Result fly(const Case& c, PoweredDescentGuidance& gd, const Hook& hook = {}) {
   Result res;
   Vec3 r = c.r0_H;
   Vec3 v = c.v0_H;
@@ -91,6 +96,7 @@ Result fly(const Case& c, PoweredDescentGuidance& gd) {
     in.heading_rad = heading;
     in.t_s = t;
     const PoweredDescentCommand cmd = gd.update(in, kDt);
+    if (hook) hook(gd, r, cmd);
     if (cmd.stage != last_stage) {
       res.stages.push_back(cmd.stage);
       last_stage = cmd.stage;
@@ -257,44 +263,35 @@ TEST(PoweredDescent, P1AloneHoldsTheSetDescentRate) {
   gd.set_autopilot(false);
   gd.set_programmes(true, false, false, false);
   gd.set_descent_rate(3.0);
-  gd.step_descent_rate(-4);  // four presses down: 2 m/s faster
+  gd.step_descent_rate(-4);  // four presses of the down arrow: 2 m/s faster
   EXPECT_DOUBLE_EQ(gd.descent_rate(), 5.0);
-  Case c;
-  c.r0_H = Vec3(0.0, 0.0, 1500.0);
-  c.v0_H = Vec3(0.0, 0.0, -20.0);
-  c.thrust_error = -0.03;
-  c.tilt0_rad = 0.0;
-  c.max_time_s = 60.0;
-  // Fly 60 s, then check the last 30 s by replaying: the rate is read off a second run's steps.
-  PoweredDescentGuidance probe = gd;
+  // A weak engine the software must find for itself, starting 15 m/s off the set rate.
+  Vec3 r(0.0, 0.0, 1500.0), v(0.0, 0.0, -20.0);
+  double m = kCargoMassKg;
+  Vec3 acc = Vec3::Zero();
   double worst = 0.0;
-  {
-    Vec3 r = c.r0_H, v = c.v0_H;
-    double m = c.mass_kg;
-    Vec3 acc = Vec3::Zero();
-    for (double t = 0.0; t < 60.0; t += kDt) {
-      PoweredDescentInput in;
-      in.r_H = r;
-      in.v_H = v;
-      in.mass_kg = m;
-      in.max_thrust_n = kMaxThrustN;
-      in.isp_s = edl::kHoverIspS;
-      in.g_mps2 = kG;
-      in.accel_meas_H = acc;
-      in.t_s = t;
-      const PoweredDescentCommand cmd = probe.update(in, kDt);
-      EXPECT_TRUE(cmd.p1 && !cmd.p2 && !cmd.p3 && !cmd.p4);
-      EXPECT_NEAR(cmd.thrust_dir_H.z(), 1.0, 1e-9);  // P1 alone thrusts straight up
-      const double thrust = (cmd.engines_on ? cmd.throttle : 0.0) * kMaxThrustN * 0.97;
-      const Vec3 drag = -0.5 * kRho * edl::kLanderDragAreaM2 * v.norm() * v;
-      acc = (thrust * cmd.thrust_dir_H + drag) / m;
-      m -= thrust / (edl::kHoverIspS * kG0) * kDt;
-      v += (acc - kG * Vec3::UnitZ()) * kDt;
-      r += v * kDt;
-      if (t > 30.0) worst = std::max(worst, std::abs(-v.z() - 5.0));
-    }
-    EXPECT_GT(r.z(), 0.0);
+  for (double t = 0.0; t < 60.0; t += kDt) {
+    PoweredDescentInput in;
+    in.r_H = r;
+    in.v_H = v;
+    in.mass_kg = m;
+    in.max_thrust_n = kMaxThrustN;
+    in.isp_s = edl::kHoverIspS;
+    in.g_mps2 = kG;
+    in.accel_meas_H = acc;
+    in.t_s = t;
+    const PoweredDescentCommand cmd = gd.update(in, kDt);
+    EXPECT_TRUE(cmd.p1 && !cmd.p2 && !cmd.p3 && !cmd.p4);
+    EXPECT_NEAR(cmd.thrust_dir_H.z(), 1.0, 1e-9);  // P1 alone thrusts straight up
+    const double thrust = (cmd.engines_on ? cmd.throttle : 0.0) * kMaxThrustN * 0.97;
+    const Vec3 drag = -0.5 * kRho * edl::kLanderDragAreaM2 * v.norm() * v;
+    acc = (thrust * cmd.thrust_dir_H + drag) / m;
+    m -= thrust / (edl::kHoverIspS * kG0) * kDt;
+    v += (acc - kG * Vec3::UnitZ()) * kDt;
+    r += v * kDt;
+    if (t > 30.0) worst = std::max(worst, std::abs(-v.z() - 5.0));
   }
+  EXPECT_GT(r.z(), 0.0);
   EXPECT_LT(worst, 0.2);
 }
 
@@ -302,13 +299,9 @@ TEST(PoweredDescent, P2AloneNullsHorizontalVelocity) {
   PoweredDescentGuidance gd;
   gd.set_autopilot(false);
   gd.set_programmes(false, true, false, false);
-  Case c;
-  c.r0_H = Vec3(200.0, -300.0, 2000.0);
-  c.v0_H = Vec3(12.0, -9.0, -5.0);
-  c.tilt0_rad = 0.0;
-  Vec3 r = c.r0_H, v = c.v0_H;
+  Vec3 r(200.0, -300.0, 2000.0), v(12.0, -9.0, -5.0);
   Vec3 axis = Vec3::UnitZ();
-  double m = c.mass_kg;
+  double m = kCargoMassKg;
   Vec3 acc = Vec3::Zero();
   for (double t = 0.0; t < 40.0; t += kDt) {
     PoweredDescentInput in;
@@ -361,4 +354,44 @@ TEST(PoweredDescent, EnginesStayOffAfterTouchdown) {
   const PoweredDescentCommand cmd = gd.update(in, kDt);
   EXPECT_FALSE(cmd.engines_on);
   EXPECT_DOUBLE_EQ(cmd.throttle, 0.0);
+}
+
+TEST(PoweredDescent, PilotTakesOverWithTheActiveProgrammes) {
+  PoweredDescentGuidance gd;
+  bool handed_over = false;
+  bool flags_kept = false;
+  const Result r = fly(Case{}, gd, [&](PoweredDescentGuidance& g, const Vec3& r_H,
+                                       const PoweredDescentCommand& cmd) {
+    if (!handed_over && cmd.stage == 'E' && r_H.z() < 300.0) {
+      g.set_autopilot(false);
+      handed_over = true;
+    } else if (handed_over && !flags_kept) {
+      // The autopilot's stage E programmes carry on under the pilot.
+      flags_kept = cmd.p1 && !cmd.p2 && cmd.p3 && cmd.p4 && cmd.engines_on;
+    }
+  });
+  EXPECT_TRUE(handed_over);
+  EXPECT_TRUE(flags_kept);
+  ASSERT_TRUE(r.touched_down);
+  EXPECT_LT(r.miss_m, 10.0);
+  EXPECT_LE(r.vz_mps, 1.0);
+  EXPECT_LE(r.vh_mps, 0.5);
+}
+
+TEST(PoweredDescent, ThrustEstimateIgnoresADeadAccelerometer) {
+  PoweredDescentGuidance gd;
+  gd.set_autopilot(false);
+  gd.set_programmes(true, false, false, false);
+  PoweredDescentInput in;
+  in.r_H = Vec3(0.0, 0.0, 1000.0);
+  in.v_H = Vec3(0.0, 0.0, -5.0);
+  in.mass_kg = kCargoMassKg;
+  in.max_thrust_n = kMaxThrustN;
+  in.isp_s = edl::kHoverIspS;
+  in.accel_meas_H = Vec3::Zero();
+  for (int i = 0; i < 500; ++i) {
+    in.t_s = i * kDt;
+    gd.update(in, kDt);
+  }
+  EXPECT_DOUBLE_EQ(gd.thrust_scale(), 1.0);
 }

@@ -20,8 +20,16 @@ constexpr double kBankProfileEndSpeedMps = 1200.0;
 constexpr double kMaxPredictionS = 8000.0;
 // Below this non-gravitational acceleration the flight is a coast and RK4 may stride.
 constexpr double kCoastAccelMps2 = 0.02;
-// The canopies inflate in 4 s with a load near 20 g; small steps there and a little beyond.
-constexpr double kInflationWindowS = edl::kChuteInflationS + 2.0;
+// Step schedule, in units of the configured base step (see predict_entry).
+constexpr double kCoastStepS = 10.0;
+constexpr double kGlideSpeedFraction = 0.02;
+constexpr double kMinGlideStepS = 0.5;
+constexpr double kMaxGlideStepS = 4.0;
+constexpr double kFlipStepS = 1.0;
+constexpr double kInflationStepS = 0.25;
+constexpr double kChuteSpeedFraction = 0.1;
+constexpr double kMinChuteStepS = 0.25;
+constexpr double kMaxChuteStepS = 2.0;
 
 struct Vehicle {
   double rho0;         // on-board surface density times the density scale
@@ -43,7 +51,8 @@ struct Events {
 
 struct Sample {
   Vec3 dv;
-  double aero;
+  double aero;   // magnitude of the non-gravitational acceleration
+  double power;  // its work rate on the air-relative speed: how fast the bank law's energy falls
 };
 
 // Translational acceleration in N; `cb`, `sb` are the cosine and sine of the bank over this step.
@@ -55,7 +64,7 @@ Sample accel(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, d
   // The air turns with the planet: v_air = v - omega x r with omega along z.
   const Vec3 va(v.x() + k.omega * r.y(), v.y() - k.omega * r.x(), v.z());
   const double speed2 = va.squaredNorm();
-  if (speed2 < 1e-6) return {a, 0.0};
+  if (speed2 < 1e-6) return {a, 0.0, 0.0};
   const double speed = std::sqrt(speed2);
   const double q = 0.5 * rho * speed2;
   double blend = 0.0;
@@ -77,12 +86,13 @@ Sample accel(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, d
       a_aero += lift * dir;
     }
   }
-  return {a + a_aero, a_aero.norm()};
+  return {a + a_aero, a_aero.norm(), a_aero.dot(va)};
 }
 
 struct Rk4Result {
   Vec3 r, v;
-  double aero0;  // non-gravitational acceleration at the start of the step
+  double aero0;   // non-gravitational acceleration at the start of the step
+  double power0;  // and its work rate there
 };
 
 Rk4Result rk4(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, double t, double h,
@@ -95,7 +105,7 @@ Rk4Result rk4(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, 
   const Vec3 r4 = r + h * v3, v4 = v + h * s3.dv;
   const Sample s4 = accel(k, ev, r4, v4, t + h, cb, sb);
   return {r + (h / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4),
-          v + (h / 6.0) * (s1.dv + 2.0 * s2.dv + 2.0 * s3.dv + s4.dv), s1.aero};
+          v + (h / 6.0) * (s1.dv + 2.0 * s2.dv + 2.0 * s3.dv + s4.dv), s1.aero, s1.power};
 }
 
 Vec3 unit_on_sphere(double lon, double lat) {
@@ -204,6 +214,9 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
 
   bool released = false;
   int steps = 0;
+  double power = 0.0;
+  double last_aero = 0.0;
+  double last_speed = air_speed(r, v);
   while (t < kMaxPredictionS) {
     const bool chute_is_last = !cfg.include_chute_descent;
     double r_event;
@@ -216,28 +229,36 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
     }
     if (ev.chute && chute_is_last) break;
 
-    // Step schedule: what sets it is the time scale of the fastest dynamics in each phase.
-    double h;
+    // Step schedule: a fraction of the time in which the air would change the speed
+    // (speed / acceleration), within bounds per phase; strides in the near vacuum above.
     const double agl = r_norm - ground;
+    const double t_speed = last_speed / std::max(last_aero, 1e-6);
+    double h;
     if (ev.chute) {
-      h = (t - ev.chute_t0 < kInflationWindowS) ? 0.1 * step : 0.5 * step;
+      const double since = t - ev.chute_t0;
+      if (since < edl::kChuteInflationS) {
+        // The canopy's area grows as t^2 and stops growing at full inflation: end a step there.
+        h = std::min(kInflationStepS * step, edl::kChuteInflationS - since);
+        if (h < 1e-6) h = kInflationStepS * step;
+      } else {
+        h = step * std::clamp(kChuteSpeedFraction * t_speed, kMinChuteStepS, kMaxChuteStepS);
+      }
     } else if (ev.flipping) {
-      h = 0.5 * step;
-    } else if (steps > 0 && out.max_g * kG0 < kCoastAccelMps2 && agl > 60e3) {
-      h = 10.0 * step;
-    } else if (agl > 80e3) {
-      h = 2.0 * step;
-    } else if (agl > 30e3) {
-      h = step;
+      h = kFlipStepS * step;
+    } else if (last_aero < kCoastAccelMps2 && agl > 60e3) {
+      h = kCoastStepS * step;
     } else {
-      h = 0.5 * step;
+      h = step * std::clamp(kGlideSpeedFraction * t_speed, kMinGlideStepS, kMaxGlideStepS);
     }
 
     double cb = 1.0, sb = 0.0;
     if (!(ev.flipping && t - ev.flip_t0 >= edl::kBackflipDurationS)) {
       double bank = cfg.bank_start_rad;
       if (e_span > 1.0) {
-        const double f = std::clamp((e0 - energy(r, v)) / e_span, 0.0, 1.0);
+        // The bank of the step's middle, from the energy rate of the step before: holding the
+        // start value instead lags the profile by half a step and biases the range.
+        const double e_mid = energy(r, v) + 0.5 * h * power;
+        const double f = std::clamp((e0 - e_mid) / e_span, 0.0, 1.0);
         bank += f * (cfg.bank_end_rad - cfg.bank_start_rad);
       }
       cb = std::cos(bank);
@@ -246,6 +267,9 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
 
     Rk4Result s = rk4(veh, ev, r, v, t, h, cb, sb);
     ++steps;
+    power = s.power0;
+    last_aero = s.aero0;
+    last_speed = air_speed(r, v);
     if (s.aero0 / kG0 > out.max_g) {
       out.max_g = s.aero0 / kG0;
       out.time_to_max_g_s = t;

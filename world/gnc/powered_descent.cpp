@@ -14,52 +14,82 @@
 namespace drm1 {
 namespace {
 
-// Limits the polynomial profile must respect, at its start and at its end.
+// Limits the polynomial profile must respect along the way.
 struct PlanLimits {
-  double accel_start = 0.0;  // thrust acceleration magnitude
-  double accel_end = 0.0;
-  double accel_min = 0.0;    // vertical thrust acceleration: the minimum throttle, upright
-  double tan_tilt_start = 0.0;
-  double tan_tilt_end = 0.0;
+  double accel_start = 1e300;  // thrust acceleration magnitude now...
+  double accel_end = 1e300;    // ...and at the aim point, when the lander is lighter
+  double accel_min = 0.0;      // vertical thrust acceleration: the minimum throttle, upright
+  double accel_z_end_max = 1e300;  // vertical thrust acceleration on arrival at the aim point
+  double tan_tilt_high = 1e300;  // tangent of the tilt allowed high up...
+  double tan_tilt_low = 1e300;   // ...and at the aim point
+  double taper_height_m = 300.0;  // over which the tilt limit narrows
 };
+
+PlanLimits base_limits(const PoweredDescentConfig& cfg, double g) {
+  PlanLimits lim;
+  lim.tan_tilt_high = std::tan(cfg.max_tilt_rad);
+  lim.tan_tilt_low = std::tan(cfg.low_tilt_rad);
+  lim.taper_height_m = cfg.tilt_taper_height_m;
+  lim.accel_z_end_max = g + cfg.aim_decel_mps2;
+  return lim;
+}
+
+// The tilt limit narrows (in tangent, which is what the check needs) toward the aim point.
+double tan_tilt_at(const PlanLimits& lim, double height_above_aim_m) {
+  const double f = std::clamp(height_above_aim_m / lim.taper_height_m, 0.0, 1.0);
+  return lim.tan_tilt_low + f * (lim.tan_tilt_high - lim.tan_tilt_low);
+}
 
 struct Plan {
   Vec3 a0_H = Vec3::Zero();  // thrust acceleration now
-  Vec3 jerk_H = Vec3::Zero();
+  double jerk_z = 0.0;       // of the vertical profile
   double violation = 0.0;    // zero when every limit holds
 };
 
-// The E-guidance profile from (dr = r_f - r, v) to v_f in t_go, and how far it breaks the limits.
+constexpr int kPlanSamples = 8;
+
+// The polynomial profile from (dr = r_f - r, v) to v_f in t_go, and how far it breaks the limits.
+// Vertically it is E-guidance's linear acceleration, free at the end, so the braking can stay
+// hard to the aim point; horizontally the acceleration is quadratic (Apollo's form with a target
+// acceleration) and ends at zero, so the lander arrives upright and the hand-over to the
+// terminal descent asks for no sudden change of attitude.
 Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
                    const PlanLimits& lim) {
-  const double t2 = t_go * t_go;
-  const Vec3 a0_kin = 6.0 * dr / t2 - 2.0 * (2.0 * v + v_f) / t_go;
-  const Vec3 af_kin = -6.0 * dr / t2 + 2.0 * (v + 2.0 * v_f) / t_go;
-  const Vec3 up = Vec3::UnitZ();
+  const double t = t_go;
+  const double t2 = t * t;
+  // Vertical: a(tau) = az0 + jz tau.
+  const double az0 = 6.0 * dr.z() / t2 - 2.0 * (2.0 * v.z() + v_f.z()) / t;
+  const double azf = -6.0 * dr.z() / t2 + 2.0 * (v.z() + 2.0 * v_f.z()) / t;
+  const double jz = (azf - az0) / t;
+  // Horizontal: a(tau) = a0 + b tau + c tau^2 with a(t_go) = 0.
+  const Vec3 rem = dr - v * t;  // displacement beyond coasting
+  const Vec3 dv = v_f - v;
+  const Vec3 a0 = 12.0 * rem / t2 - 6.0 * dv / t;
+  const Vec3 b = 6.0 * (5.0 * t * dv - 8.0 * rem) / (t2 * t);
+  const Vec3 c = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
+
   Plan p;
-  p.a0_H = a0_kin + g * up;
-  p.jerk_H = (af_kin - a0_kin) / t_go;
-  const Vec3 af = af_kin + g * up;
-
-  // The magnitude and the tilt excess |a_h| - tan * a_z are convex in time along a linear
-  // profile, and the vertical part is linear, so checking both ends covers the whole burn.
-  const auto horiz = [](const Vec3& a) { return std::hypot(a.x(), a.y()); };
+  p.a0_H = Vec3(a0.x(), a0.y(), az0 + g);
+  p.jerk_z = jz;
   double viol = 0.0;
-  viol += std::max(0.0, p.a0_H.norm() - lim.accel_start);
-  viol += std::max(0.0, af.norm() - lim.accel_end);
-  viol += std::max(0.0, lim.accel_min - p.a0_H.z());
-  viol += std::max(0.0, lim.accel_min - af.z());
-  viol += std::max(0.0, horiz(p.a0_H) - lim.tan_tilt_start * p.a0_H.z());
-  viol += std::max(0.0, horiz(af) - lim.tan_tilt_end * af.z());
-
-  // The path must come down onto the aim point from above, never through it.
-  const double z0 = -dr.z();
-  for (int k = 1; k < 8; ++k) {
-    const double tau = t_go * k / 8.0;
-    const double z = z0 + v.z() * tau + 0.5 * a0_kin.z() * tau * tau +
-                     (af_kin.z() - a0_kin.z()) / t_go * tau * tau * tau / 6.0;
+  const double z0 = -dr.z();  // height above the aim point
+  for (int k = 0; k <= kPlanSamples; ++k) {
+    const double f = static_cast<double>(k) / kPlanSamples;
+    const double tau = f * t;
+    const double ah_x = a0.x() + b.x() * tau + c.x() * tau * tau;
+    const double ah_y = a0.y() + b.y() * tau + c.y() * tau * tau;
+    const double ah2 = ah_x * ah_x + ah_y * ah_y;
+    const double ah = std::sqrt(ah2);
+    const double az = az0 + jz * tau + g;
+    const double z = z0 + v.z() * tau + 0.5 * az0 * tau * tau + jz * tau * tau * tau / 6.0;
+    const double a_lim = lim.accel_start + f * (lim.accel_end - lim.accel_start);
+    viol += std::max(0.0, std::sqrt(ah2 + az * az) - a_lim);
+    viol += std::max(0.0, lim.accel_min - az);
+    viol += std::max(0.0, ah - tan_tilt_at(lim, z) * std::max(az, 0.0));
+    // The path must come down onto the aim point from above, never through it.
     viol += 0.05 * std::max(0.0, -0.5 - z);
   }
+  viol += std::max(0.0, azf + g - lim.accel_z_end_max);
   p.violation = viol;
   return p;
 }
@@ -74,33 +104,52 @@ struct TgoChoice {
   Plan plan;
 };
 
+// Refines the edge between an infeasible and a feasible time to go by bisection.
+TgoChoice refine_edge(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
+                      const PlanLimits& lim, double lo, double hi, const Plan& at_hi) {
+  Plan ph = at_hi;
+  while (hi - lo > 0.01) {
+    const double mid = 0.5 * (lo + hi);
+    const Plan pm = evaluate_plan(dr, v, v_f, g, mid, lim);
+    if (pm.violation <= 0.0) {
+      hi = mid;
+      ph = pm;
+    } else {
+      lo = mid;
+    }
+  }
+  return {true, hi, ph};
+}
+
 // Shortest feasible time to go: a geometric scan, then bisection on the first feasible step.
-// Without any feasible one it returns the least-violating time to go.
+// A hint (last cycle's answer) starts the scan near the edge: scan down while feasible, up while
+// not. Without any feasible time to go it returns the least-violating one.
 TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
-                       const PlanLimits& lim) {
+                       const PlanLimits& lim, double hint_s = 0.0) {
+  if (hint_s > kMinTgoS) {
+    double t = std::min(hint_s, kMaxTgoS);
+    Plan p = evaluate_plan(dr, v, v_f, g, t, lim);
+    if (p.violation <= 0.0) {
+      while (t > kMinTgoS) {
+        const double lower = std::max(kMinTgoS, t / kTgoGrowth);
+        const Plan pl = evaluate_plan(dr, v, v_f, g, lower, lim);
+        if (pl.violation > 0.0) return refine_edge(dr, v, v_f, g, lim, lower, t, p);
+        t = lower;
+        p = pl;
+      }
+      return {true, t, p};
+    }
+  }
   double prev = 0.0;
   double best_t = kMinTgoS;
   double best_v = 1e300;
   Plan best_plan;
-  for (double t = kMinTgoS; t <= kMaxTgoS; t *= kTgoGrowth) {
+  const double t0 = hint_s > kMinTgoS ? std::min(hint_s, kMaxTgoS) : kMinTgoS;
+  for (double t = t0; t <= kMaxTgoS; t *= kTgoGrowth) {
     const Plan p = evaluate_plan(dr, v, v_f, g, t, lim);
     if (p.violation <= 0.0) {
-      double lo = prev > 0.0 ? prev : t;
-      double hi = t;
-      Plan ph = p;
-      if (prev > 0.0) {
-        for (int i = 0; i < 12; ++i) {
-          const double mid = 0.5 * (lo + hi);
-          const Plan pm = evaluate_plan(dr, v, v_f, g, mid, lim);
-          if (pm.violation <= 0.0) {
-            hi = mid;
-            ph = pm;
-          } else {
-            lo = mid;
-          }
-        }
-      }
-      return {true, hi, ph};
+      if (prev <= 0.0) return {true, t, p};
+      return refine_edge(dr, v, v_f, g, lim, prev, t, p);
     }
     if (p.violation < best_v) {
       best_v = p.violation;
@@ -109,7 +158,19 @@ TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
     }
     prev = t;
   }
+  if (t0 > kMinTgoS) return shortest_tgo(dr, v, v_f, g, lim);
   return {false, best_t, best_plan};
+}
+
+constexpr double kTypicalBurnS = 40.0;
+// Below the plan's limit on average: the mass estimate at the aim point errs heavy, not light.
+constexpr double kTypicalThrottle = 0.6;
+
+// The lander is lighter at the end of the burn; the plan may count on the mass it will have then.
+double end_mass(const PoweredDescentInput& in, double burn_s) {
+  if (in.isp_s <= 0.0) return in.mass_kg;
+  const double mdot = kTypicalThrottle * in.max_thrust_n / (in.isp_s * kG0);
+  return std::max(0.7 * in.mass_kg, in.mass_kg - mdot * burn_s);
 }
 
 double heading_to(const Vec3& from_H, const Vec3& to_H) {
@@ -125,7 +186,7 @@ constexpr double kTerminalTgoS = 1.0;
 // Stage B lasts while the engines come up to thrust.
 constexpr double kStageBS = 2.0;
 constexpr double kStageCMaxS = 15.0;
-constexpr double kStageDMaxS = 10.0;
+constexpr double kStageDMaxS = 20.0;
 // Closer than this the bearing to the target is too jumpy to steer the nose by.
 constexpr double kHeadingRangeM = 20.0;
 
@@ -150,6 +211,14 @@ void PoweredDescentGuidance::step_descent_rate(int steps) {
 }
 
 void PoweredDescentGuidance::set_autopilot(bool on) {
+  if (!on && autopilot_ && ignited_ && !landed_) {
+    // The pilot takes over with the programmes the autopilot was running, so the engines do
+    // not drop out under him; keys 1-4 then change them.
+    pilot_p1_ = active_p1_;
+    pilot_p2_ = active_p2_;
+    pilot_p3_ = active_p3_;
+    pilot_p4_ = active_p4_;
+  }
   if (on && !autopilot_) {
     // Re-engaging: the polynomial picks up from wherever the pilot left the lander.
     terminal_ = false;
@@ -162,8 +231,7 @@ void PoweredDescentGuidance::notify_touchdown() { landed_ = true; }
 
 double PoweredDescentGuidance::tilt_limit(double height_m) const {
   // Full tilt only well above the ground, where an attitude error has time to be corrected.
-  const double f = std::clamp((height_m - cfg_.aim_height_m) / 300.0, 0.0, 1.0);
-  return cfg_.low_tilt_rad + f * (cfg_.max_tilt_rad - cfg_.low_tilt_rad);
+  return std::atan(tan_tilt_at(base_limits(cfg_, 0.0), height_m - cfg_.aim_height_m));
 }
 
 void PoweredDescentGuidance::estimate_thrust(const PoweredDescentInput& in, double dt_s) {
@@ -175,34 +243,65 @@ void PoweredDescentGuidance::estimate_thrust(const PoweredDescentInput& in, doub
     return;
   }
   const double nominal = last_throttle_ * in.max_thrust_n / in.mass_kg;
-  const double ratio = std::clamp(in.accel_meas_H.norm() / nominal, 0.7, 1.3);
+  const double ratio = in.accel_meas_H.norm() / nominal;
+  // Far outside the engines' tolerance is a sensor fault, not a weak engine: ignore it.
+  if (ratio < 0.7 || ratio > 1.3) return;
   const double alpha = dt_s / (cfg_.thrust_filter_time_s + dt_s);
   thrust_scale_ += alpha * (ratio - thrust_scale_);
 }
 
-double PoweredDescentGuidance::predict_ignition_alt(const PoweredDescentInput& in) const {
+double PoweredDescentGuidance::predict_ignition_alt(const PoweredDescentInput& in) {
   // The lowest height from which a burn lit now, at the present velocity, is feasible with the
   // ignition margin. It grows as the lander falls faster; the engines light when it meets the
   // present height.
   const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
-  PlanLimits lim;
-  lim.accel_start = lim.accel_end = cfg_.ignition_thrust_fraction * a_max;
+  PlanLimits lim = base_limits(cfg_, in.g_mps2);
+  lim.accel_start = cfg_.ignition_thrust_fraction * a_max;
+  lim.accel_end = cfg_.ignition_thrust_fraction * a_max * in.mass_kg /
+                  end_mass(in, kTypicalBurnS);
   lim.accel_min = cfg_.min_throttle * a_max * 1.05;
-  lim.tan_tilt_start = std::tan(cfg_.max_tilt_rad);
-  lim.tan_tilt_end = std::tan(cfg_.low_tilt_rad);
   const Vec3 v_f(0.0, 0.0, -cfg_.aim_descent_rate_mps);
+  double hint = pred_tgo_s_;
   const auto feasible = [&](double height) {
     const Vec3 dr(-in.r_H.x(), -in.r_H.y(), cfg_.aim_height_m - height);
-    return shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim).feasible;
+    const TgoChoice c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
+    if (c.feasible) hint = c.t_go;
+    return c.feasible;
   };
+  constexpr double kCeilingM = 10000.0;
+  // Last cycle's answer brackets this one's: the state has barely moved.
   double lo = cfg_.aim_height_m;
-  double hi = 10000.0;
-  if (feasible(lo)) return lo;
-  if (!feasible(hi)) return hi;
-  for (int i = 0; i < 22; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (feasible(mid) ? hi : lo) = mid;
+  double hi = kCeilingM;
+  if (pred_alt_m_ > 0.0) {
+    double step = 25.0;
+    hi = std::min(kCeilingM, pred_alt_m_ + step);
+    while (hi < kCeilingM && !feasible(hi)) {
+      lo = hi;
+      step *= 2.0;
+      hi = std::min(kCeilingM, hi + step);
+    }
+    if (lo <= cfg_.aim_height_m) {
+      step = 25.0;
+      lo = std::max(cfg_.aim_height_m, pred_alt_m_ - step);
+      while (lo > cfg_.aim_height_m && feasible(lo)) {
+        hi = lo;
+        step *= 2.0;
+        lo = std::max(cfg_.aim_height_m, lo - step);
+      }
+    }
   }
+  if (feasible(lo)) {
+    hi = lo;
+  } else if (!feasible(hi)) {
+    hi = kCeilingM;
+  } else {
+    while (hi - lo > 0.5) {
+      const double mid = 0.5 * (lo + hi);
+      (feasible(mid) ? hi : lo) = mid;
+    }
+  }
+  pred_alt_m_ = hi;
+  pred_tgo_s_ = hint;
   return hi;
 }
 
@@ -217,23 +316,19 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
     plan = evaluate_plan(dr, in.v_H, v_f, in.g_mps2, t_go_s_, PlanLimits{});
   } else {
     const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
-    PlanLimits lim;
+    PlanLimits lim = base_limits(cfg_, in.g_mps2);
     lim.accel_start = cfg_.run_thrust_fraction * a_max;
-    // The lander is lighter at the end of the burn; plan with the mass it will have then.
-    const double t_guess = t_go_s_ > 0.0 ? t_go_s_ : 40.0;
-    const double mdot =
-        cfg_.run_thrust_fraction * thrust_scale_ * in.max_thrust_n / (in.isp_s * kG0);
-    const double m_end = std::max(0.6 * in.mass_kg, in.mass_kg - mdot * t_guess);
+    const double m_end =
+        end_mass(in, t_go_s_ > 0.0 ? t_go_s_ : kTypicalBurnS);
     lim.accel_end = cfg_.run_thrust_fraction * thrust_scale_ * in.max_thrust_n / m_end;
     lim.accel_min = cfg_.min_throttle * a_max * 1.05;
-    lim.tan_tilt_start = std::tan(tilt_limit(in.r_H.z()));
-    lim.tan_tilt_end = std::tan(cfg_.low_tilt_rad);
-    TgoChoice c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim);
+    const double hint = t_go_s_ > 0.0 ? t_go_s_ - dt_s : pred_tgo_s_;
+    TgoChoice c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
     if (!c.feasible) {
       // Behind the plan: allow the full thrust before settling for the least-bad profile.
       lim.accel_start = a_max;
       lim.accel_end = a_max * in.mass_kg / m_end;
-      c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim);
+      c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
     }
     t_go_s_ = c.t_go;
     plan = c.plan;
@@ -241,7 +336,8 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
   if (t_go_s_ <= kTerminalTgoS) terminal_ = true;
   // "set@": the descent rate the plan holds a second from now.
   const double tau = std::min(1.0, t_go_s_);
-  const double vz = in.v_H.z() + (plan.a0_H.z() - in.g_mps2) * tau + 0.5 * plan.jerk_H.z() * tau * tau;
+  const double vz =
+      in.v_H.z() + (plan.a0_H.z() - in.g_mps2) * tau + 0.5 * plan.jerk_z * tau * tau;
   return {plan.a0_H, -vz};
 }
 
@@ -453,6 +549,10 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
     lit_time_s_ = 0.0;
   }
   last_throttle_ = cmd.engines_on ? cmd.throttle : 0.0;
+  active_p1_ = cmd.p1;
+  active_p2_ = cmd.p2;
+  active_p3_ = cmd.p3;
+  active_p4_ = cmd.p4;
   cmd.touchdown_imminent = cmd.engines_on && in.r_H.z() < 0.5 && in.v_H.z() <= 0.0;
   return cmd;
 }

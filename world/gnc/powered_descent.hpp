@@ -37,13 +37,15 @@ struct PoweredDescentCommand {
 struct PoweredDescentConfig {
   double aim_height_m = 20.0;        // high aim point above the target
   double aim_descent_rate_mps = 2.5;  // descent rate at the aim point
+  double aim_decel_mps2 = 1.5;        // most net deceleration still left on arrival there
   double touchdown_rate_mps = 0.7;   // terminal descent rate at the ground
   double terminal_rate_gain_per_m = 0.1;  // terminal rate schedule: slower as the ground nears
-  double ignition_thrust_fraction = 0.80;  // thrust margin the ignition point is planned with
+  double ignition_thrust_fraction = 0.85;  // thrust margin the ignition point is planned with
   double run_thrust_fraction = 0.90;       // thrust the running plan may use
   double min_throttle = 0.10;
-  double max_tilt_rad = 45.0 * kDegToRad;  // high up
+  double max_tilt_rad = 30.0 * kDegToRad;  // high up
   double low_tilt_rad = 12.0 * kDegToRad;  // at the aim point and in the terminal descent
+  double tilt_taper_height_m = 300.0;      // above the aim point, over which the limit narrows
   double thrust_filter_time_s = 1.5;
 };
 
@@ -83,7 +85,7 @@ class PoweredDescentGuidance {
   };
 
   void estimate_thrust(const PoweredDescentInput& in, double dt_s);
-  double predict_ignition_alt(const PoweredDescentInput& in) const;
+  double predict_ignition_alt(const PoweredDescentInput& in);
   Accel polynomial_guidance(const PoweredDescentInput& in, double dt_s);
   Accel terminal_guidance(const PoweredDescentInput& in) const;
   Accel manual_programmes(const PoweredDescentInput& in) const;
@@ -95,6 +97,7 @@ class PoweredDescentGuidance {
   PoweredDescentConfig cfg_;
   bool autopilot_ = true;
   bool pilot_p1_ = false, pilot_p2_ = false, pilot_p3_ = false, pilot_p4_ = false;
+  bool active_p1_ = false, active_p2_ = false, active_p3_ = false, active_p4_ = false;
   double set_rate_mps_ = 2.0;
   char stage_ = 'A';
   bool ignited_ = false;
@@ -102,6 +105,8 @@ class PoweredDescentGuidance {
   bool landed_ = false;
   double ignition_t_s_ = 0.0;
   double ignition_alt_m_ = 0.0;  // predicted, then where the engines lit
+  double pred_alt_m_ = 0.0;      // last prediction and its time to go: next cycle's warm start
+  double pred_tgo_s_ = 0.0;
   double stage_t_s_ = 0.0;  // when the current stage began
   double t_go_s_ = 0.0;
   double thrust_scale_ = 1.0;

@@ -78,8 +78,8 @@ class SurfaceContact {
   static constexpr double kCoverMarginM = 15.0;
 
   /// half_size_m: half the side of the ground square; cell_m: its grid spacing. Throws
-  /// std::invalid_argument for a size or cell that is not positive, a grid of more than 2049
-  /// points a side, or a latitude beyond +-89.9 deg (east and north degenerate at the pole).
+  /// std::invalid_argument for a size or cell that is not positive (or not finite) and for a
+  /// grid of more than 513 points a side.
   SurfaceContact(double anchor_lon_rad, double anchor_lat_rad, double half_size_m = 150.0,
                  double cell_m = 1.0);
   ~SurfaceContact();

@@ -37,6 +37,16 @@ struct TouchdownRecord {
   bool crashed = false;
 };
 
+/// Truth-model dispersions for Monte Carlo runs: the flight software is not told them.
+struct VehicleDispersion {
+  double lift_scale = 1.0;
+  double drag_scale = 1.0;
+  double chute_drag_scale = 1.0;
+  double mass_scale = 1.0;    // dry parts
+  double thrust_scale = 1.0;  // every engine
+  double isp_scale = 1.0;
+};
+
 class Drm1Lander : public Vessel {
  public:
   // Tank indices, as PRPLEVEL numbers them.
@@ -97,6 +107,10 @@ class Drm1Lander : public Vessel {
   void set_hud_page(char page) { hud_page_ = page; }
   /// Target as the flight software sees it: coordinates and the ground elevation there.
   std::optional<GroundTarget> ground_target(const WorldServices& world) const;
+
+  /// Applies Monte Carlo dispersions to the truth vehicle (call once, after loading).
+  void apply_dispersion(const VehicleDispersion& d);
+  const VehicleDispersion& dispersion() const { return dispersion_; }
 
   // ---- what the run report adds for a lander -----------------------------------------------
   std::optional<double> release_miss_m() const { return release_miss_m_; }
@@ -159,6 +173,7 @@ class Drm1Lander : public Vessel {
   char hud_page_ = 0;
   std::optional<double> release_miss_m_;
   std::optional<TouchdownRecord> touchdown_;
+  VehicleDispersion dispersion_;
 };
 
 class Drm1CargoLander final : public Drm1Lander {

@@ -107,7 +107,7 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
   if (speed < 1e-6 || in.dynamic_pressure_pa <= 0.0) return f;
   const Vec3 v_hat = in.airspeed_B / speed;
   if (aeroshell() == AeroshellState::Released) {
-    f.force_B = -in.dynamic_pressure_pa * edl::kLanderDragAreaM2 * v_hat;
+    f.force_B = -in.dynamic_pressure_pa * dispersion_.drag_scale * edl::kLanderDragAreaM2 * v_hat;
     return f;
   }
   // Lift and drag blend from the trimmed biconic to the blunt, flipped shell over the flip.
@@ -115,11 +115,12 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
                       : flip_started_s_ >= 0.0
                           ? std::clamp((now_s_ - flip_started_s_) / edl::kBackflipDurationS, 0.0, 1.0)
                           : 0.0;
-  const AeroForces trimmed = biconic_forces(in, false);
-  const AeroForces blunt = biconic_forces(in, true);
+  const AeroForces trimmed = biconic_forces(in, false, dispersion_.lift_scale, dispersion_.drag_scale);
+  const AeroForces blunt = biconic_forces(in, true, dispersion_.lift_scale, dispersion_.drag_scale);
   f.force_B = (1.0 - flip) * trimmed.force_B + flip * blunt.force_B;
   if (chutes_deployed())
-    f.force_B -= in.dynamic_pressure_pa * edl::chute_drag_area_m2(now_s_ - chute_deployed_s_) * v_hat;
+    f.force_B -= in.dynamic_pressure_pa * dispersion_.chute_drag_scale *
+                 edl::chute_drag_area_m2(now_s_ - chute_deployed_s_) * v_hat;
 
   // Restoring moments toward the trim: the CoM shift sets the angle; during the flip the
   // shift mechanism walks the trim point round to 180 deg (backplate forward).
@@ -350,6 +351,15 @@ KeyResult Drm1Lander::arrow(int direction, bool horizontal, StepContext& ctx) {
     }
   }
   return KeyResult::refused("no arrow function");
+}
+
+void Drm1Lander::apply_dispersion(const VehicleDispersion& d) {
+  dispersion_ = d;
+  for (auto& p : parts()) p.mass_kg *= d.mass_scale;
+  for (auto& t : thrusters()) {
+    t.thrust_scale = d.thrust_scale;
+    t.isp_scale = d.isp_scale;
+  }
 }
 
 void Drm1Lander::cycle_arrow_function() {

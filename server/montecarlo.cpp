@@ -1,0 +1,202 @@
+// Dispersions (3-sigma unless said): density +-20% with altitude-correlated noise, winds to
+// 30 m/s below 10 km, lift and drag +-10%, parachute drag +-10%, mass +-2%, entry flight path
+// angle +-0.25 deg, thrust +-3%, Isp +-1%.
+#include "server/montecarlo.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "server/runner.hpp"
+#include "world/mars/constants.hpp"
+#include "world/scenario/scenario_world.hpp"
+#include "world/vessels/drm1_lander.hpp"
+
+namespace drm1::server {
+namespace {
+
+std::uint64_t mix(std::uint64_t seed, std::uint64_t run) {
+  // SplitMix64 over the pair: independent, reproducible streams per run.
+  std::uint64_t z = seed * 0x9e3779b97f4a7c15ULL + run + 0x632be59bd9b4e019ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = p * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(idx));
+  const auto hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
+}
+
+// Tilts the velocity within the vertical plane by `dgamma` (the entry flight path angle).
+void tilt_flight_path(Vessel& v, double dgamma) {
+  RigidState s = v.state();
+  const Vec3 h = s.r_N.cross(s.v_N).normalized();
+  s.v_N = Eigen::AngleAxisd(dgamma, h) * s.v_N;
+  v.set_state(s);
+}
+
+}  // namespace
+
+MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::string& scenario_text, int run) {
+  MonteCarloSample out;
+  out.run = run;
+  out.seed = mix(options.seed, static_cast<std::uint64_t>(run));
+  std::mt19937_64 rng(out.seed);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  auto three_sigma = [&](double bound) { return std::clamp(n01(rng), -3.0, 3.0) * bound / 3.0; };
+
+  WorldOptions wopts;
+  wopts.seed = out.seed;
+  out.density_scale = 1.0 + three_sigma(0.20);
+  wopts.atmosphere.density_scale = out.density_scale;
+  wopts.atmosphere.seed = out.seed;
+  wopts.atmosphere.noise_sigma = 0.03;
+  wopts.atmosphere.noise_correlation_m = 5000.0;
+  auto world = scenario::load_world(scenario_text, options.scenario_path, wopts);
+  auto wind = std::make_unique<mars::DispersedLowWind>(out.seed, 30.0, 10000.0);
+  out.wind_mps = wind->surface_speed_mps();
+  world->set_wind(std::move(wind));
+
+  auto* lander = dynamic_cast<Drm1Lander*>(world->find_vessel(options.vessel));
+  if (!lander) throw std::runtime_error("montecarlo: '" + options.vessel + "' is not a DRM1 lander in the scenario");
+  VehicleDispersion d;
+  d.lift_scale = out.lift_scale = 1.0 + three_sigma(0.10);
+  d.drag_scale = out.drag_scale = 1.0 + three_sigma(0.10);
+  d.chute_drag_scale = out.chute_scale = 1.0 + three_sigma(0.10);
+  d.mass_scale = out.mass_scale = 1.0 + three_sigma(0.02);
+  d.thrust_scale = out.thrust_scale = 1.0 + three_sigma(0.03);
+  d.isp_scale = out.isp_scale = 1.0 + three_sigma(0.01);
+  out.fpa_offset_deg = three_sigma(0.25);
+  lander->apply_dispersion(d);
+
+  for (const auto& k : options.keys) world->press_key(options.vessel, {k});
+  bool fpa_applied = false;
+  while (world->mission_time_s() < options.max_mission_time_s && !lander->landed() && !lander->crashed()) {
+    world->advance(lander->telemetry().geo.alt_m < 130e3 ? 1.0 : 10.0);
+    if (!fpa_applied) {
+      for (const auto& e : world->events())
+        if (e.vessel == options.vessel && e.event == "deorbit_burn_end") {
+          tilt_flight_path(*lander, out.fpa_offset_deg * kDegToRad);
+          fpa_applied = true;
+        }
+    }
+  }
+  out.landed = lander->landed() && !lander->crashed();
+  out.crashed = lander->crashed();
+  out.peak_g = lander->telemetry().peak_g;
+  out.release_miss_m = lander->release_miss_m().value_or(std::nan(""));
+  out.propellant_left_kg = lander->tanks()[Drm1Lander::kLanderTank].mass_kg;
+  if (const auto& td = lander->touchdown_record()) {
+    out.touchdown_miss_m = td->miss_m;
+    out.touchdown_v_vertical_mps = td->v_vertical_mps;
+    out.touchdown_v_horizontal_mps = td->v_horizontal_mps;
+    if (auto t = lander->ground_target(*world)) {
+      const auto& g = lander->telemetry().geo;
+      out.touchdown_east_m = wrap_pi(g.lon_rad - t->lon_rad) * std::cos(t->lat_rad) * mars::kReferenceRadiusM;
+      out.touchdown_north_m = (g.lat_rad - t->lat_rad) * mars::kReferenceRadiusM;
+    }
+  } else {
+    out.touchdown_miss_m = std::nan("");
+  }
+  return out;
+}
+
+MonteCarloResult run_montecarlo(const MonteCarloOptions& options, const std::function<void(int, int)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string text = read_text_file(options.scenario_path);
+  MonteCarloResult result;
+  result.samples.resize(static_cast<std::size_t>(std::max(0, options.runs)));
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min(threads, std::max(1, options.runs));
+  std::atomic<int> next{0}, done{0};
+  std::mutex progress_mutex;
+  std::exception_ptr failure;
+  auto worker = [&] {
+    for (int i = next++; i < options.runs; i = next++) {
+      try {
+        result.samples[static_cast<std::size_t>(i)] = fly_dispersed(options, text, i);
+      } catch (...) {
+        std::lock_guard lock(progress_mutex);
+        if (!failure) failure = std::current_exception();
+        next = options.runs;
+      }
+      const int d = ++done;
+      if (progress) {
+        std::lock_guard lock(progress_mutex);
+        progress(d, options.runs);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+nlohmann::json montecarlo_report(const MonteCarloOptions& options, const MonteCarloResult& result) {
+  std::vector<double> td, rel, g, vv, vh, prop;
+  int landed = 0, crashed = 0;
+  for (const auto& s : result.samples) {
+    landed += s.landed;
+    crashed += s.crashed;
+    if (!std::isnan(s.touchdown_miss_m)) td.push_back(s.touchdown_miss_m);
+    if (!std::isnan(s.release_miss_m)) rel.push_back(s.release_miss_m);
+    g.push_back(s.peak_g);
+    vv.push_back(s.touchdown_v_vertical_mps);
+    vh.push_back(s.touchdown_v_horizontal_mps);
+    prop.push_back(s.propellant_left_kg);
+  }
+  auto spread = [](const std::vector<double>& v) {
+    return nlohmann::json{{"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)},
+                          {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+  };
+  auto max_of = [](const std::vector<double>& v) {
+    return nlohmann::json{{"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
+  };
+  nlohmann::json samples = nlohmann::json::array();
+  for (const auto& s : result.samples)
+    samples.push_back({{"run", s.run}, {"seed", s.seed}, {"landed", s.landed}, {"crashed", s.crashed},
+                       {"touchdown_miss_m", std::isnan(s.touchdown_miss_m) ? nlohmann::json() : nlohmann::json(s.touchdown_miss_m)},
+                       {"touchdown_east_m", s.touchdown_east_m}, {"touchdown_north_m", s.touchdown_north_m},
+                       {"release_miss_m", std::isnan(s.release_miss_m) ? nlohmann::json() : nlohmann::json(s.release_miss_m)},
+                       {"peak_g", s.peak_g}, {"touchdown_v_vertical_mps", s.touchdown_v_vertical_mps},
+                       {"touchdown_v_horizontal_mps", s.touchdown_v_horizontal_mps},
+                       {"propellant_left_kg", s.propellant_left_kg},
+                       {"dispersions", {{"density_scale", s.density_scale}, {"lift_scale", s.lift_scale},
+                                        {"drag_scale", s.drag_scale}, {"chute_drag_scale", s.chute_scale},
+                                        {"mass_scale", s.mass_scale}, {"thrust_scale", s.thrust_scale},
+                                        {"isp_scale", s.isp_scale}, {"entry_fpa_offset_deg", s.fpa_offset_deg},
+                                        {"surface_wind_mps", s.wind_mps}}}});
+  return {{"scenario", options.scenario_path},
+          {"vessel", options.vessel},
+          {"seed", options.seed},
+          {"runs", static_cast<int>(result.samples.size())},
+          {"landed", landed},
+          {"crashed", crashed},
+          {"touchdown_miss_m", spread(td)},
+          {"release_miss_m", spread(rel)},
+          {"peak_g", {{"p50", percentile(g, 0.5)}, {"max", g.empty() ? 0.0 : *std::max_element(g.begin(), g.end())}}},
+          {"touchdown_v_vertical_mps", max_of(vv)},
+          {"touchdown_v_horizontal_mps", max_of(vh)},
+          {"propellant_left_kg",
+           {{"min", prop.empty() ? 0.0 : *std::min_element(prop.begin(), prop.end())},
+            {"p1", percentile(prop, 0.01)},
+            {"p50", percentile(prop, 0.5)}}},
+          {"wall_time_s", result.wall_time_s},
+          {"runs_per_second", result.wall_time_s > 0 ? static_cast<double>(result.samples.size()) / result.wall_time_s : 0.0},
+          {"samples", samples}};
+}
+
+}  // namespace drm1::server

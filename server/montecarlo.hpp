@@ -1,0 +1,63 @@
+// `drm1-server montecarlo`: N dispersed landings of one lander, flown in parallel, summarised.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace drm1::server {
+
+struct MonteCarloOptions {
+  std::string scenario_path;
+  std::string vessel;
+  int runs = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;  // 0: every core
+  /// The keys each run presses at mission time 0 (the manual's q then u).
+  std::vector<std::string> keys = {"q", "u"};
+  double max_mission_time_s = 2 * 88775.244;
+};
+
+/// One dispersed landing.
+struct MonteCarloSample {
+  int run = 0;
+  std::uint64_t seed = 0;
+  bool landed = false;
+  bool crashed = false;
+  double touchdown_miss_m = 0.0;
+  double touchdown_east_m = 0.0;   // where it came down relative to the target
+  double touchdown_north_m = 0.0;
+  double release_miss_m = 0.0;
+  double peak_g = 0.0;
+  double touchdown_v_vertical_mps = 0.0;
+  double touchdown_v_horizontal_mps = 0.0;
+  double propellant_left_kg = 0.0;
+  // the dispersions it flew
+  double density_scale = 1.0, lift_scale = 1.0, drag_scale = 1.0, chute_scale = 1.0;
+  double mass_scale = 1.0, thrust_scale = 1.0, isp_scale = 1.0, fpa_offset_deg = 0.0, wind_mps = 0.0;
+};
+
+struct MonteCarloResult {
+  std::vector<MonteCarloSample> samples;
+  double wall_time_s = 0.0;
+};
+
+/// Flies one dispersed run (deterministic in `options.seed` and `run`).
+MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::string& scenario_text, int run);
+
+/// Flies every run on `threads` threads; `progress(done, total)` is called as runs finish.
+MonteCarloResult run_montecarlo(const MonteCarloOptions& options,
+                                const std::function<void(int, int)>& progress = {});
+
+/// The report's JSON: runs, landed, crashed, touchdown_miss_m and release_miss_m {p50,p99,max},
+/// peak_g {p50,max}, touchdown_v_*_mps {max}, propellant_left_kg {min,p1,p50}, wall_time_s.
+nlohmann::json montecarlo_report(const MonteCarloOptions& options, const MonteCarloResult& result);
+
+/// A PNG scatter plot of the touchdown points around the target.
+void write_touchdown_plot(const MonteCarloResult& result, const std::string& path);
+
+}  // namespace drm1::server

@@ -1,0 +1,456 @@
+// Tests of the entry predictor against independent fine-step integrations, and of the entry
+// guidance (predictor-corrector, range trigger, the manual's programmes) in a closed loop.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "world/gnc/entry_guidance.hpp"
+#include "world/gnc/entry_predictor.hpp"
+#include "world/mars/atmosphere.hpp"
+#include "world/mars/constants.hpp"
+#include "world/mars/frames.hpp"
+#include "world/math.hpp"
+#include "world/physics/biconic_aero.hpp"
+#include "world/physics/gravity.hpp"
+#include "world/vessels/drm1_edl_figures.hpp"
+
+namespace drm1 {
+namespace {
+
+constexpr double kEpochMjd = 54613.125;
+constexpr double kMass = 90890.0;
+constexpr double kR = mars::kReferenceRadiusM;
+constexpr double kAlpha = 40.0 * kDegToRad;
+
+// ---------------------------------------------------------------------------------------------
+// A test-local 3-DOF "truth": its own integrator, its own event logic and air data, written
+// apart from the predictor so that the two can check each other.
+
+struct TruthModel {
+  /// Density at an altitude above the sphere.
+  std::function<double(double)> density;
+  double lift_scale = 1.0;
+  double drag_scale = 1.0;
+  double mass_kg = kMass;
+  double step_s = 0.05;
+  /// Bank and trim follow their commands at these rates (<= 0: at once).
+  double bank_rate_rad_s = 10.0 * kDegToRad;
+  double alpha_rate_rad_s = 2.0 * kDegToRad;
+  double target_elevation_m = 0.0;
+  double rcs_accel_max_mps2 = 0.5;
+};
+
+struct Control {
+  double bank_rad = 0.0;
+  double alpha_rad = kAlpha;
+  double chute_agl_m = edl::kNominalChuteAglM;
+  bool deploy_chutes = false;
+  double lateral_accel_mps2 = 0.0;  // + to the right of the flight path
+};
+
+struct TruthResult {
+  bool released = false;
+  mars::Geo chute_geo;
+  mars::Geo release_geo;
+  double chute_time_s = 0.0;
+  double release_time_s = 0.0;
+  double chute_speed_mps = 0.0;
+  double max_g = 0.0;
+  double deploy_agl_m = 0.0;
+  double bank_reversals = 0;
+};
+
+struct TruthState {
+  Vec3 r, v;
+  double t = 0.0;
+  double bank = 0.0;
+  double alpha = kAlpha;
+  bool flipping = false;
+  double flip_t0 = 0.0;
+  bool chute = false;
+  double chute_t0 = 0.0;
+};
+
+Vec3 omega_N() { return Vec3(0.0, 0.0, mars::kSiderealRateRadS); }
+
+// Aerodynamic acceleration (N components) and the lift direction used, at the given controls.
+Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const Vec3& v, double t,
+                Vec3* lift_dir_out = nullptr) {
+  const Vec3 va = v - omega_N().cross(r);
+  const double speed = va.norm();
+  if (speed < 1e-3) return Vec3::Zero();
+  const Vec3 vh = va / speed;
+  const double q = 0.5 * m.density(r.norm() - kR) * speed * speed;
+  const double blend = s.flipping ? std::clamp((t - s.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
+  const AeroCoefficients c = biconic_coefficients(s.alpha);
+  double cda = (1.0 - blend) * c.cd * kBiconicReferenceAreaM2 * m.drag_scale +
+               blend * kFlippedDragAreaM2 * m.drag_scale;
+  if (s.chute) cda += edl::chute_drag_area_m2(t - s.chute_t0);
+  const Vec3 up = r.normalized();
+  const Vec3 up_perp = (up - up.dot(vh) * vh).normalized();
+  const Vec3 right = vh.cross(up_perp);
+  const Vec3 lift_dir = std::cos(s.bank) * up_perp + std::sin(s.bank) * right;
+  if (lift_dir_out) *lift_dir_out = lift_dir;
+  const double cla = (1.0 - blend) * c.cl * kBiconicReferenceAreaM2 * m.lift_scale;
+  return (q / m.mass_kg) * (-cda * vh + cla * lift_dir);
+}
+
+// The sensed state a perfect navigation system would give the flight software.
+NavState navigate(const mars::MarsFrames& frames, const TruthModel& m, const TruthState& s,
+                  const Vec3& a_nongrav_N) {
+  NavState n;
+  n.t_s = s.t;
+  n.mjd = kEpochMjd + s.t / 86400.0;
+  n.r_N = s.r;
+  n.v_N = s.v;
+  const Vec3 r_P = frames.position_N_to_P(s.r, n.mjd);
+  n.geo = mars::geo_from_fixed(r_P);
+  n.agl_m = n.geo.alt_m - m.target_elevation_m;
+  n.v_surface_H = mars::R_PH(n.geo.lon_rad, n.geo.lat_rad).transpose() *
+                  frames.velocity_N_to_P(s.r, s.v, n.mjd);
+  n.mass_kg = kMass;  // the flight computer's book value, not the dispersed truth
+  // Body axes from the trim and bank: the flow lies in the body x-z plane at angle alpha, and
+  // the lift is body y crossed with the flow (the aeroshell's convention).
+  const Vec3 va = s.v - omega_N().cross(s.r);
+  Vec3 lift_dir;
+  TruthState st = s;
+  st.flipping = false;
+  st.chute = false;
+  aero_accel(m, st, s.r, s.v, s.t, &lift_dir);
+  const Vec3 vh = va.normalized();
+  const double ca = std::cos(s.alpha), sa = std::sin(s.alpha);
+  Mat3 R_NB;
+  R_NB.col(0) = ca * vh + sa * lift_dir;
+  R_NB.col(2) = sa * vh - ca * lift_dir;
+  R_NB.col(1) = R_NB.col(2).cross(R_NB.col(0));
+  n.q_NB = Quat(R_NB);
+  n.accel_nongrav_B = R_NB.transpose() * a_nongrav_N;
+  return n;
+}
+
+using Controller = std::function<Control(const NavState&, double dt)>;
+
+// Flies from (r0, v0) to the lander's release, with RK4 steps of m.step_s, asking `controller`
+// for commands every `control_period_s`.
+TruthResult fly(const mars::MarsFrames& frames, const TruthModel& m, const Vec3& r0, const Vec3& v0,
+                const Controller& controller, double control_period_s, Control initial = {}) {
+  TruthResult out;
+  TruthState s;
+  s.r = r0;
+  s.v = v0;
+  s.alpha = initial.alpha_rad;
+  s.bank = initial.bank_rad;
+  Control cmd = initial;
+  double next_control = 0.0;
+  double last_sign = 0.0;
+  const double ground = kR + m.target_elevation_m;
+  double rcs = 0.0;
+  Vec3 a_nongrav = aero_accel(m, s, s.r, s.v, s.t);
+  while (s.t < 4000.0) {
+    if (s.t >= next_control - 1e-9) {
+      cmd = controller(navigate(frames, m, s, a_nongrav), control_period_s);
+      next_control += control_period_s;
+    }
+    const double h = m.step_s;
+    // Actuators: rate-limited bank and trim; sideways RCS translation.
+    auto follow = [h](double x, double target, double rate) {
+      if (rate <= 0.0) return target;
+      return x + std::clamp(target - x, -rate * h, rate * h);
+    };
+    s.bank = follow(s.bank, cmd.bank_rad, m.bank_rate_rad_s);
+    s.alpha = follow(s.alpha, cmd.alpha_rad, m.alpha_rate_rad_s);
+    if (s.bank * last_sign < 0.0) out.bank_reversals += 1;
+    if (std::abs(s.bank) > 1e-3) last_sign = s.bank;
+    rcs = std::clamp(cmd.lateral_accel_mps2, -m.rcs_accel_max_mps2, m.rcs_accel_max_mps2);
+    // Events, on the height above the target's ground (a flat site).
+    const double agl = s.r.norm() - ground;
+    if (!s.flipping && (agl <= cmd.chute_agl_m + edl::kBackflipAboveChuteM || cmd.deploy_chutes)) {
+      s.flipping = true;
+      s.flip_t0 = s.t;
+    }
+    if (!s.chute && (agl <= cmd.chute_agl_m || cmd.deploy_chutes)) {
+      s.chute = true;
+      s.chute_t0 = s.t;
+      out.chute_time_s = s.t;
+      out.chute_geo = mars::geo_from_fixed(frames.position_N_to_P(s.r, kEpochMjd + s.t / 86400.0));
+      out.chute_speed_mps = (s.v - omega_N().cross(s.r)).norm();
+      out.deploy_agl_m = agl;
+    }
+    auto deriv = [&](const Vec3& r, const Vec3& v, double t, Vec3& a_ng) {
+      Vec3 lift_dir;
+      a_ng = aero_accel(m, s, r, v, t, &lift_dir);
+      if (rcs != 0.0) {
+        const Vec3 vh = (v - omega_N().cross(r)).normalized();
+        const Vec3 up_perp = (r.normalized() - r.normalized().dot(vh) * vh).normalized();
+        a_ng += rcs * vh.cross(up_perp);
+      }
+      return Vec3(gravity_accel(r, true) + a_ng);
+    };
+    Vec3 a1n, a2n, a3n, a4n;
+    const Vec3 k1 = deriv(s.r, s.v, s.t, a1n);
+    const Vec3 k2 = deriv(s.r + 0.5 * h * s.v, s.v + 0.5 * h * k1, s.t + 0.5 * h, a2n);
+    const Vec3 v2 = s.v + 0.5 * h * k1;
+    const Vec3 v3 = s.v + 0.5 * h * k2;
+    const Vec3 k3 = deriv(s.r + 0.5 * h * v2, v3, s.t + 0.5 * h, a3n);
+    const Vec3 v4 = s.v + h * k3;
+    const Vec3 k4 = deriv(s.r + h * v3, v4, s.t + h, a4n);
+    const Vec3 r_new = s.r + (h / 6.0) * (s.v + 2.0 * v2 + 2.0 * v3 + v4);
+    const Vec3 v_new = s.v + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    out.max_g = std::max(out.max_g, a1n.norm() / kG0);
+    const double agl_new = r_new.norm() - ground;
+    if (s.chute && agl_new <= edl::kLanderReleaseAglM) {
+      const double f = (agl - edl::kLanderReleaseAglM) / (agl - agl_new);
+      const Vec3 r_rel = s.r + f * (r_new - s.r);
+      const double t_rel = s.t + f * h;
+      out.released = true;
+      out.release_time_s = t_rel;
+      out.release_geo = mars::geo_from_fixed(frames.position_N_to_P(r_rel, kEpochMjd + t_rel / 86400.0));
+      return out;
+    }
+    s.r = r_new;
+    s.v = v_new;
+    s.t += h;
+    a_nongrav = a4n;
+    if (agl_new <= 0.0) break;
+  }
+  return out;
+}
+
+double energy_of(const Vec3& r, const Vec3& v) {
+  return 0.5 * (v - omega_N().cross(r)).squaredNorm() - mars::kGM / r.norm();
+}
+
+// Entry state: altitude, inertial speed, inertial flight path angle and heading at (lon, lat).
+struct EntryState {
+  Vec3 r, v;
+};
+EntryState entry_state(const mars::MarsFrames& frames, double lon_deg, double lat_deg, double alt_m,
+                       double speed_mps, double fpa_deg, double heading_deg) {
+  const double lon = lon_deg * kDegToRad, lat = lat_deg * kDegToRad;
+  const Vec3 r_P = mars::fixed_from_geo({lon, lat, alt_m});
+  const Mat3 H = mars::R_PH(lon, lat);
+  const double g = fpa_deg * kDegToRad, hd = heading_deg * kDegToRad;
+  const Vec3 v_H(speed_mps * std::cos(g) * std::cos(hd), speed_mps * std::cos(g) * std::sin(hd),
+                 speed_mps * std::sin(g));
+  const Mat3 R = frames.R_NP(kEpochMjd);
+  return {R * r_P, R * (H * v_H)};
+}
+
+// The point `dist_m` from (lon, lat) along `bearing` on the sphere.
+[[maybe_unused]] mars::Geo destination(const mars::Geo& from, double bearing_rad, double dist_m) {
+  const double d = dist_m / kR;
+  const double lat = std::asin(std::sin(from.lat_rad) * std::cos(d) +
+                               std::cos(from.lat_rad) * std::sin(d) * std::cos(bearing_rad));
+  const double lon = from.lon_rad + std::atan2(std::sin(bearing_rad) * std::sin(d) * std::cos(from.lat_rad),
+                                               std::cos(d) - std::sin(from.lat_rad) * std::sin(lat));
+  return {lon, lat, 0.0};
+}
+
+double distance(const mars::Geo& a, const mars::Geo& b) {
+  return mars::surface_distance_m(a.lon_rad, a.lat_rad, b.lon_rad, b.lat_rad);
+}
+
+[[maybe_unused]] double distance(const mars::Geo& a, const GroundTarget& b) {
+  return mars::surface_distance_m(a.lon_rad, a.lat_rad, b.lon_rad, b.lat_rad);
+}
+
+NavState nav_of(const mars::MarsFrames& frames, const Vec3& r, const Vec3& v, double t = 0.0) {
+  NavState n;
+  n.t_s = t;
+  n.mjd = kEpochMjd + t / 86400.0;
+  n.r_N = r;
+  n.v_N = v;
+  n.geo = mars::geo_from_fixed(frames.position_N_to_P(r, n.mjd));
+  n.agl_m = n.geo.alt_m;
+  n.mass_kg = kMass;
+  return n;
+}
+
+double onboard_density(double alt_m) {
+  static const mars::OnboardExponentialAtmosphere air;
+  return air.density_kgm3(alt_m);
+}
+
+// The scenario of the manual's tutorial, roughly: 120 km, 3.5 km/s, -1.9 deg, heading south-east
+// toward Isidis Planitia.
+EntryState tutorial_entry(const mars::MarsFrames& frames, double fpa_deg = -1.9) {
+  return entry_state(frames, 62.0, 14.0, 120e3, 3500.0, fpa_deg, 115.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Predictor
+
+TEST(EntryPredictor, AgreesWithFineStepIntegrationOfTheSameModels) {
+  const mars::MarsFrames frames(kEpochMjd);
+  const EntryState e = tutorial_entry(frames);
+  const GroundTarget target{85.891 * kDegToRad, 2.59 * kDegToRad, 0.0};
+  for (const double bank_deg : {0.0, 40.0, -70.0}) {
+    EntryPredictorConfig cfg;
+    cfg.mass_kg = kMass;
+    cfg.alpha_rad = kAlpha;
+    cfg.bank_start_rad = bank_deg * kDegToRad;
+    cfg.bank_end_rad = 0.5 * bank_deg * kDegToRad;
+    const NavState nav = nav_of(frames, e.r, e.v);
+    const EntryPrediction p = predict_entry(nav, frames, target, cfg);
+    ASSERT_TRUE(p.reached_chute);
+
+    // The same bank law as the predictor: linear in energy to the manual's back-flip point.
+    const double e0 = energy_of(e.r, e.v);
+    const double e_end = 0.5 * 1200.0 * 1200.0 - mars::kGM / (kR + 12500.0);
+    TruthModel m;
+    m.density = onboard_density;
+    m.step_s = 0.01;
+    m.bank_rate_rad_s = 0.0;
+    m.alpha_rate_rad_s = 0.0;
+    TruthState probe;
+    const TruthResult ref = fly(
+        frames, m, e.r, e.v,
+        [&](const NavState& n, double) {
+          Control c;
+          const double f = std::clamp((e0 - energy_of(n.r_N, n.v_N)) / (e0 - e_end), 0.0, 1.0);
+          c.bank_rad = cfg.bank_start_rad + f * (cfg.bank_end_rad - cfg.bank_start_rad);
+          return c;
+        },
+        0.01, Control{cfg.bank_start_rad, kAlpha, 10000.0, false, 0.0});
+    ASSERT_TRUE(ref.released);
+    const double d_chute = distance(p.chute_geo, ref.chute_geo);
+    const double d_release = distance(p.release_geo, ref.release_geo);
+    std::printf("bank %5.1f: glide %.1f km, chute at %.1f s (ref %.1f s), %.0f m/s, max g %.2f (ref %.2f), "
+                "chute point off by %.1f m, release off by %.1f m, %d steps\n",
+                bank_deg, p.glide_m / 1e3, p.time_to_chute_s, ref.chute_time_s, p.chute_speed_mps,
+                p.max_g, ref.max_g, d_chute, d_release, p.steps);
+    EXPECT_LT(d_chute, 200.0);
+    EXPECT_LT(d_release, 200.0);
+    EXPECT_NEAR(p.time_to_chute_s, ref.chute_time_s, 2.0);
+    EXPECT_NEAR(p.max_g, ref.max_g, 0.05 * ref.max_g);
+  }
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Guidance, closed loop
+
+struct Dispersion {
+  double density_scale = 1.0;
+  double noise_sigma = 0.0;
+  std::uint64_t seed = 1;
+  double lift_scale = 1.0;
+  double drag_scale = 1.0;
+  double mass_scale = 1.0;
+  double dfpa_deg = 0.0;
+};
+
+TruthModel orbiter_truth(const Dispersion& d) {
+  mars::AtmosphereDispersion ad;
+  ad.density_scale = d.density_scale;
+  ad.noise_sigma = d.noise_sigma;
+  ad.seed = d.seed;
+  const mars::OrbiterMarsAtmosphere atm(ad);
+  TruthModel m;
+  m.density = [atm](double alt) { return atm.at_altitude(alt).density_kgm3; };
+  m.lift_scale = d.lift_scale;
+  m.drag_scale = d.drag_scale;
+  m.mass_kg = kMass * d.mass_scale;
+  return m;
+}
+
+Control to_control(const EntryCommand& c) {
+  return {c.bank_rad, c.alpha_rad, c.chute_agl_m, c.deploy_chutes, c.lateral_accel_mps2};
+}
+
+TruthResult fly_open_loop(const mars::MarsFrames& frames, const TruthModel& m, const EntryState& e,
+                          double bank, double alpha) {
+  return fly(frames, m, e.r, e.v, [&](const NavState&, double) { return Control{bank, alpha, 10000.0, false, 0.0}; },
+             1.0, Control{bank, alpha, 10000.0, false, 0.0});
+}
+
+struct Scenario {
+  mars::MarsFrames frames{kEpochMjd};
+  EntryState entry;
+  mars::Geo unguided;  // nominal truth, lift up, 40 deg
+  GroundTarget target;
+};
+
+// A target `long_m` short of where the un-guided nominal flight releases (so that flight is
+// long by long_m) and `cross_m` to its left (so it is cross by +cross_m, to the right).
+Scenario make_scenario(double long_m, double cross_m) {
+  Scenario s;
+  s.entry = tutorial_entry(s.frames);
+  const TruthResult u = fly_open_loop(s.frames, orbiter_truth({}), s.entry, 0.0, kAlpha);
+  s.unguided = u.release_geo;
+  const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
+  const double back = mars::initial_bearing_rad(u.release_geo.lon_rad, u.release_geo.lat_rad, start.lon_rad,
+                                                start.lat_rad);
+  const mars::Geo on_track = destination(u.release_geo, back, long_m);
+  const double forward = mars::initial_bearing_rad(on_track.lon_rad, on_track.lat_rad, start.lon_rad,
+                                                   start.lat_rad) + kPi;
+  const mars::Geo t = destination(on_track, forward - 0.5 * kPi, cross_m);
+  s.target = {t.lon_rad, t.lat_rad, 0.0};
+  return s;
+}
+
+struct GuidedRun {
+  TruthResult truth;
+  EntryCommand last;
+  double miss_m = 0.0;
+};
+
+GuidedRun fly_guided(const Scenario& s, const Dispersion& d, const EntryGuidanceConfig& cfg) {
+  EntryGuidance g(cfg);
+  const TruthModel m = orbiter_truth(d);
+  EntryState e = s.entry;
+  if (d.dfpa_deg != 0.0) e = tutorial_entry(s.frames, -1.9 + d.dfpa_deg);
+  GuidedRun run;
+  run.truth = fly(s.frames, m, e.r, e.v,
+                  [&](const NavState& n, double dt) {
+                    run.last = g.update(n, s.frames, s.target, dt);
+                    if (std::getenv("ENTRY_SCAN") && std::abs(n.t_s - std::atof(std::getenv("ENTRY_SCAN"))) < 0.05) {
+                      for (double p = -8.0; p <= 30.0; p += 2.0) {
+                        EntryPredictorConfig c;
+                        c.mass_kg = kMass;
+                        c.alpha_rad = p < 0 ? kAlpha + p * kDegToRad : kAlpha;
+                        c.bank_start_rad = p > 0 ? p * kDegToRad : 0.0;
+                        c.bank_end_rad = 45 * kDegToRad;
+                        c.lateral_lift = false;
+                        c.density_scale = run.last.density_scale;
+                        const EntryPrediction q = predict_entry(n, s.frames, s.target, c);
+                        std::printf("  p %5.1f dr %9.0f reached %d tchute %.0f steps %d\n", p, q.downrange_m, q.reached_chute, q.time_to_chute_s, q.steps);
+                      }
+                    }
+                    if (std::getenv("ENTRY_TRACE") && std::fmod(n.t_s + 1e-6, 10.0) < 0.1)
+                      std::printf("t %6.1f h %6.1f km v %5.0f bank %6.1f alpha %4.1f dr %8.0f cr %7.0f dens %.3f ld %.3f "
+                                  "chute %5.0f trig %d tflip %.0f\n",
+                                  n.t_s, n.geo.alt_m / 1e3, (n.v_N - omega_N().cross(n.r_N)).norm(),
+                                  run.last.bank_rad * kRadToDeg, run.last.alpha_rad * kRadToDeg,
+                                  run.last.prediction.downrange_m, run.last.prediction.crossrange_m,
+                                  run.last.density_scale, run.last.lift_scale, run.last.chute_agl_m,
+                                  run.last.range_triggered, run.last.prediction.time_to_flip_s);
+                    return to_control(run.last);
+                  },
+                  0.1);
+  run.miss_m = distance(run.truth.release_geo, s.target);
+  return run;
+}
+
+TEST(EntryGuidance, Diagnostics) {
+  const Scenario s = make_scenario(30e3, 5e3);
+  const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
+  const RangeSplit u = split_range(start, s.target, s.unguided);
+  std::printf("unguided: %.1f km long, %.1f km cross\n", u.downrange_m / 1e3, u.crossrange_m / 1e3);
+  const GuidedRun r = fly_guided(s, {}, {});
+  const RangeSplit g = split_range(start, s.target, r.truth.release_geo);
+  std::printf("guided: miss %.0f m (%.0f long, %.0f cross), chute at %.0f m, %.0f m/s, reversals %.0f, "
+              "density %.3f, L/D %.3f\n",
+              r.miss_m, g.downrange_m, g.crossrange_m, r.truth.deploy_agl_m, r.truth.chute_speed_mps,
+              r.truth.bank_reversals, r.last.density_scale, r.last.lift_scale);
+}
+
+}  // namespace
+}  // namespace drm1

@@ -1,0 +1,328 @@
+// Predictor-corrector entry guidance, its density and L/D filter, the parachute range trigger and
+// the manual's CoM, bank and RCS programmes.
+#include "world/gnc/entry_guidance.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+#include "world/mars/atmosphere.hpp"
+#include "world/mars/constants.hpp"
+#include "world/physics/biconic_aero.hpp"
+#include "world/vessels/drm1_edl_figures.hpp"
+
+namespace drm1 {
+namespace {
+
+// A solution this close is as good as the models behind it.
+constexpr double kRangeToleranceM = 30.0;
+constexpr double kCrossToleranceM = 30.0;
+// First secant probe, and the most one iteration may move the unknown.
+constexpr double kLeverProbeRad = 4.0 * kDegToRad;
+constexpr double kMaxLeverMoveRad = 25.0 * kDegToRad;
+constexpr double kAlphaProbeRad = 1.0 * kDegToRad;
+constexpr double kBankProbeRad = 5.0 * kDegToRad;
+// The filter's estimates stay within what a sane atmosphere and aeroshell could be.
+constexpr double kMinDensityScale = 0.2, kMaxDensityScale = 5.0;
+constexpr double kMinLdScale = 0.5, kMaxLdScale = 1.5;
+// L/D is observable only while the model's lift is a fair share of its drag.
+constexpr double kMinModelLd = 0.1;
+
+Vec3 air_velocity_N(const NavState& nav) {
+  return nav.v_N - Vec3(0.0, 0.0, mars::kSiderealRateRadS).cross(nav.r_N);
+}
+
+// Secant search for f(x) = 0 from x0, bounded to [lo, hi], at most `budget` evaluations; f is
+// taken to be monotonic, its sign of slope `slope_sign` (+1 rising, -1 falling), so the first
+// probe goes the right way. Returns the best point seen.
+template <class F>
+double secant(F&& f, double x0, double lo, double hi, double probe, double max_move, double tol,
+              int budget, double slope_sign) {
+  x0 = std::clamp(x0, lo, hi);
+  double f0 = f(x0);
+  double best = x0, best_f = std::abs(f0);
+  if (best_f < tol || budget < 2) return best;
+  double x1 = std::clamp(x0 - slope_sign * (f0 > 0.0 ? probe : -probe), lo, hi);
+  if (x1 == x0) return best;  // pinned at a bound and pushed further out
+  double f1 = f(x1);
+  if (std::abs(f1) < best_f) best = x1, best_f = std::abs(f1);
+  for (int k = 2; k < budget && best_f >= tol; ++k) {
+    if (f1 == f0) break;
+    double step = -f1 * (x1 - x0) / (f1 - f0);
+    // A slope of the wrong sign means the function is not monotonic here: step as the known
+    // slope says instead of following it.
+    if ((f1 - f0) * (x1 - x0) * slope_sign <= 0.0) step = -slope_sign * (f1 > 0.0 ? probe : -probe);
+    step = std::clamp(step, -max_move, max_move);
+    const double x2 = std::clamp(x1 + step, lo, hi);
+    if (x2 == x1) break;
+    x0 = x1, f0 = f1;
+    x1 = x2;
+    f1 = f(x1);
+    if (std::abs(f1) < best_f) best = x1, best_f = std::abs(f1);
+  }
+  return best;
+}
+
+}  // namespace
+
+EntryGuidance::EntryGuidance(EntryGuidanceConfig cfg) : cfg_(cfg) { reset(); }
+
+void EntryGuidance::reset() {
+  cmd_ = {};
+  cmd_.alpha_rad = cfg_.alpha_rad;
+  cmd_.chute_agl_m = cfg_.nominal_chute_agl_m;
+  started_ = false;
+  next_cycle_s_ = 0.0;
+  lever_ = 0.0;
+  bank_sign_ = 1.0;
+  density_scale_ = 1.0;
+  ld_scale_ = 1.0;
+  filter_started_ = false;
+  triggered_ = false;
+  flip_start_s_ = -1.0;
+  chute_start_s_ = -1.0;
+  com_alpha_ = cfg_.alpha_rad;
+  programme_bank_ = 0.0;
+  trigger_prev_t_ = -1.0;
+  trigger_prev_dr_ = 0.0;
+}
+
+EntryGuidance::Lever EntryGuidance::lever(double p) const {
+  if (p >= 0.0) return {p, cfg_.alpha_rad};
+  return {0.0, cfg_.alpha_rad + p};
+}
+
+double EntryGuidance::corridor_m(double speed_mps) const {
+  const double f = (speed_mps - 1000.0) / 2500.0;
+  const double c = cfg_.corridor_at_1000_mps_m + f * (cfg_.corridor_at_3500_mps_m - cfg_.corridor_at_1000_mps_m);
+  return std::max(c, cfg_.corridor_at_1000_mps_m);
+}
+
+EntryPredictorConfig EntryGuidance::predictor_config(const NavState& nav, double bank_start,
+                                                     double bank_end, double alpha) const {
+  EntryPredictorConfig p;
+  p.mass_kg = nav.mass_kg;
+  p.alpha_rad = alpha;
+  p.bank_start_rad = bank_start;
+  p.bank_end_rad = bank_end;
+  p.chute_agl_m = cmd_.chute_agl_m;
+  if (!triggered_) p.chute_agl_m = cfg_.nominal_chute_agl_m;
+  // The filter's density scale carries the drag error too (drag alone cannot tell them apart);
+  // its L/D scale then goes on the lift.
+  p.density_scale = density_scale_;
+  p.lift_scale = ld_scale_;
+  p.drag_scale = 1.0;
+  if (flip_start_s_ >= 0.0) p.flip_elapsed_s = nav.t_s - flip_start_s_;
+  if (chute_start_s_ >= 0.0) p.chute_elapsed_s = nav.t_s - chute_start_s_;
+  return p;
+}
+
+void EntryGuidance::filter(const NavState& nav, double dt_s) {
+  if (flip_start_s_ >= 0.0) return;  // the trimmed-shell model no longer applies
+  const Vec3 a_N = nav.q_NB * nav.accel_nongrav_B;
+  const Vec3 va = air_velocity_N(nav);
+  const double speed = va.norm();
+  if (speed < 10.0 || nav.mass_kg <= 0.0) return;
+  const Vec3 vh = va / speed;
+  const double drag = -a_N.dot(vh);
+  if (!(drag >= cfg_.filter_min_drag_mps2)) return;  // also: no accelerometer data at all
+  const double lift = (a_N + drag * vh).norm();
+  // The model is evaluated at the angle of attack the vehicle actually flies (from attitude),
+  // so a vehicle held level above the trim-release altitude is judged fairly.
+  const Vec3 v_B = nav.q_NB.conjugate() * va;
+  const AeroCoefficients k = biconic_coefficients(std::atan2(v_B.z(), v_B.x()));
+  const mars::OnboardExponentialAtmosphere air;
+  const double q = 0.5 * air.density_kgm3(nav.geo.alt_m) * speed * speed;
+  const double drag_model = q * kBiconicReferenceAreaM2 * k.cd / nav.mass_kg;
+  if (drag_model <= 0.0) return;
+  const double k_density = std::clamp(drag / drag_model, kMinDensityScale, kMaxDensityScale);
+  const double model_ld = k.cl / k.cd;
+  const bool ld_observable = model_ld > kMinModelLd;
+  const double k_ld = ld_observable ? std::clamp((lift / drag) / model_ld, kMinLdScale, kMaxLdScale) : 1.0;
+  if (!filter_started_) {
+    filter_started_ = true;
+    density_scale_ = k_density;
+    if (ld_observable) ld_scale_ = k_ld;
+    return;
+  }
+  const double gain = std::max(dt_s, 0.0) / (cfg_.filter_time_constant_s + std::max(dt_s, 0.0));
+  density_scale_ += gain * (k_density - density_scale_);
+  if (ld_observable) ld_scale_ += gain * (k_ld - ld_scale_);
+}
+
+void EntryGuidance::correct(const NavState& nav, const mars::MarsFrames& frames,
+                            const GroundTarget& target) {
+  const double speed = air_velocity_N(nav).norm();
+  auto predict = [&](double p) {
+    const Lever l = lever(p);
+    EntryPredictorConfig c = predictor_config(nav, l.bank_mag, cfg_.bank_end_rad, l.alpha);
+    // Reversals cancel the sideways lift on average: predict with its vertical part only.
+    c.lateral_lift = false;
+    return predict_entry(nav, frames, target, c);
+  };
+  EntryPrediction pred = predict(lever_);
+  cmd_.frozen = pred.reached_chute && pred.time_to_flip_s < cfg_.freeze_before_flip_s;
+  if (!cmd_.frozen) {
+    const double lo = -(cfg_.alpha_rad - cfg_.alpha_min_rad);
+    const double hi = cfg_.bank_max_rad;
+    bool first = true;
+    EntryPrediction last = pred;
+    auto range = [&](double p) {
+      // The first evaluation is the prediction already made at the warm start.
+      if (first) {
+        first = false;
+        return pred.downrange_m;
+      }
+      last = predict(p);
+      return last.downrange_m;
+    };
+    const double solved = secant(range, lever_, lo, hi, kLeverProbeRad, kMaxLeverMoveRad,
+                                 kRangeToleranceM, cfg_.max_predictions_per_cycle, -1.0);
+    if (solved != lever_) {
+      lever_ = solved;
+      pred = predict(lever_);
+    }
+  }
+  // Lateral: reverse when the cross-range we would end with, lacking sideways lift from here
+  // on, leaves a corridor that narrows with speed.
+  const double y = pred.crossrange_m;
+  if (std::abs(y) > corridor_m(speed)) bank_sign_ = y > 0.0 ? -1.0 : 1.0;
+  const Lever l = lever(lever_);
+  cmd_.bank_rad = bank_sign_ * l.bank_mag;
+  cmd_.alpha_rad = l.alpha;
+  cmd_.prediction = pred;
+}
+
+void EntryGuidance::run_programmes(const NavState& nav, const mars::MarsFrames& frames,
+                                   const GroundTarget& target) {
+  const int budget = cfg_.max_predictions_per_cycle;
+  EntryPrediction last;
+  auto predict = [&](double bank, double alpha) {
+    EntryPredictorConfig c = predictor_config(nav, bank, bank, alpha);
+    last = predict_entry(nav, frames, target, c);
+    return last;
+  };
+  double alpha = cfg_.programme_com ? com_alpha_ : cfg_.alpha_rad;
+  double bank = cfg_.programme_bank ? programme_bank_ : 0.0;
+  if (cfg_.programme_com) {
+    // Downrange falls as the angle of attack rises (less L/D, more drag) across 30-50 deg.
+    alpha = secant([&](double a) { return predict(bank, a).downrange_m; }, alpha,
+                   cfg_.com_alpha_min_rad, cfg_.com_alpha_max_rad, kAlphaProbeRad,
+                   5.0 * kDegToRad, kRangeToleranceM, budget, -1.0);
+    com_alpha_ = alpha;
+  }
+  if (cfg_.programme_bank) {
+    const double level_cross = predict(0.0, alpha).crossrange_m;
+    if (std::abs(level_cross) < cfg_.programme_bank_deadband_m) {
+      bank = 0.0;
+    } else {
+      // Bank to the right moves the landing point to the right.
+      bank = secant([&](double b) { return predict(b, alpha).crossrange_m; }, programme_bank_,
+                    -cfg_.programme_bank_max_rad, cfg_.programme_bank_max_rad, kBankProbeRad,
+                    20.0 * kDegToRad, kCrossToleranceM, budget, 1.0);
+    }
+    programme_bank_ = bank;
+  }
+  cmd_.bank_rad = bank;
+  cmd_.alpha_rad = alpha;
+  cmd_.prediction = predict(bank, alpha);
+}
+
+void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& frames,
+                                  const GroundTarget& target, double dt_s) {
+  const double h = nav.geo.alt_m - target.elevation_m;
+  const double chute_now = h - edl::kBackflipAboveChuteM;
+  if (chute_now > cfg_.trigger_max_chute_agl_m) return;
+  bool fire = chute_now <= cfg_.trigger_min_chute_agl_m;
+  double chute_agl = std::max(chute_now, 0.0);
+  if (!fire) {
+    EntryPredictorConfig c = predictor_config(nav, cmd_.bank_rad, cmd_.bank_rad, cmd_.alpha_rad);
+    c.chute_agl_m = chute_now;
+    const EntryPrediction p = predict_entry(nav, frames, target, c);
+    const mars::OnboardExponentialAtmosphere air;
+    const double rho = air.density_kgm3(target.elevation_m + chute_now) * density_scale_;
+    const double q = 0.5 * rho * p.chute_speed_mps * p.chute_speed_mps;
+    const double mach = p.chute_speed_mps / cfg_.onboard_speed_of_sound_mps;
+    const bool safe = mach <= cfg_.trigger_max_mach && mach >= cfg_.trigger_min_mach &&
+                      q <= cfg_.trigger_max_dynamic_pressure_pa;
+    const double dr = p.downrange_m;
+    if (safe && dr >= 0.0) {
+      fire = true;
+    } else if (safe && trigger_prev_t_ >= 0.0 && nav.t_s > trigger_prev_t_) {
+      // The release point sweeps toward the target as we descend: if it will get there before
+      // the next call, pick the height where it does, so that a slow caller is not late.
+      const double rate = (dr - trigger_prev_dr_) / (nav.t_s - trigger_prev_t_);
+      if (rate > 0.0) {
+        const double t_cross = -dr / rate;
+        if (t_cross < dt_s) {
+          const Vec3 up = nav.r_N.normalized();
+          const double climb = nav.v_N.dot(up);
+          chute_agl = chute_now + climb * t_cross;
+          fire = true;
+        }
+      }
+    }
+    trigger_prev_t_ = nav.t_s;
+    trigger_prev_dr_ = dr;
+  }
+  if (fire) {
+    triggered_ = true;
+    cmd_.chute_agl_m = std::clamp(chute_agl, 0.0, cfg_.trigger_max_chute_agl_m);
+    if (h <= cmd_.chute_agl_m + edl::kBackflipAboveChuteM) flip_start_s_ = nav.t_s;
+  }
+}
+
+EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& frames,
+                                   const GroundTarget& target, double dt_s) {
+  if (!started_) {
+    started_ = true;
+    next_cycle_s_ = nav.t_s;
+    if (cfg_.range_trigger) cmd_.chute_agl_m = cfg_.trigger_min_chute_agl_m;
+  }
+  const double h = nav.geo.alt_m - target.elevation_m;
+  // The vehicle flips at chute height + 2500 m and opens the canopies at the chute height.
+  if (flip_start_s_ < 0.0 && h <= cmd_.chute_agl_m + edl::kBackflipAboveChuteM) flip_start_s_ = nav.t_s;
+  if (chute_start_s_ < 0.0 && flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m) chute_start_s_ = nav.t_s;
+
+  filter(nav, dt_s);
+
+  if (nav.t_s >= next_cycle_s_) {
+    next_cycle_s_ = nav.t_s + cfg_.guidance_period_s;
+    if (flip_start_s_ >= 0.0) {
+      // Past the back-flip there is nothing left to steer: keep the HUD's prediction fresh.
+      cmd_.bank_rad = 0.0;
+      cmd_.prediction =
+          predict_entry(nav, frames, target, predictor_config(nav, 0.0, 0.0, cmd_.alpha_rad));
+    } else if (cfg_.predictor_corrector) {
+      correct(nav, frames, target);
+    } else {
+      run_programmes(nav, frames, target);
+    }
+    // RCS programme: a zero-effort-miss law on the cross-range left at deployment, after which
+    // the canopies take the sideways velocity away.
+    cmd_.lateral_accel_mps2 = 0.0;
+    if (cfg_.programme_rcs && flip_start_s_ < 0.0 && cmd_.prediction.reached_chute) {
+      const double t_go = std::max(cmd_.prediction.time_to_chute_s, 5.0);
+      cmd_.lateral_accel_mps2 = std::clamp(-3.0 * cmd_.prediction.crossrange_m / (t_go * t_go),
+                                           -cfg_.rcs_max_accel_mps2, cfg_.rcs_max_accel_mps2);
+    }
+  }
+  cmd_.lateral_accel_N = Vec3::Zero();
+  if (cmd_.lateral_accel_mps2 != 0.0) {
+    const Vec3 va = air_velocity_N(nav);
+    const Vec3 vh = va.normalized();
+    const Vec3 up = nav.r_N.normalized();
+    const Vec3 up_perp = (up - up.dot(vh) * vh).normalized();
+    cmd_.lateral_accel_N = cmd_.lateral_accel_mps2 * vh.cross(up_perp);
+  }
+
+  if (cfg_.range_trigger && !triggered_ && flip_start_s_ < 0.0) range_trigger(nav, frames, target, dt_s);
+  if (!cfg_.range_trigger && !triggered_) cmd_.chute_agl_m = cfg_.nominal_chute_agl_m;
+  cmd_.deploy_chutes = flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m;
+  cmd_.density_scale = density_scale_;
+  cmd_.lift_scale = ld_scale_;
+  cmd_.range_triggered = triggered_;
+  return cmd_;
+}
+
+}  // namespace drm1

@@ -1,0 +1,132 @@
+// Entry guidance of the DRM1 lander: a numerical predictor-corrector on the bank angle (after
+// Lu's FNPEG) with bank reversals for cross-range, an in-flight density and L/D filter, a range
+// trigger for the parachutes, and the manual's simple programmes (CoM, bank, RCS).
+#pragma once
+
+#include "world/gnc/entry_predictor.hpp"
+#include "world/gnc/nav_state.hpp"
+#include "world/mars/frames.hpp"
+#include "world/math.hpp"
+
+namespace drm1 {
+
+struct EntryGuidanceConfig {
+  /// Trim angle of attack the predictor-corrector flies (the manual's nominal 40 deg).
+  double alpha_rad = 40.0 * kDegToRad;
+  /// Below the nominal trim the corrector may lower the angle of attack (raising L/D) when even
+  /// lift-up flight falls short; the aeroshell's CoM travel trims down to about 31 deg.
+  double alpha_min_rad = 32.0 * kDegToRad;
+  /// Bank magnitude at the back-flip end of the energy-linear profile; the corrector solves the
+  /// magnitude now. Kept well off zero so that reversals still steer sideways late in flight.
+  double bank_end_rad = 45.0 * kDegToRad;
+  double bank_max_rad = 120.0 * kDegToRad;
+  /// Corrector cycle; the range trigger and the filter run on every call.
+  double guidance_period_s = 1.0;
+  int max_predictions_per_cycle = 4;
+  /// The corrector stops re-solving this long before the predicted back-flip, where the range
+  /// no longer depends on bank and a secant would chase noise.
+  double freeze_before_flip_s = 10.0;
+  /// Reversal corridor on the predicted cross-range, narrowing linearly with air speed.
+  double corridor_at_3500_mps_m = 12000.0;
+  double corridor_at_1000_mps_m = 400.0;
+  /// Density / L/D filter: time constant, and the drag (m/s^2) below which it waits.
+  double filter_time_constant_s = 8.0;
+  double filter_min_drag_mps2 = 0.5;
+
+  /// Predictor-corrector on bank (false: the manual's programmes below, or lift-up flight).
+  bool predictor_corrector = true;
+  /// The manual's programmes: CoM nulls downrange by the angle of attack (30-50 deg), bank nulls
+  /// cross-range by a constant bank, RCS nulls cross-range with sideways translation.
+  bool programme_com = false;
+  bool programme_bank = false;
+  bool programme_rcs = false;
+  double com_alpha_min_rad = 30.0 * kDegToRad;
+  double com_alpha_max_rad = 50.0 * kDegToRad;
+  double programme_bank_max_rad = 60.0 * kDegToRad;
+  /// The manual's bank programme levels the lander once the cross-range is under 500 m.
+  double programme_bank_deadband_m = 500.0;
+  double rcs_max_accel_mps2 = 0.5;
+
+  /// Range trigger: the back-flip and parachutes start when the release point predicted for
+  /// "flip now" reaches the target, inside this band of chute height above the target ground,
+  /// this Mach band and below this dynamic pressure at deployment. Otherwise the nominal height.
+  bool range_trigger = true;
+  double nominal_chute_agl_m = 10000.0;
+  double trigger_min_chute_agl_m = 6000.0;
+  double trigger_max_chute_agl_m = 14000.0;
+  double trigger_max_mach = 6.0;
+  double trigger_min_mach = 1.5;
+  double trigger_max_dynamic_pressure_pa = 8000.0;
+  /// The flight software's speed of sound (its atmosphere has no temperature).
+  double onboard_speed_of_sound_mps = 225.0;
+};
+
+struct EntryCommand {
+  double bank_rad = 0.0;   // about the air-relative velocity, + = lift to the right
+  double alpha_rad = 0.0;  // trim angle of attack to set through the centre of mass
+  bool deploy_chutes = false;
+  /// Parachute height above the target ground: the range trigger's result, else nominal. The
+  /// back-flip starts 2500 m above it.
+  double chute_agl_m = 10000.0;
+  /// RCS programme: sideways acceleration request, + = to the right of the flight path, and the
+  /// same in N components.
+  double lateral_accel_mps2 = 0.0;
+  Vec3 lateral_accel_N = Vec3::Zero();
+  EntryPrediction prediction;  // with the commands above, for the HUD
+  // What the filter and the corrector hold now, for the HUD and for tests.
+  double density_scale = 1.0;
+  double lift_scale = 1.0;
+  bool range_triggered = false;
+  bool frozen = false;
+};
+
+class EntryGuidance {
+ public:
+  explicit EntryGuidance(EntryGuidanceConfig cfg = {});
+
+  /// One call per flight-software step (dt_s since the last call). Runs the filter every call,
+  /// the corrector every guidance period and the range trigger every call inside its band.
+  EntryCommand update(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target,
+                      double dt_s);
+
+  /// Forget the flight (a new entry).
+  void reset();
+
+  const EntryGuidanceConfig& config() const { return cfg_; }
+  EntryGuidanceConfig& config() { return cfg_; }
+  const EntryCommand& last_command() const { return cmd_; }
+
+ private:
+  struct Lever {
+    double bank_mag;
+    double alpha;
+  };
+  Lever lever(double p) const;
+  EntryPredictorConfig predictor_config(const NavState& nav, double bank_start, double bank_end,
+                                        double alpha) const;
+  void filter(const NavState& nav, double dt_s);
+  void correct(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target);
+  void run_programmes(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target);
+  void range_trigger(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target,
+                     double dt_s);
+  double corridor_m(double speed_mps) const;
+
+  EntryGuidanceConfig cfg_;
+  EntryCommand cmd_;
+  bool started_ = false;
+  double next_cycle_s_ = 0.0;
+  double lever_ = 0.0;     // the corrector's unknown: bank magnitude now, or alpha cut below 0
+  double bank_sign_ = 1.0;
+  double density_scale_ = 1.0;
+  double ld_scale_ = 1.0;
+  bool filter_started_ = false;
+  bool triggered_ = false;
+  double trigger_prev_t_ = -1.0;
+  double trigger_prev_dr_ = 0.0;
+  double flip_start_s_ = -1.0;
+  double chute_start_s_ = -1.0;
+  double com_alpha_ = 40.0 * kDegToRad;
+  double programme_bank_ = 0.0;
+};
+
+}  // namespace drm1
