@@ -261,6 +261,7 @@ void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
   t.dynamic_pressure_pa = 0.5 * air.density_kgm3 * t.airspeed_mps * t.airspeed_mps;
   t.mach = t.airspeed_mps / std::max(air.speed_of_sound_mps, 1.0);
   t.acceleration_g = accel_nongrav_N.norm() / kG0;
+  t.accel_nongrav_N = accel_nongrav_N;
   if (t.acceleration_g > t.peak_g) {
     t.peak_g = t.acceleration_g;
     t.peak_g_t_s = mission_time_s();

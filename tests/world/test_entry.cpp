@@ -92,7 +92,7 @@ Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const V
   const AeroCoefficients c = biconic_coefficients(s.alpha);
   double cda = (1.0 - blend) * c.cd * kBiconicReferenceAreaM2 * m.drag_scale +
                blend * kFlippedDragAreaM2 * m.drag_scale;
-  if (s.chute) cda += edl::chute_drag_area_m2(t - s.chute_t0);
+  if (s.chute) cda += edl::chute_drag_area_m2(t - s.chute_t0) * (std::getenv("CHUTE_D") ? m.drag_scale : 1.0);
   const Vec3 up = r.normalized();
   const Vec3 up_perp = (up - up.dot(vh) * vh).normalized();
   const Vec3 right = vh.cross(up_perp);
@@ -412,26 +412,26 @@ GuidedRun fly_guided(const Scenario& s, const Dispersion& d, const EntryGuidance
                   [&](const NavState& n, double dt) {
                     run.last = g.update(n, s.frames, s.target, dt);
                     if (std::getenv("ENTRY_SCAN") && std::abs(n.t_s - std::atof(std::getenv("ENTRY_SCAN"))) < 0.05) {
-                      for (double p = -8.0; p <= 30.0; p += 2.0) {
+                      for (double u = -0.05; u <= 0.05; u += 0.005) {
                         EntryPredictorConfig c;
                         c.mass_kg = kMass;
-                        c.alpha_rad = p < 0 ? kAlpha + p * kDegToRad : kAlpha;
-                        c.bank_start_rad = p > 0 ? p * kDegToRad : 0.0;
+                        c.alpha_rad = u < 0 ? kAlpha + u * 27 * kDegToRad : kAlpha;
+                        c.bank_start_rad = u > 0 ? std::acos(1 - u) : 0.0;
                         c.bank_end_rad = 45 * kDegToRad;
                         c.lateral_lift = false;
                         c.density_scale = run.last.density_scale;
                         const EntryPrediction q = predict_entry(n, s.frames, s.target, c);
-                        std::printf("  p %5.1f dr %9.0f reached %d tchute %.0f steps %d\n", p, q.downrange_m, q.reached_chute, q.time_to_chute_s, q.steps);
+                        std::printf("  u %6.3f dr %9.0f reached %d tchute %.0f steps %d\n", u, q.downrange_m, q.reached_chute, q.time_to_chute_s, q.steps);
                       }
                     }
-                    if (std::getenv("ENTRY_TRACE") && std::fmod(n.t_s + 1e-6, 10.0) < 0.1)
+                    if (std::getenv("ENTRY_TRACE") && std::fmod(n.t_s + 1e-6, n.t_s > std::atof(std::getenv("ENTRY_TRACE")) ? 1.0 : 10.0) < 0.1)
                       std::printf("t %6.1f h %6.1f km v %5.0f bank %6.1f alpha %4.1f dr %8.0f cr %7.0f dens %.3f ld %.3f "
-                                  "chute %5.0f trig %d tflip %.0f\n",
+                                  "chute %5.0f trig %d tflip %.0f tdr %.0f\n",
                                   n.t_s, n.geo.alt_m / 1e3, (n.v_N - omega_N().cross(n.r_N)).norm(),
                                   run.last.bank_rad * kRadToDeg, run.last.alpha_rad * kRadToDeg,
                                   run.last.prediction.downrange_m, run.last.prediction.crossrange_m,
                                   run.last.density_scale, run.last.lift_scale, run.last.chute_agl_m,
-                                  run.last.range_triggered, run.last.prediction.time_to_flip_s);
+                                  run.last.range_triggered, run.last.prediction.time_to_flip_s, run.last.trigger_downrange_m);
                     return to_control(run.last);
                   },
                   0.1);
@@ -440,16 +440,47 @@ GuidedRun fly_guided(const Scenario& s, const Dispersion& d, const EntryGuidance
 }
 
 TEST(EntryGuidance, Diagnostics) {
-  const Scenario s = make_scenario(30e3, 5e3);
+  const Scenario s = make_scenario(std::getenv("ENTRY_LONG") ? std::atof(std::getenv("ENTRY_LONG")) : 30e3, 5e3);
   const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
   const RangeSplit u = split_range(start, s.target, s.unguided);
   std::printf("unguided: %.1f km long, %.1f km cross\n", u.downrange_m / 1e3, u.crossrange_m / 1e3);
-  const GuidedRun r = fly_guided(s, {}, {});
+  Dispersion d;
+  if (const char* e = std::getenv("ENTRY_DISP")) {
+    std::sscanf(e, "%lf,%lf,%lf,%lf,%lf,%lf", &d.density_scale, &d.noise_sigma, &d.lift_scale, &d.drag_scale,
+                &d.mass_scale, &d.dfpa_deg);
+  }
+  const GuidedRun r = fly_guided(s, d, {});
   const RangeSplit g = split_range(start, s.target, r.truth.release_geo);
   std::printf("guided: miss %.0f m (%.0f long, %.0f cross), chute at %.0f m, %.0f m/s, reversals %.0f, "
               "density %.3f, L/D %.3f\n",
               r.miss_m, g.downrange_m, g.crossrange_m, r.truth.deploy_agl_m, r.truth.chute_speed_mps,
               r.truth.bank_reversals, r.last.density_scale, r.last.lift_scale);
+}
+
+TEST(EntryGuidance, SweepDiagnostics) {
+  for (const double long_m : {30e3, -30e3}) {
+    const Scenario s = make_scenario(long_m, 5e3);
+    const std::vector<Dispersion> cases = {
+        {},
+        {1.2, 0.05, 11, 0.9, 1.1, 1.02, 0.25},
+        {0.8, 0.05, 12, 1.1, 0.9, 0.98, -0.25},
+        {1.2, 0.05, 13, 1.1, 0.9, 0.98, -0.25},
+        {0.8, 0.05, 14, 0.9, 1.1, 1.02, 0.25},
+        {1.0, 0.08, 15, 0.9, 0.9, 1.0, 0.0},
+        {1.1, 0.05, 16, 1.1, 1.1, 1.02, 0.1},
+        {0.9, 0.05, 17, 0.95, 1.05, 0.99, -0.1},
+    };
+    for (const Dispersion& d : cases) {
+      const GuidedRun r = fly_guided(s, d, {});
+      const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
+      const RangeSplit g = split_range(start, s.target, r.truth.release_geo);
+      std::printf("long %4.0f km rho %.2f L %.2f D %.2f m %.2f fpa %+.2f: miss %6.0f m (%6.0f, %6.0f) chute %5.0f m q %.0f Pa "
+                  "v %.0f reversals %.0f dens %.3f ld %.3f max g %.1f\n",
+                  long_m / 1e3, d.density_scale, d.lift_scale, d.drag_scale, d.mass_scale, d.dfpa_deg, r.miss_m,
+                  g.downrange_m, g.crossrange_m, r.truth.deploy_agl_m, 0.0, r.truth.chute_speed_mps,
+                  r.truth.bank_reversals, r.last.density_scale, r.last.lift_scale, r.truth.max_g);
+    }
+  }
 }
 
 }  // namespace

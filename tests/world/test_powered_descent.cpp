@@ -62,14 +62,16 @@ Vec3 turn_toward(const Vec3& from, const Vec3& to, double angle) {
   return Eigen::AngleAxisd(angle, axis.normalized()) * from;
 }
 
-double tilt_of(const Vec3& dir) { return std::acos(std::clamp(dir.z(), -1.0, 1.0)); }
+double tilt_of(const Vec3& dir) {
+  return std::acos(std::clamp(dir.z(), -1.0, 1.0));
+}
 
 // The truth model: point mass, flat ground, drag on the air-relative velocity, the thrust axis
 // following the command through a 1 s first-order lag with a 15 deg/s rate limit, the nose
 // through a 10 deg/s rate limit. The flight computer's mass estimate integrates nominal flow.
 // Called after each guidance cycle; the pilot's hand on the switches.
-using Hook = std::function<void(PoweredDescentGuidance&, const Vec3& r_H,
-                                const PoweredDescentCommand&)>;
+using Hook =
+    std::function<void(PoweredDescentGuidance&, const Vec3& r_H, const PoweredDescentCommand&)>;
 
 Result fly(const Case& c, PoweredDescentGuidance& gd, const Hook& hook = {}) {
   Result res;
@@ -80,8 +82,8 @@ Result fly(const Case& c, PoweredDescentGuidance& gd, const Hook& hook = {}) {
   double prop = c.prop_kg;
   double heading = c.heading0_rad;
   Vec3 axis(std::sin(c.tilt0_rad), 0.0, std::cos(c.tilt0_rad));
-  Vec3 accel_meas = -0.5 * kRho * edl::kLanderDragAreaM2 * (v - c.wind_H).norm() *
-                    (v - c.wind_H) / m;
+  Vec3 accel_meas =
+      -0.5 * kRho * edl::kLanderDragAreaM2 * (v - c.wind_H).norm() * (v - c.wind_H) / m;
   const double isp_true = edl::kHoverIspS * (1.0 + c.isp_error);
   char last_stage = 0;
   for (double t = 0.0; t < c.max_time_s; t += kDt) {
@@ -108,10 +110,12 @@ Result fly(const Case& c, PoweredDescentGuidance& gd, const Hook& hook = {}) {
     }
 
     const double lag_step = std::acos(std::clamp(axis.dot(cmd.thrust_dir_H), -1.0, 1.0)) * kDt;
-    axis = turn_toward(axis, cmd.thrust_dir_H.normalized(),
-                       std::min(lag_step, 15.0 * kDegToRad * kDt)).normalized();
+    axis =
+        turn_toward(axis, cmd.thrust_dir_H.normalized(), std::min(lag_step, 15.0 * kDegToRad * kDt))
+            .normalized();
     const double dh = wrap_pi(cmd.heading_rad - heading);
-    heading = wrap_two_pi(heading + std::clamp(dh, -10.0 * kDegToRad * kDt, 10.0 * kDegToRad * kDt));
+    heading =
+        wrap_two_pi(heading + std::clamp(dh, -10.0 * kDegToRad * kDt, 10.0 * kDegToRad * kDt));
 
     const double throttle = cmd.engines_on ? cmd.throttle : 0.0;
     double thrust = throttle * kMaxThrustN * (1.0 + c.thrust_error);
@@ -158,8 +162,9 @@ Vec3 horizontal(double magnitude, double bearing_deg) {
 
 TEST(PoweredDescent, NominalLandsOnTarget) {
   const Result r = fly(Case{});
-  std::printf("nominal: ignition %.0f m, miss %.2f m, vz %.2f m/s, vh %.3f m/s, prop left %.0f kg\n",
-              r.ignition_alt_m, r.miss_m, r.vz_mps, r.vh_mps, r.prop_left_kg);
+  std::printf(
+      "nominal: ignition %.0f m, miss %.2f m, vz %.2f m/s, vh %.3f m/s, prop left %.0f kg\n",
+      r.ignition_alt_m, r.miss_m, r.vz_mps, r.vh_mps, r.prop_left_kg);
   ASSERT_TRUE(r.touched_down);
   EXPECT_LT(r.miss_m, 2.0);
   EXPECT_LE(r.vz_mps, 1.0);
@@ -232,10 +237,16 @@ TEST(PoweredDescent, DispersionSweepLandsSafely) {
           c.heading0_rad = g.speed_bearing_deg * kDegToRad;
           const Result r = fly(c);
           ++runs;
-          if (std::getenv("PD_VERBOSE")) std::printf("hab %d te %+.2f ie %+.2f off %4.0f@%3.0f v %2.0f@%3.0f w %2.0f: ign %5.0f miss %7.2f vz %5.2f vh %5.2f prop %6.0f\n", habitat, te, ie, g.offset_m, g.offset_bearing_deg, g.speed_mps, g.speed_bearing_deg, g.wind_mps, r.ignition_alt_m, r.miss_m, r.vz_mps, r.vh_mps, r.prop_left_kg);
-          SCOPED_TRACE(testing::Message() << "habitat " << habitat << " thrust " << te << " isp "
-                                          << ie << " offset " << g.offset_m << " speed "
-                                          << g.speed_mps << " wind " << g.wind_mps);
+          if (std::getenv("PD_VERBOSE")) {  // one line per run, for tuning
+            std::printf(
+                "hab %d thrust %+.2f isp %+.2f off %4.0f@%3.0f v %2.0f@%3.0f wind %2.0f: "
+                "ign %5.0f miss %6.2f vz %4.2f vh %5.3f prop %6.0f\n",
+                habitat, te, ie, g.offset_m, g.offset_bearing_deg, g.speed_mps, g.speed_bearing_deg,
+                g.wind_mps, r.ignition_alt_m, r.miss_m, r.vz_mps, r.vh_mps, r.prop_left_kg);
+          }
+          SCOPED_TRACE(testing::Message()
+                       << "habitat " << habitat << " thrust " << te << " isp " << ie << " offset "
+                       << g.offset_m << " speed " << g.speed_mps << " wind " << g.wind_mps);
           ASSERT_TRUE(r.touched_down);
           EXPECT_LT(r.miss_m, 10.0);
           EXPECT_LE(r.vz_mps, 1.0);
@@ -253,9 +264,10 @@ TEST(PoweredDescent, DispersionSweepLandsSafely) {
       }
     }
   }
-  std::printf("sweep of %d: worst miss %.2f m, worst vz %.2f m/s, worst vh %.3f m/s, "
-              "min propellant left: habitat %.0f kg, cargo %.0f kg\n",
-              runs, worst_miss, worst_vz, worst_vh, min_prop_hab, min_prop_cargo);
+  std::printf(
+      "sweep of %d: worst miss %.2f m, worst vz %.2f m/s, worst vh %.3f m/s, "
+      "min propellant left: habitat %.0f kg, cargo %.0f kg\n",
+      runs, worst_miss, worst_vz, worst_vh, min_prop_hab, min_prop_cargo);
 }
 
 TEST(PoweredDescent, P1AloneHoldsTheSetDescentRate) {
@@ -360,16 +372,17 @@ TEST(PoweredDescent, PilotTakesOverWithTheActiveProgrammes) {
   PoweredDescentGuidance gd;
   bool handed_over = false;
   bool flags_kept = false;
-  const Result r = fly(Case{}, gd, [&](PoweredDescentGuidance& g, const Vec3& r_H,
-                                       const PoweredDescentCommand& cmd) {
-    if (!handed_over && cmd.stage == 'E' && r_H.z() < 300.0) {
-      g.set_autopilot(false);
-      handed_over = true;
-    } else if (handed_over && !flags_kept) {
-      // The autopilot's stage E programmes carry on under the pilot.
-      flags_kept = cmd.p1 && !cmd.p2 && cmd.p3 && cmd.p4 && cmd.engines_on;
-    }
-  });
+  const Result r =
+      fly(Case{}, gd,
+          [&](PoweredDescentGuidance& g, const Vec3& r_H, const PoweredDescentCommand& cmd) {
+            if (!handed_over && cmd.stage == 'E' && r_H.z() < 300.0) {
+              g.set_autopilot(false);
+              handed_over = true;
+            } else if (handed_over && !flags_kept) {
+              // The autopilot's stage E programmes carry on under the pilot.
+              flags_kept = cmd.p1 && !cmd.p2 && cmd.p3 && cmd.p4 && cmd.engines_on;
+            }
+          });
   EXPECT_TRUE(handed_over);
   EXPECT_TRUE(flags_kept);
   ASSERT_TRUE(r.touched_down);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -20,9 +21,10 @@ namespace {
 constexpr double kMarsG = 3.71;
 constexpr double kIsidisLon = 85.891 * kDegToRad;
 constexpr double kIsidisLat = 2.590 * kDegToRad;
-// Southern highlands, far from every site: natural relief, so the heightfield is not flat.
-constexpr double kRoughLon = 30.0 * kDegToRad;
-constexpr double kRoughLat = -20.0 * kDegToRad;
+// The west flank of Olympus Mons, far from every site's plains: a ~7 deg slope, so neither the
+// heightfield nor a landing on it is flat.
+constexpr double kRoughLon = -136.0 * kDegToRad;
+constexpr double kRoughLat = 18.65 * kDegToRad;
 constexpr double kDt = 0.02;
 
 // The 72 t lander of the brief: four feet 2.5 m out on each axis and 3 m below the CoM, a hull
@@ -127,7 +129,7 @@ TEST(SurfaceContact, HeightfieldIsTheTerrain) {
     }
   }
   // Not a flat pad: the test would prove nothing there.
-  EXPECT_GT(relief, 0.5);
+  EXPECT_GT(relief, 10.0);
   Lcg rng{11};
   for (int k = 0; k < 500; ++k) {
     const double x = 299.0 * rng.next() - 149.5;
@@ -236,29 +238,46 @@ TEST(SurfaceContact, TiltedDropTipsOntoHull) {
   EXPECT_LT(rep.feet_in_contact, 4);
 }
 
-// Touching down at 10 m/s across the ground, it slides and friction stops it.
+// A low sled (feet 1 m below the CoM, 2.5 m out) touching down at 10 m/s across the ground
+// slides and friction stops it. (The lander of the brief, with friction 0.8 x 3 m of leg
+// height against 2.5 m of half base, is within 4% of tipping while it slides, and a
+// touchdown at 10 m/s does tip it: a crash, as it would be.)
 TEST(SurfaceContact, SlidingTouchdownStopsByFriction) {
   SurfaceContact sc(kIsidisLon, kIsidisLat);
-  const ContactBodyShape shape = lander();
-  const int id = sc.add_body(shape, above_ground(sc, -60.0, 0.0, 0.05, {10.0, 0.0, -1.0}));
-  run(sc, 1.0, gravity({shape.mass_kg}));
-  EXPECT_GT(sc.state(id).v_L.x(), 5.0);  // still sliding
-  EXPECT_GE(sc.report(id).feet_in_contact, 2);
-  run(sc, 9.0, gravity({shape.mass_kg}));
+  ContactBodyShape sled;
+  sled.mass_kg = 72000.0;
+  sled.inertia_B = Vec3(2.0e5, 2.0e5, 3.5e5).asDiagonal();
+  sled.feet_B = {{2.5, 2.5, 1.0}, {2.5, -2.5, 1.0}, {-2.5, 2.5, 1.0}, {-2.5, -2.5, 1.0}};
+  sled.hull_half_extents_B = {2.5, 2.5, 0.5};
+  ContactBodyState s0;
+  s0.r_L = {-60.0, 0.0, sc.ground_height_L(-60.0, 0.0) + 1.05};
+  s0.v_L = {10.0, 0.0, -1.0};
+  s0.q_LB = upright();
+  const int id = sc.add_body(sled, s0);
+  const auto f = gravity({sled.mass_kg});
+  run(sc, 1.0, f);
+  const ContactBodyState s1 = sc.state(id);
+  EXPECT_GT(s1.v_L.x(), 5.0);  // still sliding
+  EXPECT_EQ(sc.report(id).feet_in_contact, 4);
+  // Sliding, friction decelerates it at 0.8 g.
+  run(sc, 1.0, f);
+  EXPECT_NEAR(s1.v_L.x() - sc.state(id).v_L.x(), 0.8 * kMarsG * 1.0, 0.05);
+  run(sc, 8.0, f);
   const ContactBodyState s = sc.state(id);
   const ContactReport rep = sc.report(id);
   EXPECT_LT(s.v_L.norm(), 0.01);
   EXPECT_TRUE(rep.resting);
   EXPECT_FALSE(rep.hull_touched);
-  EXPECT_LT(rep.tilt_rad, 2.0 * kDegToRad);
-  // Coulomb friction at 0.8 g_Mars stops 10 m/s in 17 m.
+  EXPECT_LT(rep.tilt_rad, 1.0 * kDegToRad);
+  // From 10 m/s at 0.8 g: 16.8 m, a little less for the extra friction of the touchdown.
   const double slide = s.r_L.x() + 60.0;
-  EXPECT_GT(slide, 10.0);
-  EXPECT_LT(slide, 22.0);
-  EXPECT_NEAR(s.r_L.y(), 0.0, 0.5);
+  EXPECT_GT(slide, 12.0);
+  EXPECT_LT(slide, 17.0);
+  EXPECT_NEAR(s.r_L.y(), 0.0, 0.01);
 }
 
-// On real relief the lander comes to rest on all four feet, tilted no more than the ground.
+// On a 7 deg slope the lander comes to rest on all four feet, tilted as the ground is, and
+// friction holds it there.
 TEST(SurfaceContact, SettlesOnSlopingGround) {
   SurfaceContact sc(kRoughLon, kRoughLat);
   const ContactBodyShape shape = lander();
@@ -268,11 +287,18 @@ TEST(SurfaceContact, SettlesOnSlopingGround) {
   const ContactBodyState s = sc.state(id);
   EXPECT_TRUE(rep.resting);
   EXPECT_EQ(rep.feet_in_contact, 4);
+  EXPECT_FALSE(rep.hull_touched);
   const mars::Geo g = mars::geo_from_fixed(sc.local_to_fixed(s.r_L));
   const double slope = mars::terrain_slope_rad(g.lon_rad, g.lat_rad);
+  ASSERT_GT(slope, 5.0 * kDegToRad);
   EXPECT_LT(rep.tilt_rad, slope + 2.0 * kDegToRad);
+  EXPECT_GT(rep.tilt_rad, slope - 2.0 * kDegToRad);
   EXPECT_NEAR(height_above_ground(sc, s.r_L), 3.0, 0.5);
   EXPECT_LT(s.v_L.norm(), 0.01);
+  // Held by friction, not creeping downhill.
+  const Vec3 r0 = s.r_L;
+  run(sc, 2.0, gravity({shape.mass_kg}));
+  EXPECT_LT((sc.state(id).r_L - r0).norm(), 0.005);
 }
 
 // Same inputs, same bits: two worlds, two bodies each (one with a torque), compared exactly.
@@ -392,6 +418,15 @@ TEST(SurfaceContact, RejectsBadInput) {
   shape.hull_half_extents_B.setZero();
   EXPECT_THROW(sc.add_body(shape, {}), std::invalid_argument);
   EXPECT_THROW(sc.step(0.0, {}), std::invalid_argument);
+  ContactBodyState bad;
+  bad.v_L.x() = std::nan("");
+  EXPECT_THROW(sc.add_body(lander(), bad), std::invalid_argument);
+  const int id = sc.add_body(lander(), {});
+  EXPECT_THROW(sc.set_body_state(id, bad), std::invalid_argument);
+  auto f = gravity({lander().mass_kg});
+  f[0].second.y() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(sc.step(kDt, f), std::invalid_argument);
+  EXPECT_TRUE(sc.state(id).r_L.allFinite());
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "world/gnc/nav_modes.hpp"
+#include "world/gnc/powered_descent.hpp"
 #include "world/mars/constants.hpp"
 #include "world/physics/orbit.hpp"
 #include "world/vessels/drm1_edl_figures.hpp"
@@ -30,7 +31,8 @@ std::string_view EdlAutopilot::phase_name(Phase p) {
   return "Off";
 }
 
-EdlAutopilot::EdlAutopilot(Drm1Lander& lander) : lander_(lander) {}
+EdlAutopilot::EdlAutopilot(Drm1Lander& lander)
+    : lander_(lander), descent_(std::make_unique<PoweredDescentGuidance>()) {}
 EdlAutopilot::~EdlAutopilot() = default;
 
 double EdlAutopilot::chute_agl_m() const { return edl::kNominalChuteAglM + chute_offset_m_; }
@@ -41,8 +43,8 @@ KeyResult EdlAutopilot::adjust_chute_altitude(double delta_m) {
 }
 
 KeyResult EdlAutopilot::adjust_descent_rate(double delta_mps) {
-  descent_rate_set_mps_ = std::clamp(descent_rate_set_mps_ + delta_mps, 0.5, 50.0);
-  return KeyResult::ok();
+  descent_->step_descent_rate(delta_mps > 0 ? 1 : -1);
+  return KeyResult::ok("descent rate set " + std::to_string(descent_->descent_rate()) + " m/s");
 }
 
 NavState EdlAutopilot::navigate(StepContext& ctx) const {
@@ -128,7 +130,18 @@ KeyResult EdlAutopilot::toggle_programme(int n, StepContext&) {
     *p = !*p;
     return KeyResult::ok();
   }
-  return KeyResult::refused("powered-descent programmes arrive with the descent guidance");
+  if (n < 1 || n > 4) return KeyResult::refused("programmes are 1 to 4");
+  // The pilot takes the programmes: the autopilot lets go of the descent.
+  auto& p = last_programmes_;
+  if (descent_->autopilot()) p[0] = p[1] = p[2] = p[3] = false;
+  p[n - 1] = !p[n - 1];
+  descent_->set_autopilot(false);
+  descent_->set_programmes(p[0], p[1], p[2], p[3]);
+  // Built piecewise: GCC 12 warns falsely (-Wrestrict) on the chained form.
+  std::string msg = "P";
+  msg += std::to_string(n);
+  msg += p[n - 1] ? " on" : " off";
+  return KeyResult::ok(msg);
 }
 
 void EdlAutopilot::plan_deorbit(StepContext&) {
@@ -146,6 +159,7 @@ double EdlAutopilot::max_coast_step_s() const {
 
 void EdlAutopilot::on_touchdown() {
   phase_ = Phase::Landed;
+  descent_->notify_touchdown();
   lander_.set_group_level(ThrusterGroup::Hover, 0.0);
   lander_.set_attitude_command(std::nullopt);
 }
@@ -153,6 +167,53 @@ void EdlAutopilot::on_touchdown() {
 void EdlAutopilot::update(StepContext& ctx) {
   nav_ = navigate(ctx);
   if (engaged_) sequence(ctx);
+  // Powered descent runs once the lander is free, under the autopilot or the pilot's programmes.
+  if (lander_.aeroshell() == AeroshellState::Released && !lander_.landed() &&
+      (engaged_ || !descent_->autopilot()))
+    fly_powered_descent(ctx);
+}
+
+void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
+  if (!target_) target_ = lander_.ground_target(ctx.world);
+  const GroundTarget tgt = target_.value_or(GroundTarget{nav_.geo.lon_rad, nav_.geo.lat_rad,
+                                                          nav_.geo.alt_m - nav_.agl_m});
+  const double R = mars::kReferenceRadiusM;
+  PoweredDescentInput in;
+  // Relative to the target in its local horizon; "up" is the height of the feet above the
+  // target's ground, from the navigated altitude and the target's known elevation.
+  in.r_H = Vec3((nav_.geo.lat_rad - tgt.lat_rad) * R,
+                wrap_pi(nav_.geo.lon_rad - tgt.lon_rad) * std::cos(tgt.lat_rad) * R,
+                nav_.geo.alt_m - tgt.elevation_m - lander_.contact_height_m());
+  in.v_H = nav_.v_surface_H;
+  in.mass_kg = nav_.mass_kg;
+  in.max_thrust_n = edl::kHoverEngineCount * edl::kHoverEngineThrustN;
+  in.isp_s = edl::kHoverIspS;
+  in.g_mps2 = mars::kGM / nav_.r_N.squaredNorm();
+  const Mat3 H_N = ctx.world.frames().R_NP(nav_.mjd) * mars::R_PH(nav_.geo.lon_rad, nav_.geo.lat_rad);
+  in.accel_meas_H = H_N.transpose() * lander_.telemetry().accel_nongrav_N;
+  const Vec3 nose_H = H_N.transpose() * (nav_.q_NB * Vec3::UnitX());
+  in.heading_rad = std::atan2(nose_H.y(), nose_H.x());
+  in.t_s = nav_.t_s;
+  const PoweredDescentCommand cmd = descent_->update(in, ctx.dt_s);
+
+  if (cmd.engines_on && !engines_lit_) {
+    engines_lit_ = true;
+    event(ctx, "engines_ignite");
+    phase_ = Phase::PoweredDescent;
+  }
+  if (!lander_.engine_doors_open()) lander_.set_engine_doors(true);
+  lander_.set_group_level(ThrusterGroup::Hover, cmd.engines_on ? cmd.throttle : 0.0);
+  // Engines (body -z) along the commanded thrust, nose on the commanded heading.
+  const Vec3 z_N = -(H_N * cmd.thrust_dir_H).normalized();
+  Vec3 x_N = H_N * Vec3(std::cos(cmd.heading_rad), std::sin(cmd.heading_rad), 0.0);
+  x_N = (x_N - x_N.dot(z_N) * z_N).normalized();
+  Mat3 m;
+  m.col(0) = x_N;
+  m.col(1) = z_N.cross(x_N);
+  m.col(2) = z_N;
+  lander_.set_nav_mode(NavMode::None);
+  lander_.set_attitude_command(Quat(m).normalized());
+  last_command_ = cmd;
 }
 
 void EdlAutopilot::sequence(StepContext& ctx) {

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "world/gnc/nav_state.hpp"
+#include "world/gnc/powered_descent.hpp"
 #include "world/vessels/keys.hpp"
 
 namespace drm1 {
@@ -58,6 +59,8 @@ class EdlAutopilot {
   double chute_agl_m() const;
   double chute_offset_m() const { return chute_offset_m_; }
   const NavState& nav() const { return nav_; }
+  const PoweredDescentGuidance& descent_guidance() const { return *descent_; }
+  const std::optional<PoweredDescentCommand>& descent_command() const { return last_command_; }
   bool deorbit_program_active() const { return deorbit_active_; }
   double burn_time_s() const { return burn_time_s_; }
 
@@ -67,6 +70,7 @@ class EdlAutopilot {
   void event(StepContext& ctx, std::string_view name);
   void enter(Phase p) { phase_ = p; }
   void plan_deorbit(StepContext& ctx);
+  void fly_powered_descent(StepContext& ctx);
 
   Drm1Lander& lander_;
   bool engaged_ = false;
@@ -76,10 +80,12 @@ class EdlAutopilot {
   bool deorbit_active_ = false;
   double burn_time_s_ = -1.0;
   double chute_offset_m_ = 0.0;
-  double descent_rate_set_mps_ = 2.0;
   bool prog_com_ = true, prog_bank_ = true, prog_rcs_ = false;  // entry programmes
   bool engines_lit_ = false;
   double next_guidance_s_ = 0.0;
+  std::unique_ptr<PoweredDescentGuidance> descent_;
+  bool last_programmes_[4] = {false, false, false, false};
+  std::optional<PoweredDescentCommand> last_command_;
 };
 
 }  // namespace drm1

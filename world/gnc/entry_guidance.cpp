@@ -17,9 +17,18 @@ namespace {
 // A solution this close is as good as the models behind it.
 constexpr double kRangeToleranceM = 30.0;
 constexpr double kCrossToleranceM = 30.0;
+// The corrector's unknown u is the bank now (u >= the least bank) or, below that, a cut in the
+// angle of attack of this much per radian of u. With the energy-linear profile the range falls by about
+// 1.3-1.8 km per degree of bank near zero and by 20-40 km per degree of trim, so this ratio keeps
+// the slope nearly the same on both sides of zero, where the secant crosses over.
+constexpr double kAlphaPerLever = 0.05;
 // First secant probe, and the most one iteration may move the unknown.
-constexpr double kLeverProbeRad = 4.0 * kDegToRad;
-constexpr double kMaxLeverMoveRad = 25.0 * kDegToRad;
+constexpr double kLeverProbe = 4.0 * kDegToRad;
+constexpr double kMaxLeverMove = 30.0 * kDegToRad;
+// A terminal reversal must gain at least this much cross-range to be worth a roll.
+constexpr double kReversalHysteresisM = 150.0;
+// Guidance starts once drag is this strong in its own model, if no accelerometer speaks first.
+constexpr double kModelDragToStartMps2 = 1.0;
 constexpr double kAlphaProbeRad = 1.0 * kDegToRad;
 constexpr double kBankProbeRad = 5.0 * kDegToRad;
 // The filter's estimates stay within what a sane atmosphere and aeroshell could be.
@@ -73,29 +82,51 @@ void EntryGuidance::reset() {
   cmd_.chute_agl_m = cfg_.nominal_chute_agl_m;
   started_ = false;
   next_cycle_s_ = 0.0;
-  lever_ = 0.0;
+  lever_ = cfg_.bank_min_rad;
   bank_sign_ = 1.0;
   density_scale_ = 1.0;
   ld_scale_ = 1.0;
   filter_started_ = false;
+  model_drag_ = 0.0;
+  sign_chosen_ = false;
   triggered_ = false;
   flip_start_s_ = -1.0;
   chute_start_s_ = -1.0;
+  flip_bank_ = 0.0;
+  terminal_started_ = false;
+  terminal_bank_ = 0.0;
+  terminal_energy_ = 0.0;
+  terminal_signed_ = 0.0;
   com_alpha_ = cfg_.alpha_rad;
   programme_bank_ = 0.0;
   trigger_prev_t_ = -1.0;
   trigger_prev_dr_ = 0.0;
 }
 
-EntryGuidance::Lever EntryGuidance::lever(double p) const {
-  if (p >= 0.0) return {p, cfg_.alpha_rad};
-  return {0.0, cfg_.alpha_rad + p};
+EntryGuidance::Lever EntryGuidance::lever(double u) const {
+  // Below the least bank the range grows by trim instead, so that reversals keep some
+  // side-force to steer with however far the target is.
+  const double least = cfg_.bank_min_rad;
+  if (u >= least) return {std::min(u, cfg_.bank_max_rad), cfg_.alpha_rad};
+  return {least, std::max(cfg_.alpha_rad - (least - u) * kAlphaPerLever, cfg_.alpha_min_rad)};
 }
 
 double EntryGuidance::corridor_m(double speed_mps) const {
-  const double f = (speed_mps - 1000.0) / 2500.0;
-  const double c = cfg_.corridor_at_1000_mps_m + f * (cfg_.corridor_at_3500_mps_m - cfg_.corridor_at_1000_mps_m);
-  return std::max(c, cfg_.corridor_at_1000_mps_m);
+  const double f = std::clamp((speed_mps - cfg_.corridor_low_speed_mps) /
+                                  (cfg_.corridor_high_speed_mps - cfg_.corridor_low_speed_mps),
+                              0.0, 1.0);
+  return cfg_.corridor_low_m + f * (cfg_.corridor_high_m - cfg_.corridor_low_m);
+}
+
+double EntryGuidance::measured_bank_rad(const NavState& nav) {
+  // The lift is the body y axis crossed with the flow (the aeroshell's convention).
+  const Vec3 vh = air_velocity_N(nav).normalized();
+  const Vec3 up = nav.r_N.normalized();
+  Vec3 up_perp = up - up.dot(vh) * vh;
+  if (up_perp.norm() < 1e-9) return 0.0;
+  up_perp.normalize();
+  const Vec3 lift = (nav.q_NB * Vec3::UnitY()).cross(vh);
+  return std::atan2(lift.dot(vh.cross(up_perp)), lift.dot(up_perp));
 }
 
 EntryPredictorConfig EntryGuidance::predictor_config(const NavState& nav, double bank_start,
@@ -125,7 +156,6 @@ void EntryGuidance::filter(const NavState& nav, double dt_s) {
   if (speed < 10.0 || nav.mass_kg <= 0.0) return;
   const Vec3 vh = va / speed;
   const double drag = -a_N.dot(vh);
-  if (!(drag >= cfg_.filter_min_drag_mps2)) return;  // also: no accelerometer data at all
   const double lift = (a_N + drag * vh).norm();
   // The model is evaluated at the angle of attack the vehicle actually flies (from attitude),
   // so a vehicle held level above the trim-release altitude is judged fairly.
@@ -134,6 +164,8 @@ void EntryGuidance::filter(const NavState& nav, double dt_s) {
   const mars::OnboardExponentialAtmosphere air;
   const double q = 0.5 * air.density_kgm3(nav.geo.alt_m) * speed * speed;
   const double drag_model = q * kBiconicReferenceAreaM2 * k.cd / nav.mass_kg;
+  model_drag_ = drag_model;
+  if (!(drag >= cfg_.filter_min_drag_mps2)) return;  // also: no accelerometer data at all
   if (drag_model <= 0.0) return;
   const double k_density = std::clamp(drag / drag_model, kMinDensityScale, kMaxDensityScale);
   const double model_ld = k.cl / k.cd;
@@ -153,6 +185,7 @@ void EntryGuidance::filter(const NavState& nav, double dt_s) {
 void EntryGuidance::correct(const NavState& nav, const mars::MarsFrames& frames,
                             const GroundTarget& target) {
   const double speed = air_velocity_N(nav).norm();
+  const double energy = 0.5 * speed * speed - mars::kGM / nav.r_N.norm();
   auto predict = [&](double p) {
     const Lever l = lever(p);
     EntryPredictorConfig c = predictor_config(nav, l.bank_mag, cfg_.bank_end_rad, l.alpha);
@@ -160,37 +193,95 @@ void EntryGuidance::correct(const NavState& nav, const mars::MarsFrames& frames,
     c.lateral_lift = false;
     return predict_entry(nav, frames, target, c);
   };
+  if (terminal_started_) {
+    terminal(nav, frames, target, energy);
+    return;
+  }
   EntryPrediction pred = predict(lever_);
-  cmd_.frozen = pred.reached_chute && pred.time_to_flip_s < cfg_.freeze_before_flip_s;
-  if (!cmd_.frozen) {
-    const double lo = -(cfg_.alpha_rad - cfg_.alpha_min_rad);
-    const double hi = cfg_.bank_max_rad;
-    bool first = true;
-    EntryPrediction last = pred;
-    auto range = [&](double p) {
-      // The first evaluation is the prediction already made at the warm start.
-      if (first) {
-        first = false;
-        return pred.downrange_m;
-      }
-      last = predict(p);
-      return last.downrange_m;
-    };
-    const double solved = secant(range, lever_, lo, hi, kLeverProbeRad, kMaxLeverMoveRad,
-                                 kRangeToleranceM, cfg_.max_predictions_per_cycle, -1.0);
-    if (solved != lever_) {
-      lever_ = solved;
-      pred = predict(lever_);
+  if (pred.reached_chute && pred.time_to_flip_s < cfg_.terminal_window_s) {
+    // From here the bank follows the profile last solved for, with no more re-solving: the
+    // range no longer depends much on it and the range trigger takes the downrange over.
+    terminal_started_ = true;
+    terminal_energy_ = energy;
+    terminal_bank_ = lever(lever_).bank_mag;
+    terminal(nav, frames, target, energy);
+    return;
+  }
+  const double lo = cfg_.bank_min_rad - (cfg_.alpha_rad - cfg_.alpha_min_rad) / kAlphaPerLever;
+  const double hi = cfg_.bank_max_rad;
+  bool first = true;
+  auto range = [&](double p) {
+    // The first evaluation is the prediction already made at the warm start.
+    if (first) {
+      first = false;
+      return pred.downrange_m;
     }
+    return predict(p).downrange_m;
+  };
+  const double solved = secant(range, lever_, lo, hi, kLeverProbe, kMaxLeverMove, kRangeToleranceM,
+                               cfg_.max_predictions_per_cycle, -1.0);
+  if (solved != lever_) {
+    lever_ = solved;
+    pred = predict(lever_);
   }
   // Lateral: reverse when the cross-range we would end with, lacking sideways lift from here
-  // on, leaves a corridor that narrows with speed.
-  const double y = pred.crossrange_m;
-  if (std::abs(y) > corridor_m(speed)) bank_sign_ = y > 0.0 ? -1.0 : 1.0;
+  // on, leaves a corridor that narrows with speed. The first cycle just picks the side that
+  // helps; no reversal starts that could not finish well before the back-flip.
   const Lever l = lever(lever_);
+  const double y = pred.crossrange_m;
+  const double want = y > 0.0 ? -1.0 : 1.0;
+  const double reversal_s = 2.0 * l.bank_mag / cfg_.bank_rate_rad_s;
+  const bool can_reverse = !pred.reached_chute || pred.time_to_flip_s > reversal_s + cfg_.reversal_margin_s;
+  if (!sign_chosen_) {
+    sign_chosen_ = true;
+    bank_sign_ = want;
+  } else if (std::abs(y) > corridor_m(speed) && want != bank_sign_ && can_reverse) {
+    bank_sign_ = want;
+  }
   cmd_.bank_rad = bank_sign_ * l.bank_mag;
   cmd_.alpha_rad = l.alpha;
   cmd_.prediction = pred;
+  cmd_.frozen = false;
+  cmd_.terminal = false;
+}
+
+void EntryGuidance::terminal(const NavState& nav, const mars::MarsFrames& frames,
+                             const GroundTarget& target, double energy) {
+  cmd_.frozen = true;
+  cmd_.terminal = true;
+  // The frozen energy-linear profile, from the magnitude at the freeze to the end magnitude.
+  const double e_end = entry_bank_profile_end_energy(target.elevation_m, cfg_.nominal_chute_agl_m);
+  const double span = terminal_energy_ - e_end;
+  const double f = span > 1.0 ? std::clamp((terminal_energy_ - energy) / span, 0.0, 1.0) : 1.0;
+  const double mag = terminal_bank_ + f * (cfg_.bank_end_rad - terminal_bank_);
+  const double alpha = lever(lever_).alpha;
+  // The side-force of the bank flown now lasts to the flip and through it, so a reversal this
+  // late swings the landing by kilometres. Instead the bank takes the signed value that nulls
+  // the cross-range, on full predictions that hold it through the flip, with its magnitude kept
+  // within a band about the profile's so that the vertical lift, and with it the downrange the
+  // range trigger must absorb, moves only a little.
+  const double lo_mag = std::max(mag - cfg_.terminal_bank_band_rad, 0.0);
+  const double hi_mag = std::min(mag + cfg_.terminal_bank_band_rad, 0.5 * kPi);
+  EntryPrediction last;
+  auto cross = [&](double b) {
+    last = predict_entry(nav, frames, target, predictor_config(nav, b, b, alpha));
+    return last.crossrange_m;
+  };
+  double start_bank = terminal_signed_ != 0.0 ? terminal_signed_ : bank_sign_ * mag;
+  double b = secant(cross, start_bank, -hi_mag, hi_mag, kBankProbeRad, kMaxLeverMove, kCrossToleranceM,
+                    cfg_.max_predictions_per_cycle, 1.0);
+  if (std::abs(b) < lo_mag) {
+    // The root lies in the band's gap about zero: take the edge on the side flown unless the
+    // other lands clearly closer, so that the bank does not chatter between the two.
+    const double here = cross(bank_sign_ * lo_mag), there = cross(-bank_sign_ * lo_mag);
+    b = (std::abs(there) < std::abs(here) - kReversalHysteresisM ? -bank_sign_ : bank_sign_) * lo_mag;
+  }
+  terminal_signed_ = b;
+  bank_sign_ = b < 0.0 ? -1.0 : 1.0;
+  const EntryPrediction keep = predict_entry(nav, frames, target, predictor_config(nav, b, b, alpha));
+  cmd_.bank_rad = b;
+  cmd_.alpha_rad = alpha;
+  cmd_.prediction = keep;
 }
 
 void EntryGuidance::run_programmes(const NavState& nav, const mars::MarsFrames& frames,
@@ -236,7 +327,9 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
   bool fire = chute_now <= cfg_.trigger_min_chute_agl_m;
   double chute_agl = std::max(chute_now, 0.0);
   if (!fire) {
-    EntryPredictorConfig c = predictor_config(nav, cmd_.bank_rad, cmd_.bank_rad, cmd_.alpha_rad);
+    // With the bank actually flown: the back-flip starts now, before any command could act.
+    const double bank = measured_bank_rad(nav);
+    EntryPredictorConfig c = predictor_config(nav, bank, bank, cmd_.alpha_rad);
     c.chute_agl_m = chute_now;
     const EntryPrediction p = predict_entry(nav, frames, target, c);
     const mars::OnboardExponentialAtmosphere air;
@@ -246,6 +339,7 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
     const bool safe = mach <= cfg_.trigger_max_mach && mach >= cfg_.trigger_min_mach &&
                       q <= cfg_.trigger_max_dynamic_pressure_pa;
     const double dr = p.downrange_m;
+    cmd_.trigger_downrange_m = dr;
     if (safe && dr >= 0.0) {
       fire = true;
     } else if (safe && trigger_prev_t_ >= 0.0 && nav.t_s > trigger_prev_t_) {
@@ -268,7 +362,11 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
   if (fire) {
     triggered_ = true;
     cmd_.chute_agl_m = std::clamp(chute_agl, 0.0, cfg_.trigger_max_chute_agl_m);
-    if (h <= cmd_.chute_agl_m + edl::kBackflipAboveChuteM) flip_start_s_ = nav.t_s;
+    if (h <= cmd_.chute_agl_m + edl::kBackflipAboveChuteM) {
+      flip_start_s_ = nav.t_s;
+      flip_bank_ = measured_bank_rad(nav);
+      cmd_.bank_rad = flip_bank_;
+    }
   }
 }
 
@@ -281,7 +379,10 @@ EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& 
   }
   const double h = nav.geo.alt_m - target.elevation_m;
   // The vehicle flips at chute height + 2500 m and opens the canopies at the chute height.
-  if (flip_start_s_ < 0.0 && h <= cmd_.chute_agl_m + edl::kBackflipAboveChuteM) flip_start_s_ = nav.t_s;
+  if (flip_start_s_ < 0.0 && h <= cmd_.chute_agl_m + edl::kBackflipAboveChuteM) {
+    flip_start_s_ = nav.t_s;
+    flip_bank_ = measured_bank_rad(nav);
+  }
   if (chute_start_s_ < 0.0 && flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m) chute_start_s_ = nav.t_s;
 
   filter(nav, dt_s);
@@ -289,12 +390,15 @@ EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& 
   if (nav.t_s >= next_cycle_s_) {
     next_cycle_s_ = nav.t_s + cfg_.guidance_period_s;
     if (flip_start_s_ >= 0.0) {
-      // Past the back-flip there is nothing left to steer: keep the HUD's prediction fresh.
-      cmd_.bank_rad = 0.0;
+      // Past the back-flip there is nothing left to steer: hold the bank the flip began with
+      // (the range trigger predicted with it) while the lift fades, and keep the HUD fresh.
+      cmd_.bank_rad = flip_bank_;
       cmd_.prediction =
-          predict_entry(nav, frames, target, predictor_config(nav, 0.0, 0.0, cmd_.alpha_rad));
+          predict_entry(nav, frames, target, predictor_config(nav, flip_bank_, flip_bank_, cmd_.alpha_rad));
     } else if (cfg_.predictor_corrector) {
-      correct(nav, frames, target);
+      // Wait for the air to be felt (or, lacking an accelerometer, for the model to expect it):
+      // predictions on the on-board model alone are least trustworthy high up.
+      if (filter_started_ || model_drag_ >= kModelDragToStartMps2) correct(nav, frames, target);
     } else {
       run_programmes(nav, frames, target);
     }

@@ -20,18 +20,29 @@ struct EntryGuidanceConfig {
   /// magnitude now. Kept well off zero so that reversals still steer sideways late in flight.
   double bank_end_rad = 45.0 * kDegToRad;
   double bank_max_rad = 120.0 * kDegToRad;
+  /// Least bank magnitude: short of the target the corrector lowers the trim instead of banking
+  /// less, so that the bank keeps some side-force for the cross-range.
+  double bank_min_rad = 20.0 * kDegToRad;
   /// Corrector cycle; the range trigger and the filter run on every call.
   double guidance_period_s = 1.0;
   int max_predictions_per_cycle = 4;
-  /// The corrector stops re-solving this long before the predicted back-flip, where the range
-  /// no longer depends on bank and a secant would chase noise.
-  double freeze_before_flip_s = 10.0;
-  /// Reversal corridor on the predicted cross-range, narrowing linearly with air speed.
-  double corridor_at_3500_mps_m = 12000.0;
-  double corridor_at_1000_mps_m = 400.0;
+  /// Reversal corridor on the predicted cross-range, narrowing linearly with air speed from
+  /// corridor_high_m at corridor_high_speed_mps to corridor_low_m at corridor_low_speed_mps.
+  double corridor_high_m = 10000.0;
+  double corridor_high_speed_mps = 3500.0;
+  double corridor_low_m = 300.0;
+  double corridor_low_speed_mps = 1400.0;
+  /// The vehicle's roll rate, to tell whether a reversal can end before the back-flip.
+  double bank_rate_rad_s = 10.0 * kDegToRad;
+  double reversal_margin_s = 5.0;
+  /// This close to the back-flip the corrector freezes its profile (the range trigger owns the
+  /// downrange from here) and the bank, within this band of magnitude about the profile's and of
+  /// either sign, nulls the cross-range.
+  double terminal_window_s = 40.0;
+  double terminal_bank_band_rad = 20.0 * kDegToRad;
   /// Density / L/D filter: time constant, and the drag (m/s^2) below which it waits.
   double filter_time_constant_s = 8.0;
-  double filter_min_drag_mps2 = 0.5;
+  double filter_min_drag_mps2 = 0.05;
 
   /// Predictor-corrector on bank (false: the manual's programmes below, or lift-up flight).
   bool predictor_corrector = true;
@@ -54,7 +65,7 @@ struct EntryGuidanceConfig {
   double nominal_chute_agl_m = 10000.0;
   double trigger_min_chute_agl_m = 6000.0;
   double trigger_max_chute_agl_m = 14000.0;
-  double trigger_max_mach = 6.0;
+  double trigger_max_mach = 7.0;
   double trigger_min_mach = 1.5;
   double trigger_max_dynamic_pressure_pa = 8000.0;
   /// The flight software's speed of sound (its atmosphere has no temperature).
@@ -78,6 +89,9 @@ struct EntryCommand {
   double lift_scale = 1.0;
   bool range_triggered = false;
   bool frozen = false;
+  bool terminal = false;
+  /// Downrange of the release point predicted for a flip now (the range trigger's test).
+  double trigger_downrange_m = 0.0;
 };
 
 class EntryGuidance {
@@ -106,25 +120,35 @@ class EntryGuidance {
                                         double alpha) const;
   void filter(const NavState& nav, double dt_s);
   void correct(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target);
+  void terminal(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target,
+                double energy);
   void run_programmes(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target);
   void range_trigger(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target,
                      double dt_s);
   double corridor_m(double speed_mps) const;
+  static double measured_bank_rad(const NavState& nav);
 
   EntryGuidanceConfig cfg_;
   EntryCommand cmd_;
   bool started_ = false;
   double next_cycle_s_ = 0.0;
-  double lever_ = 0.0;     // the corrector's unknown: bank magnitude now, or alpha cut below 0
+  double lever_ = 0.0;  // the corrector's unknown (see kAlphaPerLeverRad in the .cpp)
   double bank_sign_ = 1.0;
   double density_scale_ = 1.0;
   double ld_scale_ = 1.0;
   bool filter_started_ = false;
+  double model_drag_ = 0.0;
+  bool sign_chosen_ = false;
   bool triggered_ = false;
   double trigger_prev_t_ = -1.0;
   double trigger_prev_dr_ = 0.0;
   double flip_start_s_ = -1.0;
   double chute_start_s_ = -1.0;
+  double flip_bank_ = 0.0;
+  bool terminal_started_ = false;
+  double terminal_bank_ = 0.0;    // bank magnitude at the freeze
+  double terminal_energy_ = 0.0;  // specific energy at the freeze
+  double terminal_signed_ = 0.0;  // the terminal phase's signed bank
   double com_alpha_ = 40.0 * kDegToRad;
   double programme_bank_ = 0.0;
 };

@@ -115,6 +115,11 @@ Vec3 unit_on_sphere(double lon, double lat) {
 
 }  // namespace
 
+double entry_bank_profile_end_energy(double target_elevation_m, double chute_agl_m) {
+  const double r = mars::kReferenceRadiusM + target_elevation_m + chute_agl_m + edl::kBackflipAboveChuteM;
+  return 0.5 * kBankProfileEndSpeedMps * kBankProfileEndSpeedMps - mars::kGM / r;
+}
+
 RangeSplit split_range(const mars::Geo& from, const GroundTarget& target, const mars::Geo& point) {
   const Vec3 c = unit_on_sphere(from.lon_rad, from.lat_rad);
   const Vec3 tg = unit_on_sphere(target.lon_rad, target.lat_rad);
@@ -190,7 +195,7 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
     return 0.5 * std::pow(air_speed(rr, vv), 2) - mars::kGM / rr.norm();
   };
   const double e0 = energy(r, v);
-  const double e_end = 0.5 * kBankProfileEndSpeedMps * kBankProfileEndSpeedMps - mars::kGM / r_flip;
+  const double e_end = entry_bank_profile_end_energy(target.elevation_m, cfg.chute_agl_m);
   const double e_span = e0 - e_end;
 
   double r_norm = r.norm();

@@ -61,6 +61,10 @@ struct EntryPrediction {
 EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frames,
                               const GroundTarget& target, const EntryPredictorConfig& cfg);
 
+/// Specific energy (air-relative speed, point-mass gravity) where the bank profile ends: the
+/// manual's back-flip conditions, about 1.2 km/s at 2500 m above the chute height.
+double entry_bank_profile_end_energy(double target_elevation_m, double chute_agl_m);
+
 /// Downrange (+ = beyond) and crossrange (+ = right) of `point` w.r.t. `target`, along the great
 /// circle from `from` to `target` (all longitude/latitude on the reference sphere).
 struct RangeSplit {

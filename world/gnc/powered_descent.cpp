@@ -16,13 +16,13 @@ namespace {
 
 // Limits the polynomial profile must respect along the way.
 struct PlanLimits {
-  double accel_start = 1e300;  // thrust acceleration magnitude now...
-  double accel_end = 1e300;    // ...and at the aim point, when the lander is lighter
-  double accel_min = 0.0;      // vertical thrust acceleration: the minimum throttle, upright
+  double accel_start = 1e300;      // thrust acceleration magnitude now...
+  double accel_end = 1e300;        // ...and at the aim point, when the lander is lighter
+  double accel_min = 0.0;          // vertical thrust acceleration: the minimum throttle, upright
   double accel_z_end_max = 1e300;  // vertical thrust acceleration on arrival at the aim point
-  double tan_tilt_high = 1e300;  // tangent of the tilt allowed high up...
-  double tan_tilt_low = 1e300;   // ...and at the aim point
-  double taper_height_m = 300.0;  // over which the tilt limit narrows
+  double tan_tilt_high = 1e300;    // tangent of the tilt allowed high up...
+  double tan_tilt_low = 1e300;     // ...and at the aim point
+  double taper_height_m = 300.0;   // over which the tilt limit narrows
 };
 
 PlanLimits base_limits(const PoweredDescentConfig& cfg, double g) {
@@ -177,7 +177,9 @@ double heading_to(const Vec3& from_H, const Vec3& to_H) {
   return wrap_two_pi(std::atan2(to_H.y() - from_H.y(), to_H.x() - from_H.x()));
 }
 
-double horizontal_norm(const Vec3& a) { return std::hypot(a.x(), a.y()); }
+double horizontal_norm(const Vec3& a) {
+  return std::hypot(a.x(), a.y());
+}
 
 // Below this the polynomial's gains grow too stiff for the attitude loop: stop re-planning.
 constexpr double kFreezeTgoS = 4.0;
@@ -227,7 +229,9 @@ void PoweredDescentGuidance::set_autopilot(bool on) {
   autopilot_ = on;
 }
 
-void PoweredDescentGuidance::notify_touchdown() { landed_ = true; }
+void PoweredDescentGuidance::notify_touchdown() {
+  landed_ = true;
+}
 
 double PoweredDescentGuidance::tilt_limit(double height_m) const {
   // Full tilt only well above the ground, where an attitude error has time to be corrected.
@@ -257,8 +261,7 @@ double PoweredDescentGuidance::predict_ignition_alt(const PoweredDescentInput& i
   const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
   PlanLimits lim = base_limits(cfg_, in.g_mps2);
   lim.accel_start = cfg_.ignition_thrust_fraction * a_max;
-  lim.accel_end = cfg_.ignition_thrust_fraction * a_max * in.mass_kg /
-                  end_mass(in, kTypicalBurnS);
+  lim.accel_end = cfg_.ignition_thrust_fraction * a_max * in.mass_kg / end_mass(in, kTypicalBurnS);
   lim.accel_min = cfg_.min_throttle * a_max * 1.05;
   const Vec3 v_f(0.0, 0.0, -cfg_.aim_descent_rate_mps);
   double hint = pred_tgo_s_;
@@ -318,8 +321,7 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
     const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
     PlanLimits lim = base_limits(cfg_, in.g_mps2);
     lim.accel_start = cfg_.run_thrust_fraction * a_max;
-    const double m_end =
-        end_mass(in, t_go_s_ > 0.0 ? t_go_s_ : kTypicalBurnS);
+    const double m_end = end_mass(in, t_go_s_ > 0.0 ? t_go_s_ : kTypicalBurnS);
     lim.accel_end = cfg_.run_thrust_fraction * thrust_scale_ * in.max_thrust_n / m_end;
     lim.accel_min = cfg_.min_throttle * a_max * 1.05;
     const double hint = t_go_s_ > 0.0 ? t_go_s_ - dt_s : pred_tgo_s_;
@@ -336,8 +338,7 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
   if (t_go_s_ <= kTerminalTgoS) terminal_ = true;
   // "set@": the descent rate the plan holds a second from now.
   const double tau = std::min(1.0, t_go_s_);
-  const double vz =
-      in.v_H.z() + (plan.a0_H.z() - in.g_mps2) * tau + 0.5 * plan.jerk_z * tau * tau;
+  const double vz = in.v_H.z() + (plan.a0_H.z() - in.g_mps2) * tau + 0.5 * plan.jerk_z * tau * tau;
   return {plan.a0_H, -vz};
 }
 
@@ -348,9 +349,8 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::terminal_guidance(
   const double sloped = cfg_.touchdown_rate_mps + cfg_.terminal_rate_gain_per_m * h;
   const double rate = std::min(cfg_.aim_descent_rate_mps, sloped);
   // Feed forward the schedule's own deceleration, d(rate)/dt, while on the sloped part.
-  const double ff = sloped < cfg_.aim_descent_rate_mps
-                        ? -cfg_.terminal_rate_gain_per_m * in.v_H.z()
-                        : 0.0;
+  const double ff =
+      sloped < cfg_.aim_descent_rate_mps ? -cfg_.terminal_rate_gain_per_m * in.v_H.z() : 0.0;
   constexpr double kRateGain = 0.8;
   // Position hold: about 0.3 rad/s, critically damped, slow enough for the attitude loop.
   constexpr double kPosGain = 0.09;
@@ -418,14 +418,14 @@ void PoweredDescentGuidance::advance_stage(const PoweredDescentInput& in) {
       const Vec3 u = range > 1e-6 ? Vec3(-r_h / range) : Vec3::Zero();
       const double along = v_h.dot(u);
       const double across = (v_h - along * u).norm();
-      next = (along >= -0.5 && across <= 2.0 + 0.2 * std::abs(along)) ||
-             range < kHeadingRangeM || in_stage >= kStageCMaxS || terminal_;
+      next = (along >= -0.5 && across <= 2.0 + 0.2 * std::abs(along)) || range < kHeadingRangeM ||
+             in_stage >= kStageCMaxS || terminal_;
       break;
     }
     case 'D': {
       const double err = std::abs(wrap_pi(heading_to(in.r_H, Vec3::Zero()) - in.heading_rad));
-      next = err < 10.0 * kDegToRad || range < kHeadingRangeM || in_stage >= kStageDMaxS ||
-             terminal_;
+      next =
+          err < 10.0 * kDegToRad || range < kHeadingRangeM || in_stage >= kStageDMaxS || terminal_;
       break;
     }
     case 'E':

@@ -10,9 +10,9 @@ namespace drm1 {
 /// What the descent software reads each cycle. H is the target's local frame: north, east, up,
 /// origin on the ground at the target.
 struct PoweredDescentInput {
-  Vec3 r_H = Vec3::Zero();  // lander relative to the target; up = height above the target ground
-  Vec3 v_H = Vec3::Zero();  // velocity over the ground
-  double mass_kg = 0.0;     // the flight computer's estimate
+  Vec3 r_H = Vec3::Zero();    // lander relative to the target; up = height above the target ground
+  Vec3 v_H = Vec3::Zero();    // velocity over the ground
+  double mass_kg = 0.0;       // the flight computer's estimate
   double max_thrust_n = 0.0;  // all hover engines at full throttle, nominal
   double isp_s = 0.0;
   double g_mps2 = 3.71;
@@ -23,23 +23,23 @@ struct PoweredDescentInput {
 
 struct PoweredDescentCommand {
   bool engines_on = false;
-  double throttle = 0.0;                // 0..1 of max_thrust_n; >= the minimum when lit
-  Vec3 thrust_dir_H = Vec3::UnitZ();    // unit; the lander's -z body axis should point this way
-  double heading_rad = 0.0;             // desired nose heading
-  char stage = 'A';                     // the manual's stages 'A'..'F'
+  double throttle = 0.0;              // 0..1 of max_thrust_n; >= the minimum when lit
+  Vec3 thrust_dir_H = Vec3::UnitZ();  // unit; the lander's -z body axis should point this way
+  double heading_rad = 0.0;           // desired nose heading
+  char stage = 'A';                   // the manual's stages 'A'..'F'
   bool p1 = false, p2 = false, p3 = false, p4 = false;  // programmes acting this cycle
-  double ignition_alt_m = 0.0;          // HUD "eng ign@"
-  double set_descent_rate_mps = 0.0;    // HUD "set@", positive down
-  bool touchdown_imminent = false;      // the last half metre: the contact model should cut
+  double ignition_alt_m = 0.0;                          // HUD "eng ign@"
+  double set_descent_rate_mps = 0.0;                    // HUD "set@", positive down
+  bool touchdown_imminent = false;  // the last half metre: the contact model should cut
 };
 
 /// Tuning of the descent software. The defaults fly the DRM1 landers.
 struct PoweredDescentConfig {
-  double aim_height_m = 20.0;        // high aim point above the target
-  double aim_descent_rate_mps = 2.5;  // descent rate at the aim point
-  double aim_decel_mps2 = 1.5;        // most net deceleration still left on arrival there
-  double touchdown_rate_mps = 0.7;   // terminal descent rate at the ground
-  double terminal_rate_gain_per_m = 0.1;  // terminal rate schedule: slower as the ground nears
+  double aim_height_m = 20.0;              // high aim point above the target
+  double aim_descent_rate_mps = 2.5;       // descent rate at the aim point
+  double aim_decel_mps2 = 1.5;             // most net deceleration still left on arrival there
+  double touchdown_rate_mps = 0.7;         // terminal descent rate at the ground
+  double terminal_rate_gain_per_m = 0.1;   // terminal rate schedule: slower as the ground nears
   double ignition_thrust_fraction = 0.85;  // thrust margin the ignition point is planned with
   double run_thrust_fraction = 0.90;       // thrust the running plan may use
   double min_throttle = 0.10;
@@ -50,8 +50,18 @@ struct PoweredDescentConfig {
 };
 
 /// Stateful powered-descent software. Call update() every guidance cycle after the lander is
-/// released; the manual's autopilot runs stages A..F, or with the autopilot off the pilot's
-/// programmes act on their own.
+/// released (one instance per descent).
+///
+/// Autopilot on: A level, engines cold, until the predicted ignition height ("eng ign@") meets
+/// the lander; B..E one polynomial burn to the aim point, labelled by the manual's stages (B
+/// engines up, C the velocity not carrying the lander toward the target gone, D nose turned to
+/// the target, E closing on it); F the terminal descent to touchdown.
+///
+/// Autopilot off: only the pilot's programmes act. P1 holds the set descent rate (fed by P4's
+/// glide path when P4 is on); P2 nulls the horizontal velocity; P3 turns the nose to the target;
+/// P4 flies to the target. Without P1 the engines carry just the weight; with none of P1, P2, P4
+/// on the engines are left to the pilot (engines_on false). The stage letter stays where the
+/// autopilot left it. Switching the autopilot off in flight keeps its programmes running.
 class PoweredDescentGuidance {
  public:
   explicit PoweredDescentGuidance(PoweredDescentConfig cfg = {});
@@ -75,7 +85,7 @@ class PoweredDescentGuidance {
   bool landed() const { return landed_; }
   /// Estimated ratio of the engines' real acceleration to the nominal figure.
   double thrust_scale() const { return thrust_scale_; }
-  /// The polynomial guidance's current time to go to the aim point (0 outside stages B..E).
+  /// The polynomial guidance's time to go to the aim point (0 before it first plans).
   double time_to_go_s() const { return t_go_s_; }
 
  private:

@@ -18,9 +18,9 @@
 #pragma GCC diagnostic ignored "-Wsign-compare"
 #pragma GCC diagnostic ignored "-Wdeprecated-copy"
 #pragma GCC diagnostic ignored "-Wclass-memaccess"
-#include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/CollisionShapes/btHeightfieldTerrainShape.h>
-#include <BulletCollision/CollisionShapes/btTriangleInfoMap.h>
+#include <BulletCollision/CollisionShapes/btTriangleShape.h>
 #include <btBulletDynamicsCommon.h>
 #pragma GCC diagnostic pop
 
@@ -32,13 +32,12 @@ namespace drm1 {
 namespace {
 
 // A manifold point this close counts as touching even before the solver pushes on it: a resting
-// foot sits ~1 cm into its spring, and a speculative point a few mm off is a foot arriving.
+// foot sits ~2 cm into its spring, and a speculative point a few mm off is a foot arriving.
 constexpr double kTouchDistanceM = 0.01;
 constexpr double kRestSpeedMps = 0.05;
 constexpr double kRestRateRadS = 0.5 * kDegToRad;
 constexpr double kRestTimeS = 1.0;
-// Bullet's internal-edge table keys a heightfield triangle by 2 x + {0, 1} in 10 bits.
-constexpr int kMaxGridPoints = 513;
+constexpr int kMaxGridPoints = 2049;
 // Enough Gauss-Seidel sweeps for a handful of feet and hull points to agree on the load; more
 // change the resting loads by less than a percent.
 constexpr int kSolverIterations = 20;
@@ -106,21 +105,55 @@ void validate(const ContactBodyShape& s) {
   if (!(s.friction >= 0.0) || !std::isfinite(s.friction)) bad("friction must be >= 0");
 }
 
+// A NaN handed to Bullet spreads through the solver to every body it touches.
+void validate(const ContactBodyState& s) {
+  if (!s.r_L.allFinite() || !s.v_L.allFinite() || !s.q_LB.coeffs().allFinite() ||
+      !(s.q_LB.norm() > 0.0) || !s.w_B.allFinite()) {
+    throw std::invalid_argument(
+        "SurfaceContact body state: position, velocity, attitude (a non-zero quaternion) and rate "
+        "must be finite");
+  }
+}
+
 bool has_hull(const ContactBodyShape& s) { return s.hull_half_extents_B.minCoeff() > 0.0; }
 
 bool is_terrain(const btCollisionObjectWrapper* w) {
   return w->getCollisionObject()->getCollisionShape()->getShapeType() == TERRAIN_SHAPE_PROXYTYPE;
 }
 
-// A foot sliding across the heightfield meets each triangle's edge as a ridge whose normal leans
-// against the motion (and, while it sinks into its spring, a few cm into the next triangle): it
-// would trip over ground that is smooth. Bullet's internal-edge pass bends such normals back to
-// the faces'. Its table expects the ground as body 1 of the point, which it always is here:
-// Bullet's convex-concave manifolds put the convex body first.
-bool adjust_ground_contact(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int /*part0*/,
-                           int /*index0*/, const btCollisionObjectWrapper* w1, int part1,
-                           int index1) {
-  if (is_terrain(w1)) btAdjustInternalEdgeContacts(cp, w1, w0, part1, index1);
+// A foot meets the edges and corners of the triangles around the one it stands on as ridges
+// whose normals lean against its motion; sunk a few cm into its spring it meets them at every
+// step across a cell, and it would trip over ground that is smooth. The terrain is smooth at the
+// grid's scale (neighbouring faces differ by thousandths of a degree), so every ground contact
+// is taken against the plane of its triangle: the face normal, and for a foot pad the depth of
+// the sphere below that plane. Bullet's internal-edge utility would come to the same normals
+// here, after a table of every triangle that costs ~0.4 s to build for the default ground. The
+// ground is body 1 of the point: Bullet's convex-concave manifolds put the convex body first.
+bool on_ground_contact(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int /*part0*/,
+                       int /*index0*/, const btCollisionObjectWrapper* w1, int /*part1*/,
+                       int /*index1*/) {
+  if (!is_terrain(w1) || w1->getCollisionShape()->getShapeType() != TRIANGLE_SHAPE_PROXYTYPE) {
+    return true;
+  }
+  const auto* tri = static_cast<const btTriangleShape*>(w1->getCollisionShape());
+  const btTransform& ground = w1->getWorldTransform();
+  const btVector3 v0 = ground * tri->m_vertices1[0];
+  btVector3 n = (ground * tri->m_vertices1[1] - v0).cross(ground * tri->m_vertices1[2] - v0);
+  if (n.length2() <= 0.0) return true;
+  n.normalize();
+  if (n.z() < 0.0) n = -n;  // a heightfield over L faces up
+  btVector3 on_body = cp.m_positionWorldOnA;
+  if (w0->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE) {
+    const auto* pad = static_cast<const btSphereShape*>(w0->getCollisionShape());
+    on_body = w0->getWorldTransform().getOrigin() - n * pad->getRadius();
+  }
+  const btScalar depth = n.dot(on_body - v0);  // negative: below the face
+  cp.m_normalWorldOnB = n;
+  cp.m_distance1 = depth;
+  cp.m_positionWorldOnA = on_body;
+  cp.m_positionWorldOnB = on_body - n * depth;
+  cp.m_localPointA = w0->getCollisionObject()->getWorldTransform().invXform(on_body);
+  cp.m_localPointB = w1->getCollisionObject()->getWorldTransform().invXform(cp.m_positionWorldOnB);
   return true;  // Bullet ignores the value
 }
 
@@ -128,7 +161,7 @@ bool adjust_ground_contact(btManifoldPoint& cp, const btCollisionObjectWrapper* 
 // SurfaceContact installs the same stateless function, once.
 void install_contact_hook() {
   static const bool installed = [] {
-    gContactAddedCallback = &adjust_ground_contact;
+    gContactAddedCallback = &on_ground_contact;
     return true;
   }();
   (void)installed;
@@ -178,7 +211,6 @@ struct SurfaceContact::Impl {
   std::unique_ptr<btDbvtBroadphase> broadphase;
   std::unique_ptr<btSequentialImpulseConstraintSolver> solver;
   std::unique_ptr<btDiscreteDynamicsWorld> world;
-  std::unique_ptr<btTriangleInfoMap> edge_info;  // outlives the shape that points to it
   std::unique_ptr<btHeightfieldTerrainShape> ground_shape;
   std::unique_ptr<btRigidBody> ground;
   std::vector<std::unique_ptr<Body>> bodies;  // by id; null once removed
@@ -377,10 +409,6 @@ SurfaceContact::SurfaceContact(double anchor_lon_rad, double anchor_lat_rad, dou
   m.ground_shape = std::make_unique<btHeightfieldTerrainShape>(n, n, m.heights.data(), zmin, zmax,
                                                                2, false);
   m.ground_shape->setLocalScaling(btVector3(cell_m, cell_m, 1.0));
-  // Bullet's z-up triangles face down unless flipped; the internal-edge pass wants them up.
-  m.ground_shape->setFlipTriangleWinding(true);
-  m.edge_info = std::make_unique<btTriangleInfoMap>();
-  btGenerateInternalEdgeInfo(m.ground_shape.get(), m.edge_info.get());
   install_contact_hook();
   btRigidBody::btRigidBodyConstructionInfo ginfo(0.0, nullptr, m.ground_shape.get());
   ginfo.m_friction = 1.0;  // Bullet multiplies the two: the body's friction is the pair's
@@ -421,6 +449,7 @@ Vec3 SurfaceContact::up_L(const Vec3& r_L) const {
 
 int SurfaceContact::add_body(const ContactBodyShape& shape, const ContactBodyState& s) {
   validate(shape);
+  validate(s);
   Impl& m = *impl_;
   auto b = std::make_unique<Impl::Body>();
   b->shape = shape;
@@ -473,6 +502,7 @@ void SurfaceContact::set_body_shape(int id, const ContactBodyShape& shape) {
 
 void SurfaceContact::set_body_state(int id, const ContactBodyState& s) {
   Impl::Body& b = impl_->body(id);
+  validate(s);
   Impl::put_state(b, s);
   b.rest_time_s = 0.0;
 }
@@ -489,6 +519,13 @@ void SurfaceContact::step(double dt,
         "SurfaceContact::step: " + std::to_string(force_L_torque_B_per_body.size()) +
         " force/torque entries for " + std::to_string(m.bodies.size()) +
         " body ids; give one per id handed out, removed ones included");
+  }
+  for (std::size_t id = 0; id < m.bodies.size(); ++id) {
+    if (m.bodies[id] && !(force_L_torque_B_per_body[id].first.allFinite() &&
+                          force_L_torque_B_per_body[id].second.allFinite())) {
+      throw std::invalid_argument("SurfaceContact::step: the force or torque on body " +
+                                  std::to_string(id) + " is not finite");
+    }
   }
   const int substeps = std::max(1, static_cast<int>(std::ceil(dt / kMaxSubstepS - 1e-9)));
   const double h = dt / substeps;

@@ -26,12 +26,13 @@ struct ContactBodyShape {
   Vec3 hull_centre_B = Vec3::Zero();
   /// The legs are springs and dampers, not rigid struts: a landing's energy goes into a stroke
   /// and the foot loads are forces a leg would see, not one-substep impulses. They are sized by
-  /// the bounce of the body on all its feet (vertical frequency, damping ratio), which scales
-  /// with the mass as propellant burns; 3 Hz sinks a body ~1 cm in Mars gravity and strokes
-  /// ~0.2 m at 6 m/s, and 0.6 of critical damping returns ~10% of the approach speed (the
-  /// restitution of a crushable leg). The hull shares the same per-point stiffness.
-  double leg_frequency_hz = 3.0;
-  double leg_damping_ratio = 0.6;
+  /// the bounce of the body on all its feet (vertical frequency, damping ratio), so they scale
+  /// with the mass as propellant burns. 2 Hz sinks a body 2.3 cm in Mars gravity and strokes
+  /// ~0.17 m at 6 m/s; 1.3 of critical damping (a crushable leg hardly springs back) returns
+  /// ~10% of the approach speed, the restitution of ~0.1 the model is asked for. The hull's
+  /// contact points share the per-foot stiffness.
+  double leg_frequency_hz = 2.0;
+  double leg_damping_ratio = 1.3;
   /// Coulomb friction against the ground.
   double friction = 0.8;
 };
@@ -70,8 +71,8 @@ struct ContactReport {
 /// edge, so the caller hands them back before that (see covers()).
 class SurfaceContact {
  public:
-  /// Substeps are at most this long: the stiffest leg the defaults make (3 Hz) gets ~65 substeps
-  /// a period, and a foot at 30 m/s moves less than half its radius in one.
+  /// Substeps are at most this long: the default legs (2 Hz) get 100 substeps a period, and a
+  /// foot at 30 m/s moves less than half its radius in one.
   static constexpr double kMaxSubstepS = 1.0 / 200.0;
   /// covers() keeps this far inside the heightfield's edge: a lander's footprint and a hand-over
   /// with hysteresis both fit.
@@ -79,7 +80,7 @@ class SurfaceContact {
 
   /// half_size_m: half the side of the ground square; cell_m: its grid spacing. Throws
   /// std::invalid_argument for a size or cell that is not positive (or not finite) and for a
-  /// grid of more than 513 points a side.
+  /// grid of more than 2049 points a side.
   SurfaceContact(double anchor_lon_rad, double anchor_lat_rad, double half_size_m = 150.0,
                  double cell_m = 1.0);
   ~SurfaceContact();
@@ -105,8 +106,8 @@ class SurfaceContact {
   Vec3 up_L(const Vec3& r_L) const;
 
   /// Returns the body's id: 0, 1, 2, ... in order of addition, never reused. Throws
-  /// std::invalid_argument for a shape without positive mass and inertia or with a foot radius
-  /// that is not positive.
+  /// std::invalid_argument for a shape whose mass, inertia or foot radius is not positive or
+  /// that has neither feet nor a hull, and for a state that is not finite.
   int add_body(const ContactBodyShape& shape, const ContactBodyState& s);
   /// Unknown or already removed ids are ignored.
   void remove_body(int id);
@@ -121,8 +122,8 @@ class SurfaceContact {
   /// Advances every body by dt, in equal substeps of at most kMaxSubstepS, under the given
   /// external force (L axes, at the CoM; gravity included: the caller passes m*g_L) and torque
   /// (B axes), held over dt. The vector is indexed by body id and must hold an entry for every id
-  /// handed out so far (removed ones are ignored); throws std::invalid_argument when it is
-  /// shorter or dt is not positive.
+  /// handed out so far (removed ones are ignored); throws std::invalid_argument, before
+  /// changing anything, when it is shorter, holds a non-finite entry, or dt is not positive.
   void step(double dt, const std::vector<std::pair<Vec3, Vec3>>& force_L_torque_B_per_body);
 
   /// These throw std::out_of_range for an unknown or removed id.

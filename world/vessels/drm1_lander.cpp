@@ -58,7 +58,9 @@ void Drm1Lander::set_class_caps() {
   add_payload_parts();
 
   auto& t = tanks();
-  t.push_back({"lander propellant", lander_tank_capacity_kg(), lander_tank_capacity_kg(), Vec3(0, 0, 0.5)});
+  // Lander parts sit on the composite's x axis, which is the lander's vertical (its engines'
+  // axis): the hover engines' thrust then passes through the lander's centre of mass.
+  t.push_back({"lander propellant", lander_tank_capacity_kg(), lander_tank_capacity_kg(), Vec3(-0.5, 0, 0)});
   t.push_back({"aeroshell propellant", budget::kAeroshellPropellantKg, budget::kAeroshellPropellantKg,
                Vec3(-4.0, 0, 0)});
 
@@ -270,9 +272,9 @@ std::span<const KeyBinding> Drm1Lander::class_keys() const { return kLanderKeys;
 
 void Drm1CargoLander::add_payload_parts() {
   auto& p = parts();
-  p.push_back({"lander", budget::kCargoLanderDryKg, Vec3(0, 0, 1.0), Vec3(2.5, 3.0, 3.0)});
-  p.push_back({"pressurised rover", budget::kPressurisedRoverKg, Vec3(1.5, 0, -0.5), Vec3(1.5, 2.0, 2.0)});
-  p.push_back({"MAV", budget::kMavKg, Vec3(-1.5, 0, -0.5), Vec3(1.2, 2.0, 2.0)});
+  p.push_back({"lander", budget::kCargoLanderDryKg, Vec3(-1.0, 0, 0), Vec3(2.5, 3.0, 3.0)});
+  p.push_back({"pressurised rover", budget::kPressurisedRoverKg, Vec3(0.8, 0, 0), Vec3(2.0, 2.0, 1.5)});
+  p.push_back({"MAV", budget::kMavKg, Vec3(1.5, 0, 0), Vec3(2.0, 1.2, 1.2)});
   p.push_back({"cargo", 0.0, Vec3(0, 0, 0), Vec3(1.5, 1.5, 1.5)});
 }
 
@@ -306,7 +308,7 @@ double Drm1CargoLander::lander_tank_capacity_kg() const {
 // ---- habitat lander ------------------------------------------------------------------------
 
 void Drm1Habitat::add_payload_parts() {
-  parts().push_back({"habitat lander", budget::kHabitatDryKg, Vec3(0, 0, 0.5), Vec3(2.8, 3.2, 3.2)});
+  parts().push_back({"habitat lander", budget::kHabitatDryKg, Vec3(0.5, 0, 0), Vec3(3.2, 3.2, 2.8)});
 }
 
 void Drm1Habitat::apply_config(const std::array<int, 4>& v) {

@@ -67,6 +67,7 @@ struct Telemetry {
   double dynamic_pressure_pa = 0.0;
   double mach = 0.0;
   double acceleration_g = 0.0;    // non-gravitational, as an accelerometer reads it
+  Vec3 accel_nongrav_N = Vec3::Zero();
   double peak_g = 0.0;            // the largest acceleration_g so far
   double peak_g_t_s = 0.0;
 };
