@@ -92,7 +92,7 @@ Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const V
   const AeroCoefficients c = biconic_coefficients(s.alpha);
   double cda = (1.0 - blend) * c.cd * kBiconicReferenceAreaM2 * m.drag_scale +
                blend * kFlippedDragAreaM2 * m.drag_scale;
-  if (s.chute) cda += edl::chute_drag_area_m2(t - s.chute_t0) * (std::getenv("CHUTE_D") ? m.drag_scale : 1.0);
+  if (s.chute) cda += edl::chute_drag_area_m2(t - s.chute_t0);
   const Vec3 up = r.normalized();
   const Vec3 up_perp = (up - up.dot(vh) * vh).normalized();
   const Vec3 right = vh.cross(up_perp);
@@ -480,6 +480,23 @@ TEST(EntryGuidance, SweepDiagnostics) {
                   g.downrange_m, g.crossrange_m, r.truth.deploy_agl_m, 0.0, r.truth.chute_speed_mps,
                   r.truth.bank_reversals, r.last.density_scale, r.last.lift_scale, r.truth.max_g);
     }
+  }
+}
+
+TEST(EntryGuidance, ProgrammeDiagnostics) {
+  const Scenario s = make_scenario(30e3, 5e3);
+  const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
+  for (int k = 0; k < 5; ++k) {
+    EntryGuidanceConfig c;
+    c.predictor_corrector = false;
+    c.range_trigger = false;
+    c.programme_com = k == 1 || k == 4;
+    c.programme_bank = k == 2 || k == 4;
+    c.programme_rcs = k == 3 || k == 4;
+    const GuidedRun r = fly_guided(s, {}, c);
+    const RangeSplit g = split_range(start, s.target, r.truth.release_geo);
+    std::printf("com %d bank %d rcs %d: miss %.0f (%.0f long, %.0f cross) alpha %.1f\n", c.programme_com, c.programme_bank,
+                c.programme_rcs, r.miss_m, g.downrange_m, g.crossrange_m, r.last.alpha_rad * kRadToDeg);
   }
 }
 

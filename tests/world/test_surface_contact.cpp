@@ -40,7 +40,9 @@ ContactBodyShape lander() {
 }
 
 // Body x forward along east, z down: a half turn about east.
-Quat upright() { return Quat(Eigen::AngleAxisd(kPi, Vec3::UnitX())); }
+Quat upright() {
+  return Quat(Eigen::AngleAxisd(kPi, Vec3::UnitX()));
+}
 
 struct Lcg {
   std::uint64_t s;
@@ -191,7 +193,8 @@ TEST(SurfaceContact, LanderSettlesUprightOnFourFeet) {
   sc.reset_report(id);
   run(sc, 1.0, f);
   const ContactReport still = sc.report(id);
-  EXPECT_NEAR(still.max_foot_load_n, shape.mass_kg * kMarsG / 4.0, 0.1 * shape.mass_kg * kMarsG / 4.0);
+  EXPECT_NEAR(still.max_foot_load_n, shape.mass_kg * kMarsG / 4.0,
+              0.1 * shape.mass_kg * kMarsG / 4.0);
   EXPECT_LT(still.max_impact_speed_mps, 0.05);
   EXPECT_TRUE(still.resting);
 }
@@ -378,7 +381,8 @@ TEST(SurfaceContact, ShapeChanges) {
   const ContactReport rep = sc.report(id);
   EXPECT_TRUE(rep.resting);
   EXPECT_LT(rep.max_impact_speed_mps, 0.05);
-  EXPECT_NEAR(rep.max_foot_load_n, lighter.mass_kg * kMarsG / 4.0, 0.1 * lighter.mass_kg * kMarsG / 4.0);
+  EXPECT_NEAR(rep.max_foot_load_n, lighter.mass_kg * kMarsG / 4.0,
+              0.1 * lighter.mass_kg * kMarsG / 4.0);
 }
 
 TEST(SurfaceContact, BodiesComeAndGo) {

@@ -138,11 +138,14 @@ EntryPredictorConfig EntryGuidance::predictor_config(const NavState& nav, double
   p.bank_end_rad = bank_end;
   p.chute_agl_m = cmd_.chute_agl_m;
   if (!triggered_) p.chute_agl_m = cfg_.nominal_chute_agl_m;
-  // The filter's density scale carries the drag error too (drag alone cannot tell them apart);
-  // its L/D scale then goes on the lift.
-  p.density_scale = density_scale_;
-  p.lift_scale = ld_scale_;
-  p.drag_scale = 1.0;
+  // Drag measures density times drag coefficient and cannot tell them apart; the split matters
+  // once the canopies open, whose drag follows the density alone. It is made in proportion to
+  // the prior variances (config), in logarithms. Lift then follows from the measured L/D.
+  const double w = std::clamp(cfg_.density_share, 0.0, 1.0);
+  const double k = density_scale_;
+  p.density_scale = std::pow(k, w);
+  p.drag_scale = std::pow(k, 1.0 - w);
+  p.lift_scale = ld_scale_ * p.drag_scale;
   if (flip_start_s_ >= 0.0) p.flip_elapsed_s = nav.t_s - flip_start_s_;
   if (chute_start_s_ >= 0.0) p.chute_elapsed_s = nav.t_s - chute_start_s_;
   return p;
@@ -333,7 +336,7 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
     c.chute_agl_m = chute_now;
     const EntryPrediction p = predict_entry(nav, frames, target, c);
     const mars::OnboardExponentialAtmosphere air;
-    const double rho = air.density_kgm3(target.elevation_m + chute_now) * density_scale_;
+    const double rho = air.density_kgm3(target.elevation_m + chute_now) * c.density_scale;
     const double q = 0.5 * rho * p.chute_speed_mps * p.chute_speed_mps;
     const double mach = p.chute_speed_mps / cfg_.onboard_speed_of_sound_mps;
     const bool safe = mach <= cfg_.trigger_max_mach && mach >= cfg_.trigger_min_mach &&

@@ -43,6 +43,9 @@ struct EntryGuidanceConfig {
   /// Density / L/D filter: time constant, and the drag (m/s^2) below which it waits.
   double filter_time_constant_s = 8.0;
   double filter_min_drag_mps2 = 0.05;
+  /// Share of the measured drag error put on the density, the rest on the drag coefficient:
+  /// var(density) / (var(density) + var(CD)) for the expected +-20 % and +-10 %.
+  double density_share = 0.8;
 
   /// Predictor-corrector on bank (false: the manual's programmes below, or lift-up flight).
   bool predictor_corrector = true;
@@ -84,7 +87,8 @@ struct EntryCommand {
   double lateral_accel_mps2 = 0.0;
   Vec3 lateral_accel_N = Vec3::Zero();
   EntryPrediction prediction;  // with the commands above, for the HUD
-  // What the filter and the corrector hold now, for the HUD and for tests.
+  // What the filter and the corrector hold now, for the HUD and for tests: measured drag over
+  // the on-board model's (density times drag coefficient), and measured L/D over the model's.
   double density_scale = 1.0;
   double lift_scale = 1.0;
   bool range_triggered = false;

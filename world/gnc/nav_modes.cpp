@@ -114,7 +114,8 @@ bool nav_settled(NavMode m, const NavInput& in) {
 }
 
 Vec3 attitude_rcs_command(const std::optional<Quat>& target, const Vec3& target_rate_N,
-                          const NavInput& in, double max_rate_rad_s) {
+                          const NavInput& in, double max_rate_rad_s, double angle_gain,
+                          double rate_time_s) {
   Vec3 angle_B = Vec3::Zero();  // rotation that takes the body onto the target, body axes
   if (target) {
     const Eigen::AngleAxisd err(in.q_NB.conjugate() * *target);
@@ -136,10 +137,10 @@ Vec3 attitude_rcs_command(const std::optional<Quat>& target, const Vec3& target_
     // Braking curve: the rate from which the axis can still stop at the target with half the
     // available angular acceleration.
     const double theta = angle_B[i];
-    const double w_brake = std::min(std::sqrt(alpha * std::abs(theta)), kAngleGain * std::abs(theta));
+    const double w_brake = std::min(std::sqrt(alpha * std::abs(theta)), angle_gain * std::abs(theta));
     const double w_des =
         w_ref_B[i] + std::clamp(std::copysign(w_brake, theta), -max_rate_rad_s, max_rate_rad_s);
-    const double torque = in.inertia_B(i, i) * (w_des - in.w_B[i]) / kRateLoopTimeS;
+    const double torque = in.inertia_B(i, i) * (w_des - in.w_B[i]) / rate_time_s;
     cmd[i] = std::clamp(torque / in.max_torque_B[i], -1.0, 1.0);
   }
   // Gyroscopic coupling is small at these rates; the per-axis loop absorbs it.
@@ -150,7 +151,7 @@ Vec3 nav_rcs_command(NavMode m, const NavInput& in) {
   if (m == NavMode::None) return Vec3::Zero();
   const auto target = nav_target_attitude(m, in);
   if (!target && m != NavMode::KillRotation) return Vec3::Zero();
-  return attitude_rcs_command(target, target_rate_N(m, in), in, kMaxRateRadS);
+  return attitude_rcs_command(target, target_rate_N(m, in), in, kMaxRateRadS, kAngleGain, kRateLoopTimeS);
 }
 
 }  // namespace drm1

@@ -43,8 +43,10 @@ Vec3 target_rate_N(NavMode m, const NavInput& in);
 
 /// RCS rotation command (-1..1 per body axis) that drives the body to `target` (or, with no
 /// target, only to the rate of the target frame), turning at most `max_rate_rad_s`.
+/// `angle_gain` (1/s) and `rate_time_s` set how briskly the loop closes.
 Vec3 attitude_rcs_command(const std::optional<Quat>& target, const Vec3& target_rate_N,
-                          const NavInput& in, double max_rate_rad_s);
+                          const NavInput& in, double max_rate_rad_s, double angle_gain = 0.3,
+                          double rate_time_s = 1.0);
 
 /// RCS rotation command (-1..1 per body axis) that drives toward the mode's attitude.
 Vec3 nav_rcs_command(NavMode m, const NavInput& in);

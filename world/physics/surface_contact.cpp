@@ -42,8 +42,12 @@ constexpr int kMaxGridPoints = 2049;
 // change the resting loads by less than a percent.
 constexpr int kSolverIterations = 20;
 
-btVector3 to_bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
-Vec3 from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+btVector3 to_bt(const Vec3& v) {
+  return {v.x(), v.y(), v.z()};
+}
+Vec3 from_bt(const btVector3& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 btMatrix3x3 to_bt(const Mat3& m) {
   return {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)};
@@ -115,7 +119,9 @@ void validate(const ContactBodyState& s) {
   }
 }
 
-bool has_hull(const ContactBodyShape& s) { return s.hull_half_extents_B.minCoeff() > 0.0; }
+bool has_hull(const ContactBodyShape& s) {
+  return s.hull_half_extents_B.minCoeff() > 0.0;
+}
 
 bool is_terrain(const btCollisionObjectWrapper* w) {
   return w->getCollisionObject()->getCollisionShape()->getShapeType() == TERRAIN_SHAPE_PROXYTYPE;
@@ -182,7 +188,7 @@ struct SurfaceContact::Impl {
     std::unique_ptr<btCompoundShape> compound;
     std::unique_ptr<btRigidBody> rb;
     int feet = 0;
-    int hull_child = -1;  // child index of the hull, -1 without one
+    int hull_child = -1;         // child index of the hull, -1 without one
     std::vector<char> touching;  // per child, at the end of the last substep
     std::vector<char> touching_now;
     std::vector<double> load_now_n;
@@ -406,8 +412,8 @@ SurfaceContact::SurfaceContact(double anchor_lon_rad, double anchor_lat_rad, dou
   // No random constraint order: the same inputs give the same bits.
   si.m_solverMode = SOLVER_USE_WARMSTARTING | SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_SIMD;
 
-  m.ground_shape = std::make_unique<btHeightfieldTerrainShape>(n, n, m.heights.data(), zmin, zmax,
-                                                               2, false);
+  m.ground_shape =
+      std::make_unique<btHeightfieldTerrainShape>(n, n, m.heights.data(), zmin, zmax, 2, false);
   m.ground_shape->setLocalScaling(btVector3(cell_m, cell_m, 1.0));
   install_contact_hook();
   btRigidBody::btRigidBodyConstructionInfo ginfo(0.0, nullptr, m.ground_shape.get());
@@ -426,11 +432,21 @@ SurfaceContact::SurfaceContact(double anchor_lon_rad, double anchor_lat_rad, dou
 
 SurfaceContact::~SurfaceContact() = default;
 
-double SurfaceContact::anchor_lon_rad() const { return impl_->lon; }
-double SurfaceContact::anchor_lat_rad() const { return impl_->lat; }
-double SurfaceContact::anchor_elevation_m() const { return impl_->elevation; }
-double SurfaceContact::half_size_m() const { return impl_->half; }
-double SurfaceContact::cell_m() const { return impl_->cell; }
+double SurfaceContact::anchor_lon_rad() const {
+  return impl_->lon;
+}
+double SurfaceContact::anchor_lat_rad() const {
+  return impl_->lat;
+}
+double SurfaceContact::anchor_elevation_m() const {
+  return impl_->elevation;
+}
+double SurfaceContact::half_size_m() const {
+  return impl_->half;
+}
+double SurfaceContact::cell_m() const {
+  return impl_->cell;
+}
 
 Vec3 SurfaceContact::local_to_fixed(const Vec3& r_L) const {
   return impl_->r0_P + impl_->R_PL * r_L;
@@ -440,7 +456,9 @@ Vec3 SurfaceContact::fixed_to_local(const Vec3& r_P) const {
   return impl_->R_PL.transpose() * (r_P - impl_->r0_P);
 }
 
-Mat3 SurfaceContact::R_PL() const { return impl_->R_PL; }
+Mat3 SurfaceContact::R_PL() const {
+  return impl_->R_PL;
+}
 
 Vec3 SurfaceContact::up_L(const Vec3& r_L) const {
   // The planet's centre lies straight below the origin of L.
@@ -598,7 +616,8 @@ void SurfaceContact::step(double dt,
         b.rep.max_foot_load_n = std::max(b.rep.max_foot_load_n, b.load_now_n[c]);
       }
       b.rep.feet_in_contact = feet_down;
-      b.rep.hull_in_contact = b.hull_child >= 0 && b.touching[static_cast<std::size_t>(b.hull_child)];
+      b.rep.hull_in_contact =
+          b.hull_child >= 0 && b.touching[static_cast<std::size_t>(b.hull_child)];
       b.rep.hull_touched = b.rep.hull_touched || b.rep.hull_in_contact;
       const bool still = b.rb->getLinearVelocity().length() < kRestSpeedMps &&
                          b.rb->getAngularVelocity().length() < kRestRateRadS;
@@ -609,7 +628,9 @@ void SurfaceContact::step(double dt,
   }
 }
 
-ContactBodyState SurfaceContact::state(int id) const { return Impl::get_state(impl_->body(id)); }
+ContactBodyState SurfaceContact::state(int id) const {
+  return Impl::get_state(impl_->body(id));
+}
 
 ContactReport SurfaceContact::report(int id) const {
   const Impl::Body& b = impl_->body(id);

@@ -1,4 +1,4 @@
-// Ground contact near a surface site (touchdown, standing, tip-over): a Bullet world in a local frame.
+// Ground contact at a surface site (touchdown, standing, tip-over): a Bullet world, local frame.
 #pragma once
 
 #include <memory>
@@ -39,10 +39,10 @@ struct ContactBodyShape {
 
 /// Kinematic state in the local site frame L; v_L is relative to the ground.
 struct ContactBodyState {
-  Vec3 r_L = Vec3::Zero();              // CoM position
-  Vec3 v_L = Vec3::Zero();              // CoM velocity
-  Quat q_LB = Quat::Identity();         // rotates B components into L components
-  Vec3 w_B = Vec3::Zero();              // angular rate relative to L, B components
+  Vec3 r_L = Vec3::Zero();       // CoM position
+  Vec3 v_L = Vec3::Zero();       // CoM velocity
+  Quat q_LB = Quat::Identity();  // rotates B components into L components
+  Vec3 w_B = Vec3::Zero();       // angular rate relative to L, B components
 };
 
 /// What touched down and how, since the body was added or reset_report() was last called.

@@ -160,7 +160,38 @@ void Drm1Lander::control_attitude(StepContext& ctx) {
   in.inertia_B = mp.inertia_B;
   in.max_torque_B = 2.0 * rcs().jet_thrust_n * rcs().moment_arm_m;
   if (attitude_command_) {
-    controls().rcs_rotation = attitude_rcs_command(attitude_command_, Vec3::Zero(), in, 15.0 * kDegToRad);
+    // With the hover engines lit, differential throttle adds pitch and roll authority (the
+    // engines' couple about the centre of mass), as on every hover-engine lander.
+    double base = 0.0;
+    int lit = 0;
+    for (const auto& t : thrusters())
+      if (t.group == ThrusterGroup::Hover && t.enabled && t.level > 0.0) {
+        base += t.level;
+        ++lit;
+      }
+    const double authority = lit > 0 ? 4.0 : 1.0;
+    NavInput boosted = in;
+    boosted.max_torque_B.x() *= authority;
+    boosted.max_torque_B.y() *= authority;
+    const Vec3 cmd = attitude_rcs_command(attitude_command_, Vec3::Zero(), boosted, 15.0 * kDegToRad, 1.0, 0.4);
+    controls().rcs_rotation = cmd;
+    if (lit > 0) {
+      base /= lit;
+      const Vec3 want = (authority - 1.0) * cmd.cwiseProduct(in.max_torque_B);  // beyond the RCS
+      std::vector<Vec3> tau;
+      double sum = 0.0;
+      for (const auto& t : thrusters()) {
+        if (t.group != ThrusterGroup::Hover) continue;
+        tau.push_back((t.position_B - mp.com_B).cross(t.max_thrust_n * t.direction_B));
+        sum += tau.back().squaredNorm();
+      }
+      std::size_t k = 0;
+      for (auto& t : thrusters()) {
+        if (t.group != ThrusterGroup::Hover) continue;
+        const Vec3 w_xy(want.x(), want.y(), 0.0);
+        t.level = std::clamp(base + 2.0 * tau[k++].dot(w_xy) / std::max(sum, 1.0), 0.0, 1.0);
+      }
+    }
     return;
   }
   if (bank_command_ && nav_mode() == NavMode::None) {

@@ -1,0 +1,122 @@
+// The EDL autopilot in the world: its keys, its event sequence, and a closed-loop descent from
+// the parachutes to a soft touchdown on a target.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "world/gnc/edl_autopilot.hpp"
+#include "world/mars/constants.hpp"
+#include "world/mars/terrain.hpp"
+#include "world/scenario/scenario_world.hpp"
+#include "world/vessels/drm1_lander.hpp"
+#include "world/vessels/registry.hpp"
+
+using namespace drm1;
+
+namespace {
+
+std::unique_ptr<World> low_entry_world(std::optional<std::pair<double, double>> target_deg) {
+  auto w = std::make_unique<World>(54613.125);
+  auto v = create_vessel("DRM1_cargo", "lander");
+  const double lon = 80.0 * kDegToRad, lat = 2.59 * kDegToRad;
+  const double alt = mars::terrain_elevation_m(lon, lat) + 16000.0;
+  const Vec3 r_P = mars::fixed_from_geo({lon, lat, alt});
+  const Mat3 H = mars::R_PH(lon, lat);
+  const double g = -6.0 * kDegToRad;
+  const Vec3 v_P = 1400.0 * (std::cos(g) * H.col(1) + std::sin(g) * H.col(2));
+  RigidState s;
+  s.r_N = w->frames().position_P_to_N(r_P, w->mjd());
+  s.v_N = w->frames().velocity_P_to_N(r_P, v_P, w->mjd());
+  Mat3 m;
+  m.col(0) = w->frames().R_NP(w->mjd()) * v_P.normalized();
+  m.col(2) = -(w->frames().R_NP(w->mjd()) * H.col(2));
+  m.col(2) = (m.col(2) - m.col(2).dot(m.col(0)) * m.col(0)).normalized();
+  m.col(1) = m.col(2).cross(m.col(0));
+  s.q_NB = Quat(m);
+  v->set_state(s);
+  if (target_deg)
+    static_cast<Drm1Lander&>(*v).set_target({"", target_deg->first * kDegToRad, target_deg->second * kDegToRad, true});
+  w->add_vessel(std::move(v));
+  return w;
+}
+
+Drm1Lander& lander(World& w) { return static_cast<Drm1Lander&>(*w.find_vessel("lander")); }
+
+void fly_down(World& w) {
+  for (int i = 0; i < 2000 && !lander(w).landed() && !lander(w).crashed(); ++i) w.advance(1.0);
+}
+
+std::vector<std::string> events_of(const World& w, const std::string& name) {
+  std::vector<std::string> out;
+  for (const auto& e : w.events())
+    if (e.vessel == name) out.push_back(e.event);
+  return out;
+}
+
+}  // namespace
+
+TEST(EdlAutopilot, DescendsFromTheChutesToASoftTouchdownOnTarget) {
+  // First flight finds where the lander is released; the second aims 400 m beyond it.
+  auto probe = low_entry_world(std::nullopt);
+  ASSERT_TRUE(probe->press_key("lander", {"u"}).accepted);
+  while (lander(*probe).aeroshell() != AeroshellState::Released && probe->mission_time_s() < 600) probe->advance(1.0);
+  const mars::Geo rel = lander(*probe).telemetry().geo;
+  ASSERT_LT(probe->mission_time_s(), 600.0);
+
+  const double tlon = rel.lon_rad * kRadToDeg + 400.0 / (mars::kReferenceRadiusM * std::cos(rel.lat_rad)) * kRadToDeg;
+  auto w = low_entry_world(std::make_pair(tlon, rel.lat_rad * kRadToDeg));
+  ASSERT_TRUE(w->press_key("lander", {"u"}).accepted);
+  fly_down(*w);
+  Drm1Lander& l = lander(*w);
+  ASSERT_TRUE(l.landed());
+  ASSERT_FALSE(l.crashed());
+  const auto& td = *l.touchdown_record();
+  EXPECT_LT(td.miss_m, 10.0);
+  EXPECT_LE(td.v_vertical_mps, 1.0);
+  EXPECT_LE(td.v_horizontal_mps, 0.3);
+  EXPECT_GT(l.tanks()[Drm1Lander::kLanderTank].mass_kg, 2000.0);
+  EXPECT_EQ(events_of(*w, "lander"),
+            (std::vector<std::string>{"backflip_start", "parachutes_deploy", "backplate_jettison",
+                                      "lander_release", "engines_ignite", "legs_deploy", "touchdown"}));
+}
+
+TEST(EdlAutopilot, KeysRefuseWhatTheyCannotDo) {
+  auto w = scenario::load_world(
+      "BEGIN_ENVIRONMENT\n  Date MJD 54613.125\nEND_ENVIRONMENT\nBEGIN_SHIPS\n"
+      "c:DRM1_cargo\n  STATUS Orbiting Mars\n  ELEMENTS 3590000 0.001 18.5 0 0 0 54613.125\nEND\nEND_SHIPS\n",
+      "t.scn");
+  // No target: q has nothing to aim at; u in orbit needs q first.
+  EXPECT_FALSE(w->press_key("c", {"q"}).accepted);
+  const KeyResult u = w->press_key("c", {"u"});
+  EXPECT_FALSE(u.accepted);
+  EXPECT_NE(u.message.find("press q first"), std::string::npos);
+  // w cycles the six arrow functions and comes back.
+  auto& l = static_cast<Drm1Lander&>(*w->find_vessel("c"));
+  for (int i = 0; i < 6; ++i) ASSERT_TRUE(w->press_key("c", {"w"}).accepted);
+  EXPECT_EQ(l.arrow_function(), ArrowFunction::Camera);
+  // chute altitude in 100 m steps
+  w->press_key("c", {"w"});
+  w->press_key("c", {"w"});
+  ASSERT_EQ(l.arrow_function(), ArrowFunction::ChuteAltitude);
+  w->press_key("c", {"up"});
+  w->press_key("c", {"up"});
+  EXPECT_DOUBLE_EQ(l.autopilot().chute_agl_m(), 10200.0);
+  // target selection among the bases
+  w->press_key("c", {"w"});
+  w->press_key("c", {"w"});
+  ASSERT_EQ(l.arrow_function(), ArrowFunction::TargetBase);
+  ASSERT_TRUE(w->press_key("c", {"up"}).accepted);
+  ASSERT_TRUE(l.target().has_value());
+  // e shows the entry HUD, q (now with a target) the deorbit program
+  ASSERT_TRUE(w->press_key("c", {"e"}).accepted);
+  EXPECT_EQ(l.hud_page(), 'e');
+  ASSERT_TRUE(w->press_key("c", {"q"}).accepted);
+  EXPECT_EQ(l.hud_page(), 'q');
+  EXPECT_TRUE(l.autopilot().deorbit_program_active());
+  ASSERT_TRUE(w->press_key("c", {"u"}).accepted);
+  EXPECT_TRUE(l.autopilot().engaged());
+  ASSERT_TRUE(w->press_key("c", {"u"}).accepted);
+  EXPECT_FALSE(l.autopilot().engaged());
+}
