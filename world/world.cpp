@@ -19,15 +19,9 @@ Vec3 surface_velocity_N(const RigidState& s) {
   return s.v_N - mars::MarsFrames::spin_N().cross(s.r_N);
 }
 
-/// Thrusters firing this step, each at the level its tank can still feed for the whole step.
-struct Firing {
-  Vec3 force_B = Vec3::Zero();
-  Vec3 torque_B = Vec3::Zero();
-  std::vector<double> burn_kg;  // per tank
-};
 
-Firing plan_firing(const Vessel& v, const MassProperties& mp, double h) {
-  Firing f;
+World::Firing plan_firing(const Vessel& v, const MassProperties& mp, double h) {
+  World::Firing f;
   const auto& tanks = v.tanks();
   f.burn_kg.assign(tanks.size(), 0.0);
   std::vector<double> demand(tanks.size(), 0.0);
@@ -159,53 +153,87 @@ bool World::can_coast(const Vessel& v, double h) const {
   return alt_min > kDragCeilingM;
 }
 
-Vec3 World::step_vessel_fixed(Vessel& v, double h) {
-  const MassProperties mp = v.mass_properties();
-  const Firing firing = plan_firing(v, mp, h);
-  const Mat3 I = mp.inertia_B;
-  const Mat3 I_inv = I.inverse();
-  const RigidState s0 = v.state();
+World::Loads World::loads_on(const Vessel& v, double h) const {
+  Loads L;
+  L.mp = v.mass_properties();
+  L.firing = plan_firing(v, L.mp, h);
+  const RigidState& s0 = v.state();
   const double t_mjd = mjd();
-  const mars::Geo geo0 = mars::geo_from_fixed(frames_.position_N_to_P(s0.r_N, t_mjd));
-  Vec3 nongrav_N = Vec3::Zero();
+  L.geo0 = mars::geo_from_fixed(frames_.position_N_to_P(s0.r_N, t_mjd));
   // Wind is sampled once a step, where the step starts: it varies over kilometres, not metres.
-  const double agl0 = geo0.alt_m - mars::terrain_elevation_m(geo0.lon_rad, geo0.lat_rad);
-  const Vec3 wind_N = frames_.R_NP(t_mjd) * mars::R_PH(geo0.lon_rad, geo0.lat_rad) *
-                      wind_->wind_H(agl0, geo0.lon_rad, geo0.lat_rad, mission_time_s());
+  const double agl0 = L.geo0.alt_m - mars::terrain_elevation_m(L.geo0.lon_rad, L.geo0.lat_rad);
+  L.wind_N = frames_.R_NP(t_mjd) * mars::R_PH(L.geo0.lon_rad, L.geo0.lat_rad) *
+             wind_->wind_H(agl0, L.geo0.lon_rad, L.geo0.lat_rad, mission_time_s());
+  return L;
+}
 
+AeroForces World::aero_on(const Vessel& v, const RigidState& s, const Loads& L) const {
+  const double alt = s.r_N.norm() - mars::kReferenceRadiusM;
+  const mars::AtmosphereSample air = atmosphere_->sample(alt, L.geo0.lon_rad, L.geo0.lat_rad);
+  const Vec3 v_air_B = s.q_NB.conjugate() * (surface_velocity_N(s) - L.wind_N);
+  AeroInput in;
+  in.airspeed_B = v_air_B;
+  in.density_kgm3 = air.density_kgm3;
+  in.speed_of_sound_mps = air.speed_of_sound_mps;
+  in.dynamic_pressure_pa = 0.5 * air.density_kgm3 * v_air_B.squaredNorm();
+  in.mach = v_air_B.norm() / std::max(air.speed_of_sound_mps, 1.0);
+  in.w_B = s.w_B;
+  in.up_B = s.q_NB.conjugate() * s.r_N.normalized();
+  return v.aerodynamics(in);
+}
+
+void World::burn_propellant(Vessel& v, const Loads& L) {
+  for (std::size_t i = 0; i < L.firing.burn_kg.size(); ++i)
+    v.tanks()[i].mass_kg = std::max(0.0, v.tanks()[i].mass_kg - L.firing.burn_kg[i]);
+}
+
+Vec3 World::step_vessel_fixed(Vessel& v, double h) {
+  const Loads L = loads_on(v, h);
+  const Mat3 I = L.mp.inertia_B;
+  const Mat3 I_inv = I.inverse();
   const BodyAccelFn accel = [&](const RigidState& s) {
-    Vec3 force_B = firing.force_B;
-    Vec3 torque_B = firing.torque_B;
-    const double alt = s.r_N.norm() - mars::kReferenceRadiusM;
-    const mars::AtmosphereSample air = atmosphere_->sample(alt, geo0.lon_rad, geo0.lat_rad);
-    const Vec3 v_air_B = s.q_NB.conjugate() * (surface_velocity_N(s) - wind_N);
-    AeroInput in;
-    in.airspeed_B = v_air_B;
-    in.density_kgm3 = air.density_kgm3;
-    in.speed_of_sound_mps = air.speed_of_sound_mps;
-    in.dynamic_pressure_pa = 0.5 * air.density_kgm3 * v_air_B.squaredNorm();
-    in.mach = v_air_B.norm() / std::max(air.speed_of_sound_mps, 1.0);
-    in.w_B = s.w_B;
-    in.up_B = s.q_NB.conjugate() * s.r_N.normalized();
-    const AeroForces aero = v.aerodynamics(in);
-    force_B += aero.force_B;
-    torque_B += aero.torque_B;
+    const AeroForces aero = aero_on(v, s, L);
     BodyAccel a;
-    const Vec3 f_N = s.q_NB * force_B;
-    a.a_N = gravity_accel(s.r_N) + f_N / mp.mass_kg;
-    a.alpha_B = euler_angular_accel(I, I_inv, s.w_B, torque_B);
+    a.a_N = gravity_accel(s.r_N) + s.q_NB * (L.firing.force_B + aero.force_B) / L.mp.mass_kg;
+    a.alpha_B = euler_angular_accel(I, I_inv, s.w_B, L.firing.torque_B + aero.torque_B);
     return a;
   };
-  RigidState s1 = rk4_rigid_step(s0, h, accel);
-  {
-    // Non-gravitational acceleration at the end of the step, as an accelerometer would read it.
-    const BodyAccel a = accel(s1);
-    nongrav_N = a.a_N - gravity_accel(s1.r_N);
-  }
+  const RigidState s1 = rk4_rigid_step(v.state(), h, accel);
+  // Non-gravitational acceleration at the end of the step, as an accelerometer would read it.
+  const Vec3 nongrav_N = accel(s1).a_N - gravity_accel(s1.r_N);
   v.set_state(s1);
-  for (std::size_t i = 0; i < firing.burn_kg.size(); ++i)
-    v.tanks()[i].mass_kg = std::max(0.0, v.tanks()[i].mass_kg - firing.burn_kg[i]);
+  burn_propellant(v, L);
   return nongrav_N;
+}
+
+Vec3 World::step_vessel_contact(Vessel& v, ContactSession& c, double h) {
+  // The same loads as in flight, integrated by Bullet in the site's frame L, which turns with
+  // the planet (its Coriolis and centrifugal terms, under 0.02 m/s^2 here, are left out).
+  const Loads L = loads_on(v, h);
+  const RigidState s0 = v.state();
+  const AeroForces aero = aero_on(v, s0, L);
+  const double t0 = mjd(), t1 = t0 + h / 86400.0;
+  const Mat3 R_NL0 = frames_.R_NP(t0) * c.site->R_PL();
+  const Vec3 spin = mars::MarsFrames::spin_N();
+  // Bullet holds the state while in contact (resetting it would restart its rest timer); only
+  // the mass and legs are refreshed as propellant burns.
+  if (auto shape = v.contact_shape()) c.site->set_body_shape(c.body, *shape);
+  const Vec3 nongrav_B = L.firing.force_B + aero.force_B;
+  const Vec3 force_L = R_NL0.transpose() * (s0.q_NB * nongrav_B + L.mp.mass_kg * gravity_accel(s0.r_N));
+  std::vector<std::pair<Vec3, Vec3>> loads(static_cast<std::size_t>(c.body + 1), {Vec3::Zero(), Vec3::Zero()});
+  loads[static_cast<std::size_t>(c.body)] = {force_L, L.firing.torque_B + aero.torque_B};
+  c.site->step(h, loads);
+  const ContactBodyState e = c.site->state(c.body);
+  const Mat3 R_NL1 = frames_.R_NP(t1) * c.site->R_PL();
+  RigidState s1;
+  s1.r_N = frames_.position_P_to_N(c.site->local_to_fixed(e.r_L), t1);
+  s1.v_N = R_NL1 * e.v_L + spin.cross(s1.r_N);
+  s1.q_NB = Quat(R_NL1 * e.q_LB.toRotationMatrix()).normalized();
+  s1.w_B = e.w_B + s1.q_NB.conjugate() * spin;
+  v.set_state(s1);
+  burn_propellant(v, L);
+  // The accelerometer: everything but gravity, ground reaction included.
+  return (s1.v_N - s0.v_N) / h - gravity_accel(s0.r_N);
 }
 
 void World::coast_vessel(Vessel& v, double h) {
@@ -215,6 +243,79 @@ void World::coast_vessel(Vessel& v, double h) {
   s.v_N = k.v;
   propagate_free_rotation(s.q_NB, s.w_B, v.mass_properties().inertia_B, h);
   v.set_state(s);
+}
+
+ContactBodyState World::to_site(const RigidState& s, const SurfaceContact& site) const {
+  const double t = mjd();
+  const Mat3 R_NL = frames_.R_NP(t) * site.R_PL();
+  const Vec3 spin = mars::MarsFrames::spin_N();
+  ContactBodyState b;
+  b.r_L = site.fixed_to_local(frames_.position_N_to_P(s.r_N, t));
+  b.v_L = R_NL.transpose() * (s.v_N - spin.cross(s.r_N));
+  b.q_LB = Quat(R_NL.transpose() * s.q_NB.toRotationMatrix()).normalized();
+  b.w_B = s.w_B - s.q_NB.conjugate() * spin;
+  return b;
+}
+
+World::ContactSession* World::contact_session_for(Vessel& v) {
+  if (v.landed() || v.crashed()) return nullptr;
+  const auto shape = v.contact_shape();
+  auto it = contacts_.find(v.name());
+  if (!shape) return nullptr;
+  const Telemetry& t = v.telemetry();
+  constexpr double kBuildBelowM = 300.0, kEnterBelowM = 25.0, kLeaveAboveM = 60.0, kDropAboveM = 600.0;
+  if (it == contacts_.end()) {
+    if (t.agl_m > kBuildBelowM) return nullptr;
+    // Built early: a site's heightfield takes tens of milliseconds, too long for one tick.
+    ContactSession c;
+    c.site = std::make_unique<SurfaceContact>(t.geo.lon_rad, t.geo.lat_rad);
+    it = contacts_.emplace(v.name(), std::move(c)).first;
+  }
+  ContactSession& c = it->second;
+  const double over_contact = t.agl_m - v.contact_height_m();
+  if (!c.active && over_contact < kEnterBelowM) {
+    const Vec3 r_L = c.site->fixed_to_local(frames_.position_N_to_P(v.state().r_N, mjd()));
+    if (c.site->covers(r_L)) {
+      c.body = c.site->add_body(*shape, to_site(v.state(), *c.site));
+      c.active = true;
+    }
+  } else if (c.active && over_contact > kLeaveAboveM) {
+    c.site->remove_body(c.body);
+    c.active = false;
+  }
+  if (!c.active && t.agl_m > kDropAboveM) c.done = true;
+  return &c;
+}
+
+void World::settle_contact(Vessel& v, ContactSession& c) {
+  const ContactReport rep = c.site->report(c.body);
+  StepContext ctx{*this, options_.dt_s};
+  if (!c.touched && (rep.feet_in_contact > 0 || rep.hull_in_contact)) {
+    c.touched = true;
+    c.impact = v.telemetry();
+    c.impact.v_vertical_mps = -rep.max_impact_speed_mps;
+    v.on_ground_contact(ctx);
+  }
+  if (!c.touched) return;
+  const bool crashed = rep.hull_touched || rep.max_impact_speed_mps > v.crash_speed_mps();
+  if (!crashed && !rep.resting) return;
+  const Telemetry& t = v.telemetry();
+  const Mat3 H_N = frames_.R_NP(mjd()) * mars::R_PH(t.geo.lon_rad, t.geo.lat_rad);
+  const Vec3 nose_N = v.state().q_NB * Vec3::UnitX();
+  v.set_group_level(ThrusterGroup::Hover, 0.0);
+  v.set_group_level(ThrusterGroup::Main, 0.0);
+  v.controls() = {};
+  v.set_nav_mode(NavMode::None);
+  if (crashed) {
+    v.set_crashed();
+  } else {
+    v.set_landed({t.geo.lon_rad, t.geo.lat_rad, std::atan2(nose_N.dot(H_N.col(1)), nose_N.dot(H_N.col(0)))});
+    hold_landed(v);
+    update_telemetry(v, Vec3::Zero());
+  }
+  emit_event(v, crashed ? "crash" : "touchdown");
+  v.on_touchdown(crashed, c.impact, ctx);
+  c.done = true;
 }
 
 void World::check_ground_contact(Vessel& v) {
@@ -288,7 +389,10 @@ void World::run_chunk(std::int64_t steps) {
   for (std::size_t i = 0; i < n; ++i) {
     Vessel& v = *vessels_[i];
     if (v.crashed() || v.landed()) continue;
-    if (can_coast(v, h)) {
+    ContactSession* contact = contact_session_for(v);
+    if (contact && contact->active) {
+      for (std::int64_t k = 0; k < steps; ++k) nongrav[i] = step_vessel_contact(v, *contact, options_.dt_s);
+    } else if (can_coast(v, h)) {
       coast_vessel(v, h);
     } else {
       // Flight software that lit an engine inside a long chunk gets fixed steps for the rest of
@@ -306,8 +410,13 @@ void World::run_chunk(std::int64_t steps) {
     Vessel& v = *vessels_[i];
     if (v.landed()) hold_landed(v);
     update_telemetry(v, nongrav[i]);
-    check_ground_contact(v);
+    if (ContactSession* c = contact_session_for(v); c && c->active)
+      settle_contact(v, *c);
+    else
+      check_ground_contact(v);
   }
+  for (auto it = contacts_.begin(); it != contacts_.end();)
+    it = it->second.done ? contacts_.erase(it) : std::next(it);
   for (std::size_t i = 0; i < n; ++i) {
     StepContext ctx{*this, h};
     vessels_[i]->post_step(ctx);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -12,6 +13,7 @@
 #include "world/mars/atmosphere.hpp"
 #include "world/mars/frames.hpp"
 #include "world/mars/wind.hpp"
+#include "world/physics/surface_contact.hpp"
 #include "world/vessels/vessel.hpp"
 
 namespace drm1 {
@@ -68,7 +70,39 @@ class World final : public WorldServices {
   /// Refreshes every vessel's telemetry (after loading, before reporting).
   void update_telemetry();
 
+  /// Engines firing this step, each at the level its tank can still feed for the whole step.
+  struct Firing {
+    Vec3 force_B = Vec3::Zero();
+    Vec3 torque_B = Vec3::Zero();
+    std::vector<double> burn_kg;  // per tank
+  };
+
  private:
+  /// What acts on a vessel over one step apart from gravity and the air.
+  struct Loads {
+    MassProperties mp;
+    Firing firing;
+    mars::Geo geo0;
+    Vec3 wind_N = Vec3::Zero();
+  };
+  /// A vessel near the ground: its Bullet site, and what its first contact looked like.
+  struct ContactSession {
+    std::unique_ptr<SurfaceContact> site;
+    int body = -1;
+    bool active = false;   // Bullet integrates the vessel (hysteresis on height)
+    bool touched = false;
+    bool done = false;
+    Telemetry impact;
+  };
+
+  Loads loads_on(const Vessel& v, double h) const;
+  AeroForces aero_on(const Vessel& v, const RigidState& s, const Loads& L) const;
+  void burn_propellant(Vessel& v, const Loads& L);
+  Vec3 step_vessel_contact(Vessel& v, ContactSession& c, double h);
+  ContactSession* contact_session_for(Vessel& v);
+  /// A vessel's state in a site's frame (which turns with the planet).
+  ContactBodyState to_site(const RigidState& s, const SurfaceContact& site) const;
+  void settle_contact(Vessel& v, ContactSession& c);
   bool can_coast(const Vessel& v, double h) const;
   /// Returns the non-gravitational acceleration at the end of the step (accelerometer).
   Vec3 step_vessel_fixed(Vessel& v, double h);
@@ -86,6 +120,7 @@ class World final : public WorldServices {
   std::vector<std::unique_ptr<Vessel>> spawned_;
   std::vector<WorldEvent> events_;
   std::int64_t step_count_ = 0;
+  std::map<std::string, ContactSession> contacts_;  // by vessel name
 };
 
 }  // namespace drm1

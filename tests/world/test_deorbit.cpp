@@ -26,14 +26,16 @@ constexpr double kTargetLonDeg = 85.891;
 constexpr double kTargetLatDeg = 2.590;
 constexpr double kOverTargetS = 30000.0;
 
-double period_200km() { return orbital_period_s(kR + 200e3); }
+double period_200km() {
+  return orbital_period_s(kR + 200e3);
+}
 
 // A 200 km circular orbit inclined 18.5 deg, over the target at kOverTargetS on a descending
 // pass (heading south-east, as in the manual's tutorial), flown back ~1.1 orbits with J2 so that
 // flying it forward again returns exactly over the target.
 struct TestOrbit {
   mars::MarsFrames frames{kEpochMjd};
-  GroundTarget target{kTargetLonDeg * kDegToRad, kTargetLatDeg * kDegToRad, 0.0};
+  GroundTarget target{kTargetLonDeg * kDegToRad, kTargetLatDeg* kDegToRad, 0.0};
   double t0 = 0.0;
   KeplerState s0;
 
@@ -82,26 +84,32 @@ struct TestOrbit {
 struct CheckedBurn {
   EntryPrediction prediction;
   double duration_s = 0.0;
-  double entry_t = 0.0;
-  double mass = 0.0;
 };
 CheckedBurn fly_burn(const TestOrbit& o, double t_burn, const DeorbitEngine& eng) {
   const NavState n = o.nav_at(t_burn);
   Vec3 r = n.r_N, v = n.v_N;
   double m = kMass;
   const double mdot = eng.thrust_n / (eng.isp_s * kG0);
-  const double h = 0.05;
+  double h = 0.05;
   double t = 0.0;
   auto acc = [&](const Vec3& rr, const Vec3& vv, double mm) {
     return Vec3(gravity_accel(rr, true) - eng.thrust_n / mm * vv.normalized());
   };
-  while (periapsis_radius(r, v) > kR - 20e3) {
+  // Ends on the periapsis goal by shrinking the step as it gets there: the glide downrange moves
+  // some 80 km per m/s of burn, so even a 0.05 s overshoot would cost kilometres.
+  while (h > 1e-5) {
     const Vec3 a1 = acc(r, v, m);
     const Vec3 a2 = acc(r + 0.5 * h * v, v + 0.5 * h * a1, m - 0.5 * h * mdot);
     const Vec3 a3 = acc(r + 0.5 * h * (v + 0.5 * h * a1), v + 0.5 * h * a2, m - 0.5 * h * mdot);
     const Vec3 a4 = acc(r + h * (v + 0.5 * h * a2), v + h * a3, m - h * mdot);
-    r += h * v + (h * h / 6.0) * (a1 + a2 + a3);
-    v += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    const Vec3 r_new = r + h * v + (h * h / 6.0) * (a1 + a2 + a3);
+    const Vec3 v_new = v + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    if (periapsis_radius(r_new, v_new) <= kR - 20e3) {
+      h *= 0.1;
+      continue;
+    }
+    r = r_new;
+    v = v_new;
     m -= h * mdot;
     t += h;
   }
@@ -125,8 +133,6 @@ CheckedBurn fly_burn(const TestOrbit& o, double t_burn, const DeorbitEngine& eng
   CheckedBurn out;
   out.prediction = predict_entry(e, o.frames, o.target, c);
   out.duration_s = t;
-  out.entry_t = e.t_s;
-  out.mass = m;
   return out;
 }
 
@@ -135,10 +141,11 @@ TEST(DeorbitProgram, ManualFiguresForA200KmOrbit) {
   DeorbitProgram p;
   p.activate(o.nav_at(o.target_latitude_time()), o.target, o.frames);
   const DeorbitStatus& s = p.status();
-  std::printf("v_p %.1f m/s, e %.4f, tau %.2f deg, d_free %.0f km, glide %.0f km, d_start %.0f km, "
-              "entry %.1f m/s at %.2f deg, L/D %.2f\n",
-              s.periapsis_speed_mps, s.eccentricity, s.entry_true_anomaly_deg, s.free_km, s.glide_km,
-              s.manual_burn_at_km, s.entry_velocity_mps, s.entry_angle_deg, s.lift_to_drag);
+  std::printf(
+      "v_p %.1f m/s, e %.4f, tau %.2f deg, d_free %.0f km, glide %.0f km, d_start %.0f km, "
+      "entry %.1f m/s at %.2f deg, L/D %.2f\n",
+      s.periapsis_speed_mps, s.eccentricity, s.entry_true_anomaly_deg, s.free_km, s.glide_km,
+      s.manual_burn_at_km, s.entry_velocity_mps, s.entry_angle_deg, s.lift_to_drag);
   EXPECT_GT(s.entry_velocity_mps, 3450.0);
   EXPECT_LT(s.entry_velocity_mps, 3500.0);
   EXPECT_GT(s.entry_angle_deg, -2.5);
@@ -164,22 +171,17 @@ void expect_good_burn(const TestOrbit& o, double t_activate, const char* what) {
   EXPECT_GT(s.burn_time_s, t_activate + 100.0) << what;
   const CheckedBurn check = fly_burn(o, s.burn_time_s, engine);
   const double miss = check.prediction.miss_m;
-  const double agree = mars::surface_distance_m(check.prediction.release_geo.lon_rad, check.prediction.release_geo.lat_rad,
-                                                s.prediction.release_geo.lon_rad, s.prediction.release_geo.lat_rad);
-  std::printf("%s: activated at %.0f s, burn at %.1f s (%.1f s, %.1f m/s; manual point %.0f km, predicted %.0f km "
-              "ahead), release %.0f s: planned miss %.0f m (%.0f long, %.0f cross), checked miss %.0f m, "
-              "plan vs check %.0f m, burn %.1f vs %.1f s\n",
-              what, t_activate, s.burn_time_s, s.burn_duration_s, s.burn_dv_mps, s.manual_burn_at_km, s.to_go_km,
-              s.release_time_s, s.prediction.miss_m, s.prediction.downrange_m, s.prediction.crossrange_m, miss, agree,
-              s.burn_duration_s, check.duration_s);
-  {
-    const DeorbitProgram::BurnPlan bp = p.plan_burn(a, o.frames, s.burn_time_s);
-    std::printf("  plan dv %.4f dur %.4f | check dur %.4f m %.3f vs %.3f\n", bp.dv_mps, bp.duration_s, check.duration_s, bp.entry.mass_kg, check.mass);
-    std::printf("  plan entry t %.2f alt %.1f m v %.3f | check entry t %.2f | plan release %.0f s, check %.0f s, dr %.0f vs %.0f, cr %.0f vs %.0f\n",
-                bp.entry.t_s, bp.entry.r_N.norm() - kR, bp.entry.v_N.norm(), check.entry_t,
-                bp.entry.t_s + bp.prediction.time_to_release_s, check.entry_t + check.prediction.time_to_release_s,
-                bp.prediction.downrange_m, check.prediction.downrange_m, bp.prediction.crossrange_m, check.prediction.crossrange_m);
-  }
+  const double agree = mars::surface_distance_m(
+      check.prediction.release_geo.lon_rad, check.prediction.release_geo.lat_rad,
+      s.prediction.release_geo.lon_rad, s.prediction.release_geo.lat_rad);
+  std::printf(
+      "%s: activated at %.0f s, burn at %.1f s (%.1f s, %.1f m/s; manual point %.0f km, predicted "
+      "%.0f km "
+      "ahead), release %.0f s: planned miss %.0f m (%.0f long, %.0f cross), checked miss %.0f m, "
+      "plan vs check %.0f m, burn %.1f vs %.1f s\n",
+      what, t_activate, s.burn_time_s, s.burn_duration_s, s.burn_dv_mps, s.manual_burn_at_km,
+      s.to_go_km, s.release_time_s, s.prediction.miss_m, s.prediction.downrange_m,
+      s.prediction.crossrange_m, miss, agree, s.burn_duration_s, check.duration_s);
   EXPECT_LT(miss, 30e3) << what;
   EXPECT_LT(std::abs(s.prediction.downrange_m), 100.0) << what;
   EXPECT_LT(agree, 2000.0) << what;
@@ -195,7 +197,19 @@ void expect_good_burn(const TestOrbit& o, double t_activate, const char* what) {
 
 TEST(DeorbitProgram, ActivatedAtTargetLatitudeOneOrbitBefore) {
   const TestOrbit o;
-  expect_good_burn(o, o.target_latitude_time(), "manual activation");
+  const double t = o.target_latitude_time();
+  expect_good_burn(o, t, "manual activation");
+  // The manual's own burn point, d_start along the orbit, for comparison (reported only: the
+  // manual itself expects ~100 km).
+  DeorbitProgram p;
+  const NavState a = o.nav_at(t);
+  p.activate(a, o.target, o.frames);
+  const double rate = a.r_N.cross(a.v_N).norm() / a.r_N.squaredNorm() * kR;
+  const double t_manual = t + p.status().manual_burn_at_km * 1e3 / rate;
+  const CheckedBurn manual = fly_burn(o, t_manual, DeorbitEngine{});
+  std::printf("burning at the manual's point (%.1f s later than predicted) misses by %.1f km\n",
+              t_manual - p.burn_time_s(), manual.prediction.miss_m / 1e3);
+  EXPECT_GT(manual.prediction.miss_m, p.status().prediction.miss_m);
 }
 
 TEST(DeorbitProgram, ActivatedAtRandomTimesInTheOrbitBefore) {
@@ -204,6 +218,23 @@ TEST(DeorbitProgram, ActivatedAtRandomTimesInTheOrbitBefore) {
   // Anywhere in the orbit before the pass, up to where the burn for it must begin.
   std::uniform_real_distribution<double> when(o.t0, kOverTargetS - 0.5 * period_200km());
   for (int i = 0; i < 3; ++i) expect_good_burn(o, when(rng), "random activation");
+}
+
+TEST(DeorbitProgram, ActivatedTooLateForAPassWaitsForALaterOne) {
+  // A quarter orbit before the pass its burn point is behind us: the program must not plan a
+  // burn in the past, and whatever later pass it picks must be honest about its reach.
+  const TestOrbit o;
+  const double t = kOverTargetS - 0.25 * period_200km();
+  DeorbitProgram p;
+  p.activate(o.nav_at(t), o.target, o.frames);
+  const DeorbitStatus& s = p.status();
+  std::printf("late activation: burn at %.0f s (%d orbits ahead), reachable %d, miss %.1f km\n",
+              s.burn_time_s, s.orbits_ahead, s.reachable, s.prediction.miss_m / 1e3);
+  EXPECT_GT(s.burn_time_s, kOverTargetS);
+  if (s.solved && s.reachable) {
+    const CheckedBurn check = fly_burn(o, s.burn_time_s, DeorbitEngine{});
+    EXPECT_LT(check.prediction.miss_m, 30e3);
+  }
 }
 
 }  // namespace

@@ -6,9 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <functional>
-#include <optional>
 #include <vector>
 
 #include "world/gnc/entry_guidance.hpp"
@@ -45,6 +43,7 @@ struct TruthModel {
   double alpha_rate_rad_s = 2.0 * kDegToRad;
   double target_elevation_m = 0.0;
   double rcs_accel_max_mps2 = 0.5;
+  bool accelerometer = true;
 };
 
 struct Control {
@@ -64,7 +63,7 @@ struct TruthResult {
   double chute_speed_mps = 0.0;
   double max_g = 0.0;
   double deploy_agl_m = 0.0;
-  double bank_reversals = 0;
+  int bank_reversals = 0;
 };
 
 struct TruthState {
@@ -78,7 +77,9 @@ struct TruthState {
   double chute_t0 = 0.0;
 };
 
-Vec3 omega_N() { return Vec3(0.0, 0.0, mars::kSiderealRateRadS); }
+Vec3 omega_N() {
+  return Vec3(0.0, 0.0, mars::kSiderealRateRadS);
+}
 
 // Aerodynamic acceleration (N components) and the lift direction used, at the given controls.
 Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const Vec3& v, double t,
@@ -88,7 +89,8 @@ Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const V
   if (speed < 1e-3) return Vec3::Zero();
   const Vec3 vh = va / speed;
   const double q = 0.5 * m.density(r.norm() - kR) * speed * speed;
-  const double blend = s.flipping ? std::clamp((t - s.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
+  const double blend =
+      s.flipping ? std::clamp((t - s.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
   const AeroCoefficients c = biconic_coefficients(s.alpha);
   double cda = (1.0 - blend) * c.cd * kBiconicReferenceAreaM2 * m.drag_scale +
                blend * kFlippedDragAreaM2 * m.drag_scale;
@@ -131,7 +133,7 @@ NavState navigate(const mars::MarsFrames& frames, const TruthModel& m, const Tru
   R_NB.col(2) = sa * vh - ca * lift_dir;
   R_NB.col(1) = R_NB.col(2).cross(R_NB.col(0));
   n.q_NB = Quat(R_NB);
-  n.accel_nongrav_B = R_NB.transpose() * a_nongrav_N;
+  n.accel_nongrav_B = m.accelerometer ? Vec3(R_NB.transpose() * a_nongrav_N) : Vec3::Zero();
   return n;
 }
 
@@ -166,7 +168,7 @@ TruthResult fly(const mars::MarsFrames& frames, const TruthModel& m, const Vec3&
     };
     s.bank = follow(s.bank, cmd.bank_rad, m.bank_rate_rad_s);
     s.alpha = follow(s.alpha, cmd.alpha_rad, m.alpha_rate_rad_s);
-    if (s.bank * last_sign < 0.0) out.bank_reversals += 1;
+    if (s.bank * last_sign < 0.0) ++out.bank_reversals;
     if (std::abs(s.bank) > 1e-3) last_sign = s.bank;
     rcs = std::clamp(cmd.lateral_accel_mps2, -m.rcs_accel_max_mps2, m.rcs_accel_max_mps2);
     // Events, on the height above the target's ground (a flat site).
@@ -184,8 +186,7 @@ TruthResult fly(const mars::MarsFrames& frames, const TruthModel& m, const Vec3&
       out.deploy_agl_m = agl;
     }
     auto deriv = [&](const Vec3& r, const Vec3& v, double t, Vec3& a_ng) {
-      Vec3 lift_dir;
-      a_ng = aero_accel(m, s, r, v, t, &lift_dir);
+      a_ng = aero_accel(m, s, r, v, t);
       if (rcs != 0.0) {
         const Vec3 vh = (v - omega_N().cross(r)).normalized();
         const Vec3 up_perp = (r.normalized() - r.normalized().dot(vh) * vh).normalized();
@@ -211,7 +212,8 @@ TruthResult fly(const mars::MarsFrames& frames, const TruthModel& m, const Vec3&
       const double t_rel = s.t + f * h;
       out.released = true;
       out.release_time_s = t_rel;
-      out.release_geo = mars::geo_from_fixed(frames.position_N_to_P(r_rel, kEpochMjd + t_rel / 86400.0));
+      out.release_geo =
+          mars::geo_from_fixed(frames.position_N_to_P(r_rel, kEpochMjd + t_rel / 86400.0));
       return out;
     }
     s.r = r_new;
@@ -244,12 +246,13 @@ EntryState entry_state(const mars::MarsFrames& frames, double lon_deg, double la
 }
 
 // The point `dist_m` from (lon, lat) along `bearing` on the sphere.
-[[maybe_unused]] mars::Geo destination(const mars::Geo& from, double bearing_rad, double dist_m) {
+mars::Geo destination(const mars::Geo& from, double bearing_rad, double dist_m) {
   const double d = dist_m / kR;
   const double lat = std::asin(std::sin(from.lat_rad) * std::cos(d) +
                                std::cos(from.lat_rad) * std::sin(d) * std::cos(bearing_rad));
-  const double lon = from.lon_rad + std::atan2(std::sin(bearing_rad) * std::sin(d) * std::cos(from.lat_rad),
-                                               std::cos(d) - std::sin(from.lat_rad) * std::sin(lat));
+  const double lon =
+      from.lon_rad + std::atan2(std::sin(bearing_rad) * std::sin(d) * std::cos(from.lat_rad),
+                                std::cos(d) - std::sin(from.lat_rad) * std::sin(lat));
   return {lon, lat, 0.0};
 }
 
@@ -257,7 +260,7 @@ double distance(const mars::Geo& a, const mars::Geo& b) {
   return mars::surface_distance_m(a.lon_rad, a.lat_rad, b.lon_rad, b.lat_rad);
 }
 
-[[maybe_unused]] double distance(const mars::Geo& a, const GroundTarget& b) {
+double distance(const mars::Geo& a, const GroundTarget& b) {
   return mars::surface_distance_m(a.lon_rad, a.lat_rad, b.lon_rad, b.lat_rad);
 }
 
@@ -309,7 +312,6 @@ TEST(EntryPredictor, AgreesWithFineStepIntegrationOfTheSameModels) {
     m.step_s = 0.01;
     m.bank_rate_rad_s = 0.0;
     m.alpha_rate_rad_s = 0.0;
-    TruthState probe;
     const TruthResult ref = fly(
         frames, m, e.r, e.v,
         [&](const NavState& n, double) {
@@ -322,10 +324,11 @@ TEST(EntryPredictor, AgreesWithFineStepIntegrationOfTheSameModels) {
     ASSERT_TRUE(ref.released);
     const double d_chute = distance(p.chute_geo, ref.chute_geo);
     const double d_release = distance(p.release_geo, ref.release_geo);
-    std::printf("bank %5.1f: glide %.1f km, chute at %.1f s (ref %.1f s), %.0f m/s, max g %.2f (ref %.2f), "
-                "chute point off by %.1f m, release off by %.1f m, %d steps\n",
-                bank_deg, p.glide_m / 1e3, p.time_to_chute_s, ref.chute_time_s, p.chute_speed_mps,
-                p.max_g, ref.max_g, d_chute, d_release, p.steps);
+    std::printf(
+        "bank %5.1f: glide %.1f km, chute at %.1f s (ref %.1f s), %.0f m/s, max g %.2f (ref %.2f), "
+        "chute point off by %.1f m, release off by %.1f m, %d steps\n",
+        bank_deg, p.glide_m / 1e3, p.time_to_chute_s, ref.chute_time_s, p.chute_speed_mps, p.max_g,
+        ref.max_g, d_chute, d_release, p.steps);
     EXPECT_LT(d_chute, 200.0);
     EXPECT_LT(d_release, 200.0);
     EXPECT_NEAR(p.time_to_chute_s, ref.chute_time_s, 2.0);
@@ -333,9 +336,131 @@ TEST(EntryPredictor, AgreesWithFineStepIntegrationOfTheSameModels) {
   }
 }
 
+TEST(EntryPredictor, AgreesWithTruthWhenTheModelsAgree) {
+  // The truth flies Orbiter's layered atmosphere, dispersed by 15 %, reshaped to the on-board
+  // profile (so the models agree up to that scale), with dispersed lift, drag and mass. Told the
+  // scales, the predictor must land where the truth does.
+  const mars::MarsFrames frames(kEpochMjd);
+  const EntryState e = tutorial_entry(frames);
+  const GroundTarget target{85.891 * kDegToRad, 2.59 * kDegToRad, 0.0};
+  mars::AtmosphereDispersion ad;
+  ad.density_scale = 1.15;
+  const mars::OrbiterMarsAtmosphere dispersed(ad), nominal;
+  TruthModel m;
+  m.density = [&](double alt) {
+    return dispersed.at_altitude(alt).density_kgm3 * onboard_density(alt) /
+           nominal.at_altitude(alt).density_kgm3;
+  };
+  m.lift_scale = 0.92;
+  m.drag_scale = 1.07;
+  m.mass_kg = 1.015 * kMass;
+  m.step_s = 0.02;
+  m.bank_rate_rad_s = 0.0;
+  m.alpha_rate_rad_s = 0.0;
+  const double bank = 30.0 * kDegToRad;
+  const TruthResult truth = fly(
+      frames, m, e.r, e.v,
+      [&](const NavState&, double) {
+        return Control{bank, kAlpha, 10000.0, false, 0.0};
+      },
+      1.0, Control{bank, kAlpha, 10000.0, false, 0.0});
+  ASSERT_TRUE(truth.released);
+
+  EntryPredictorConfig cfg;
+  cfg.mass_kg = m.mass_kg;
+  cfg.alpha_rad = kAlpha;
+  cfg.bank_start_rad = cfg.bank_end_rad = bank;
+  cfg.density_scale = ad.density_scale;  // the truth/on-board ratio
+  cfg.lift_scale = m.lift_scale;
+  cfg.drag_scale = m.drag_scale;
+  const EntryPrediction p = predict_entry(nav_of(frames, e.r, e.v), frames, target, cfg);
+  const double d = distance(p.release_geo, truth.release_geo);
+  std::printf(
+      "truth-matched prediction: release off by %.1f m, chute point by %.1f m, time %.1f vs %.1f "
+      "s\n",
+      d, distance(p.chute_geo, truth.chute_geo), p.time_to_release_s, truth.release_time_s);
+  EXPECT_LT(distance(p.chute_geo, truth.chute_geo), 200.0);
+  EXPECT_LT(d, 200.0);
+  EXPECT_NEAR(p.time_to_release_s, truth.release_time_s, 2.0);
+
+  // Told nothing, the predictor is off by the model error (reported, not asserted).
+  EntryPredictorConfig plain = cfg;
+  plain.density_scale = plain.lift_scale = plain.drag_scale = 1.0;
+  plain.mass_kg = kMass;
+  const EntryPrediction q = predict_entry(nav_of(frames, e.r, e.v), frames, target, plain);
+  std::printf("untold prediction: release off by %.1f km\n",
+              distance(q.release_geo, truth.release_geo) / 1e3);
+}
+
+TEST(EntryPredictor, PicksUpAFlightAlreadyFlippedOrUnderCanopies) {
+  // States along a truth flight, after the back-flip began and after the canopies opened: told
+  // how long ago, the predictor must still land where the truth does.
+  const mars::MarsFrames frames(kEpochMjd);
+  const EntryState e = tutorial_entry(frames);
+  const GroundTarget target{85.891 * kDegToRad, 2.59 * kDegToRad, 0.0};
+  TruthModel m;
+  m.density = onboard_density;
+  m.step_s = 0.01;
+  m.bank_rate_rad_s = 0.0;
+  m.alpha_rate_rad_s = 0.0;
+  std::vector<NavState> samples;
+  double flip_t = -1.0;
+  const TruthResult truth = fly(
+      frames, m, e.r, e.v,
+      [&](const NavState& n, double) {
+        if (flip_t < 0.0 && n.agl_m <= 12500.0) flip_t = n.t_s;
+        if (flip_t >= 0.0 && (samples.size() == 0 ? n.t_s >= flip_t + 10.0
+                                                  : samples.size() == 1 && n.agl_m <= 8000.0))
+          samples.push_back(n);
+        return Control{};
+      },
+      0.01);
+  ASSERT_TRUE(truth.released);
+  ASSERT_EQ(samples.size(), 2u);
+  EntryPredictorConfig cfg;
+  cfg.mass_kg = kMass;
+  cfg.alpha_rad = kAlpha;
+  cfg.flip_elapsed_s = samples[0].t_s - flip_t;
+  const EntryPrediction flipping = predict_entry(samples[0], frames, target, cfg);
+  cfg.flip_elapsed_s = samples[1].t_s - flip_t;
+  cfg.chute_elapsed_s = samples[1].t_s - truth.chute_time_s;
+  const EntryPrediction hanging = predict_entry(samples[1], frames, target, cfg);
+  EXPECT_LT(distance(flipping.release_geo, truth.release_geo), 50.0);
+  EXPECT_LT(distance(flipping.chute_geo, truth.chute_geo), 50.0);
+  EXPECT_NEAR(samples[0].t_s + flipping.time_to_release_s, truth.release_time_s, 0.5);
+  EXPECT_LT(distance(hanging.release_geo, truth.release_geo), 20.0);
+  EXPECT_NEAR(samples[1].t_s + hanging.time_to_release_s, truth.release_time_s, 0.5);
+}
+
+TEST(EntryPredictor, AnOrbitNeverReachesTheChutes) {
+  const mars::MarsFrames frames(kEpochMjd);
+  const double r = kR + 200e3;
+  NavState n = nav_of(frames, Vec3(r, 0, 0), Vec3(0, std::sqrt(mars::kGM / r), 0));
+  EntryPredictorConfig cfg;
+  cfg.mass_kg = kMass;
+  cfg.alpha_rad = kAlpha;
+  const EntryPrediction p = predict_entry(n, frames, {0.0, 0.0, 0.0}, cfg);
+  EXPECT_FALSE(p.reached_chute);
+  EXPECT_TRUE(std::isfinite(p.downrange_m));
+}
+
+TEST(EntryPredictor, RangeSplitSigns) {
+  // From the equator at 0 E toward a target at 10 E: a point beyond it and to the south is long
+  // and to the right.
+  const mars::Geo from{0.0, 0.0, 0.0};
+  const GroundTarget target{10.0 * kDegToRad, 0.0, 0.0};
+  const double m_per_rad = kR;
+  const RangeSplit s = split_range(from, target, {10.2 * kDegToRad, -0.1 * kDegToRad, 0.0});
+  EXPECT_NEAR(s.downrange_m, 0.2 * kDegToRad * m_per_rad, 50.0);
+  EXPECT_NEAR(s.crossrange_m, 0.1 * kDegToRad * m_per_rad, 50.0);
+  const RangeSplit t = split_range(from, target, {9.9 * kDegToRad, 0.05 * kDegToRad, 0.0});
+  EXPECT_LT(t.downrange_m, 0.0);
+  EXPECT_LT(t.crossrange_m, 0.0);
+}
 
 // ---------------------------------------------------------------------------------------------
-// Guidance, closed loop
+// Guidance, closed loop: the test-local truth flies Orbiter's atmosphere (not the on-board one),
+// dispersed, with bank and trim following the commands at 10 and 2 deg/s.
 
 struct Dispersion {
   double density_scale = 1.0;
@@ -365,139 +490,187 @@ Control to_control(const EntryCommand& c) {
   return {c.bank_rad, c.alpha_rad, c.chute_agl_m, c.deploy_chutes, c.lateral_accel_mps2};
 }
 
-TruthResult fly_open_loop(const mars::MarsFrames& frames, const TruthModel& m, const EntryState& e,
-                          double bank, double alpha) {
-  return fly(frames, m, e.r, e.v, [&](const NavState&, double) { return Control{bank, alpha, 10000.0, false, 0.0}; },
-             1.0, Control{bank, alpha, 10000.0, false, 0.0});
-}
-
 struct Scenario {
   mars::MarsFrames frames{kEpochMjd};
   EntryState entry;
-  mars::Geo unguided;  // nominal truth, lift up, 40 deg
+  mars::Geo start;
   GroundTarget target;
+  RangeSplit unguided;  // nominal truth, lift up, 40 deg
 };
 
 // A target `long_m` short of where the un-guided nominal flight releases (so that flight is
-// long by long_m) and `cross_m` to its left (so it is cross by +cross_m, to the right).
+// long by long_m) and `cross_m` to its left (so that it is cross by +cross_m, to the right).
 Scenario make_scenario(double long_m, double cross_m) {
   Scenario s;
   s.entry = tutorial_entry(s.frames);
-  const TruthResult u = fly_open_loop(s.frames, orbiter_truth({}), s.entry, 0.0, kAlpha);
-  s.unguided = u.release_geo;
-  const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
-  const double back = mars::initial_bearing_rad(u.release_geo.lon_rad, u.release_geo.lat_rad, start.lon_rad,
-                                                start.lat_rad);
+  s.start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
+  const TruthResult u = fly(
+      s.frames, orbiter_truth({}), s.entry.r, s.entry.v,
+      [](const NavState&, double) { return Control{}; }, 1.0);
+  const double back = mars::initial_bearing_rad(u.release_geo.lon_rad, u.release_geo.lat_rad,
+                                                s.start.lon_rad, s.start.lat_rad);
   const mars::Geo on_track = destination(u.release_geo, back, long_m);
-  const double forward = mars::initial_bearing_rad(on_track.lon_rad, on_track.lat_rad, start.lon_rad,
-                                                   start.lat_rad) + kPi;
+  const double forward = mars::initial_bearing_rad(on_track.lon_rad, on_track.lat_rad,
+                                                   s.start.lon_rad, s.start.lat_rad) +
+                         kPi;
   const mars::Geo t = destination(on_track, forward - 0.5 * kPi, cross_m);
   s.target = {t.lon_rad, t.lat_rad, 0.0};
+  s.unguided = split_range(s.start, s.target, u.release_geo);
   return s;
 }
 
 struct GuidedRun {
   TruthResult truth;
   EntryCommand last;
+  RangeSplit split;
   double miss_m = 0.0;
 };
 
-GuidedRun fly_guided(const Scenario& s, const Dispersion& d, const EntryGuidanceConfig& cfg) {
+GuidedRun fly_guided(const Scenario& s, const Dispersion& d, const EntryGuidanceConfig& cfg,
+                     bool accelerometer = true) {
   EntryGuidance g(cfg);
-  const TruthModel m = orbiter_truth(d);
-  EntryState e = s.entry;
-  if (d.dfpa_deg != 0.0) e = tutorial_entry(s.frames, -1.9 + d.dfpa_deg);
+  TruthModel m = orbiter_truth(d);
+  m.accelerometer = accelerometer;
+  const EntryState e = d.dfpa_deg != 0.0 ? tutorial_entry(s.frames, -1.9 + d.dfpa_deg) : s.entry;
   GuidedRun run;
-  run.truth = fly(s.frames, m, e.r, e.v,
-                  [&](const NavState& n, double dt) {
-                    run.last = g.update(n, s.frames, s.target, dt);
-                    if (std::getenv("ENTRY_SCAN") && std::abs(n.t_s - std::atof(std::getenv("ENTRY_SCAN"))) < 0.05) {
-                      for (double u = -0.05; u <= 0.05; u += 0.005) {
-                        EntryPredictorConfig c;
-                        c.mass_kg = kMass;
-                        c.alpha_rad = u < 0 ? kAlpha + u * 27 * kDegToRad : kAlpha;
-                        c.bank_start_rad = u > 0 ? std::acos(1 - u) : 0.0;
-                        c.bank_end_rad = 45 * kDegToRad;
-                        c.lateral_lift = false;
-                        c.density_scale = run.last.density_scale;
-                        const EntryPrediction q = predict_entry(n, s.frames, s.target, c);
-                        std::printf("  u %6.3f dr %9.0f reached %d tchute %.0f steps %d\n", u, q.downrange_m, q.reached_chute, q.time_to_chute_s, q.steps);
-                      }
-                    }
-                    if (std::getenv("ENTRY_TRACE") && std::fmod(n.t_s + 1e-6, n.t_s > std::atof(std::getenv("ENTRY_TRACE")) ? 1.0 : 10.0) < 0.1)
-                      std::printf("t %6.1f h %6.1f km v %5.0f bank %6.1f alpha %4.1f dr %8.0f cr %7.0f dens %.3f ld %.3f "
-                                  "chute %5.0f trig %d tflip %.0f tdr %.0f\n",
-                                  n.t_s, n.geo.alt_m / 1e3, (n.v_N - omega_N().cross(n.r_N)).norm(),
-                                  run.last.bank_rad * kRadToDeg, run.last.alpha_rad * kRadToDeg,
-                                  run.last.prediction.downrange_m, run.last.prediction.crossrange_m,
-                                  run.last.density_scale, run.last.lift_scale, run.last.chute_agl_m,
-                                  run.last.range_triggered, run.last.prediction.time_to_flip_s, run.last.trigger_downrange_m);
-                    return to_control(run.last);
-                  },
-                  0.1);
+  run.truth = fly(
+      s.frames, m, e.r, e.v,
+      [&](const NavState& n, double dt) {
+        run.last = g.update(n, s.frames, s.target, dt);
+        return to_control(run.last);
+      },
+      0.1);
   run.miss_m = distance(run.truth.release_geo, s.target);
+  run.split = split_range(s.start, s.target, run.truth.release_geo);
   return run;
 }
 
-TEST(EntryGuidance, Diagnostics) {
-  const Scenario s = make_scenario(std::getenv("ENTRY_LONG") ? std::atof(std::getenv("ENTRY_LONG")) : 30e3, 5e3);
-  const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
-  const RangeSplit u = split_range(start, s.target, s.unguided);
-  std::printf("unguided: %.1f km long, %.1f km cross\n", u.downrange_m / 1e3, u.crossrange_m / 1e3);
-  Dispersion d;
-  if (const char* e = std::getenv("ENTRY_DISP")) {
-    std::sscanf(e, "%lf,%lf,%lf,%lf,%lf,%lf", &d.density_scale, &d.noise_sigma, &d.lift_scale, &d.drag_scale,
-                &d.mass_scale, &d.dfpa_deg);
-  }
-  const GuidedRun r = fly_guided(s, d, {});
-  const RangeSplit g = split_range(start, s.target, r.truth.release_geo);
-  std::printf("guided: miss %.0f m (%.0f long, %.0f cross), chute at %.0f m, %.0f m/s, reversals %.0f, "
-              "density %.3f, L/D %.3f\n",
-              r.miss_m, g.downrange_m, g.crossrange_m, r.truth.deploy_agl_m, r.truth.chute_speed_mps,
-              r.truth.bank_reversals, r.last.density_scale, r.last.lift_scale);
+void print_run(const char* what, const Dispersion& d, const GuidedRun& r) {
+  std::printf(
+      "%s rho %.2f(+-%.2f) L %.2f D %.2f m %.2f fpa %+.2f: miss %5.0f m (%+6.0f long, %+5.0f "
+      "cross), "
+      "chute at %5.0f m, %4.0f m/s, %2d reversals, est. density %.3f L/D %.3f\n",
+      what, d.density_scale, d.noise_sigma, d.lift_scale, d.drag_scale, d.mass_scale, d.dfpa_deg,
+      r.miss_m, r.split.downrange_m, r.split.crossrange_m, r.truth.deploy_agl_m,
+      r.truth.chute_speed_mps, r.truth.bank_reversals, r.last.density_scale, r.last.lift_scale);
 }
 
-TEST(EntryGuidance, SweepDiagnostics) {
+TEST(EntryGuidance, GuidedReleaseWithinAKilometreNominally) {
   for (const double long_m : {30e3, -30e3}) {
     const Scenario s = make_scenario(long_m, 5e3);
-    const std::vector<Dispersion> cases = {
-        {},
-        {1.2, 0.05, 11, 0.9, 1.1, 1.02, 0.25},
-        {0.8, 0.05, 12, 1.1, 0.9, 0.98, -0.25},
-        {1.2, 0.05, 13, 1.1, 0.9, 0.98, -0.25},
-        {0.8, 0.05, 14, 0.9, 1.1, 1.02, 0.25},
-        {1.0, 0.08, 15, 0.9, 0.9, 1.0, 0.0},
-        {1.1, 0.05, 16, 1.1, 1.1, 1.02, 0.1},
-        {0.9, 0.05, 17, 0.95, 1.05, 0.99, -0.1},
-    };
-    for (const Dispersion& d : cases) {
-      const GuidedRun r = fly_guided(s, d, {});
-      const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
-      const RangeSplit g = split_range(start, s.target, r.truth.release_geo);
-      std::printf("long %4.0f km rho %.2f L %.2f D %.2f m %.2f fpa %+.2f: miss %6.0f m (%6.0f, %6.0f) chute %5.0f m q %.0f Pa "
-                  "v %.0f reversals %.0f dens %.3f ld %.3f max g %.1f\n",
-                  long_m / 1e3, d.density_scale, d.lift_scale, d.drag_scale, d.mass_scale, d.dfpa_deg, r.miss_m,
-                  g.downrange_m, g.crossrange_m, r.truth.deploy_agl_m, 0.0, r.truth.chute_speed_mps,
-                  r.truth.bank_reversals, r.last.density_scale, r.last.lift_scale, r.truth.max_g);
-    }
+    // The un-guided flight is 30 km long (or short) and 5 km to the right.
+    EXPECT_NEAR(s.unguided.downrange_m, long_m, 500.0);
+    EXPECT_NEAR(s.unguided.crossrange_m, 5e3, 500.0);
+    const GuidedRun r = fly_guided(s, {}, {});
+    print_run(long_m > 0 ? "nominal, target short:" : "nominal, target long: ", {}, r);
+    ASSERT_TRUE(r.truth.released);
+    EXPECT_LT(r.miss_m, 1000.0);
+    EXPECT_TRUE(r.last.range_triggered);
+    EXPECT_GE(r.truth.deploy_agl_m, 6000.0 - 50.0);
+    EXPECT_LE(r.truth.deploy_agl_m, 14000.0 + 50.0);
   }
 }
 
-TEST(EntryGuidance, ProgrammeDiagnostics) {
+TEST(EntryGuidance, GuidedReleaseInADispersionSweep) {
+  // Corners of density +-20 % (with 5 % altitude-correlated noise), lift and drag +-10 %, mass
+  // +-2 % and entry flight path +-0.25 deg, and a few inside.
+  const std::vector<Dispersion> cases = {
+      {1.2, 0.05, 11, 0.9, 1.1, 1.02, 0.25},   {0.8, 0.05, 12, 1.1, 0.9, 0.98, -0.25},
+      {1.2, 0.05, 13, 1.1, 0.9, 0.98, -0.25},  {0.8, 0.05, 14, 0.9, 1.1, 1.02, 0.25},
+      {1.0, 0.05, 15, 0.9, 0.9, 1.0, 0.0},     {1.1, 0.05, 16, 1.1, 1.1, 1.02, 0.1},
+      {0.9, 0.05, 17, 0.95, 1.05, 0.99, -0.1},
+  };
+  double worst = 0.0;
+  for (const double long_m : {30e3, -30e3}) {
+    const Scenario s = make_scenario(long_m, 5e3);
+    for (const Dispersion& d : cases) {
+      const GuidedRun r = fly_guided(s, d, {});
+      print_run(long_m > 0 ? "target short:" : "target long: ", d, r);
+      ASSERT_TRUE(r.truth.released);
+      EXPECT_LT(r.miss_m, 2000.0);
+      EXPECT_LT(std::abs(r.split.crossrange_m), 1000.0);
+      EXPECT_GE(r.truth.deploy_agl_m, 6000.0 - 50.0);
+      EXPECT_LE(r.truth.deploy_agl_m, 14000.0 + 50.0);
+      worst = std::max(worst, r.miss_m);
+    }
+  }
+  std::printf("worst guided release miss in the sweep: %.0f m\n", worst);
+}
+
+TEST(EntryGuidance, FilterLearnsDensityAndLiftToDrag) {
+  // Lift 0.9 and drag 1.1 of the model: L/D is 0.818 of it, and drag measures density times the
+  // drag coefficient. Near the end the estimates must have found both; without them (no
+  // accelerometer) the same flight lands far worse.
+  const Scenario s = make_scenario(-30e3, 5e3);
+  const Dispersion d{0.9, 0.0, 1, 0.9, 1.1, 1.0, 0.0};
+  const GuidedRun r = fly_guided(s, d, {});
+  const GuidedRun blind = fly_guided(s, d, {}, false);
+  print_run("with filter:   ", d, r);
+  print_run("no accelerometer:", d, blind);
+  EXPECT_NEAR(r.last.lift_scale, 0.9 / 1.1, 0.01);
+  // Orbiter's air is within a few per cent of the on-board model's near 12 km.
+  EXPECT_NEAR(r.last.density_scale, 0.9 * 1.1, 0.08);
+  EXPECT_DOUBLE_EQ(blind.last.density_scale, 1.0);
+  EXPECT_LT(r.miss_m, blind.miss_m);
+}
+
+TEST(EntryGuidance, SimpleProgrammesReduceTheirErrors) {
+  // The manual's programmes alone (no predictor-corrector, no range trigger): CoM nulls the
+  // downrange by angle of attack, bank and RCS null the cross-range.
   const Scenario s = make_scenario(30e3, 5e3);
-  const mars::Geo start = mars::geo_from_fixed(s.frames.position_N_to_P(s.entry.r, kEpochMjd));
-  for (int k = 0; k < 5; ++k) {
+  auto run = [&](bool com, bool bank, bool rcs) {
     EntryGuidanceConfig c;
     c.predictor_corrector = false;
     c.range_trigger = false;
-    c.programme_com = k == 1 || k == 4;
-    c.programme_bank = k == 2 || k == 4;
-    c.programme_rcs = k == 3 || k == 4;
+    c.programme_com = com;
+    c.programme_bank = bank;
+    c.programme_rcs = rcs;
     const GuidedRun r = fly_guided(s, {}, c);
-    const RangeSplit g = split_range(start, s.target, r.truth.release_geo);
-    std::printf("com %d bank %d rcs %d: miss %.0f (%.0f long, %.0f cross) alpha %.1f\n", c.programme_com, c.programme_bank,
-                c.programme_rcs, r.miss_m, g.downrange_m, g.crossrange_m, r.last.alpha_rad * kRadToDeg);
-  }
+    std::printf(
+        "programmes com %d bank %d rcs %d: %+.0f m long, %+.0f m cross (un-guided %+.0f, %+.0f)\n",
+        com, bank, rcs, r.split.downrange_m, r.split.crossrange_m, s.unguided.downrange_m,
+        s.unguided.crossrange_m);
+    EXPECT_NEAR(r.truth.deploy_agl_m, 10000.0, 50.0);
+    return r;
+  };
+  const GuidedRun com = run(true, false, false);
+  EXPECT_LT(std::abs(com.split.downrange_m), 0.1 * std::abs(s.unguided.downrange_m));
+  EXPECT_GE(com.last.alpha_rad, 30.0 * kDegToRad);
+  EXPECT_LE(com.last.alpha_rad, 50.0 * kDegToRad);
+  const GuidedRun bank = run(false, true, false);
+  EXPECT_LT(std::abs(bank.split.crossrange_m), 0.5 * std::abs(s.unguided.crossrange_m));
+  const GuidedRun rcs = run(false, false, true);
+  EXPECT_LT(std::abs(rcs.split.crossrange_m), 0.5 * std::abs(s.unguided.crossrange_m));
+  const GuidedRun all = run(true, true, true);
+  EXPECT_LT(all.miss_m, 2000.0);
+}
+
+TEST(EntryGuidance, CommandsStayWithinTheirLimits) {
+  const Scenario s = make_scenario(30e3, 5e3);
+  EntryGuidanceConfig cfg;
+  EntryGuidance g(cfg);
+  const TruthModel m = orbiter_truth({});
+  bool any_chute = false;
+  fly(
+      s.frames, m, s.entry.r, s.entry.v,
+      [&](const NavState& n, double dt) {
+        const EntryCommand c = g.update(n, s.frames, s.target, dt);
+        EXPECT_LE(std::abs(c.bank_rad), cfg.bank_max_rad + 1e-9);
+        EXPECT_GE(c.alpha_rad, cfg.alpha_min_rad - 1e-9);
+        EXPECT_LE(c.alpha_rad, cfg.alpha_rad + 1e-9);
+        EXPECT_GE(c.chute_agl_m, cfg.trigger_min_chute_agl_m - 1e-9);
+        EXPECT_LE(c.chute_agl_m, cfg.trigger_max_chute_agl_m + 1e-9);
+        EXPECT_EQ(c.lateral_accel_mps2, 0.0);
+        // The canopies open only after the trigger, at or below the height it set.
+        if (c.deploy_chutes) {
+          any_chute = true;
+          EXPECT_TRUE(c.range_triggered);
+          EXPECT_LE(n.agl_m, c.chute_agl_m + 1.0);
+        }
+        return to_control(c);
+      },
+      0.1);
+  EXPECT_TRUE(any_chute);
 }
 
 }  // namespace

@@ -84,12 +84,12 @@ void DeorbitProgram::manual_estimate(const NavState& nav, const mars::MarsFrames
   const double r_a = nav.r_N.norm();
   const double r_p = kR + cfg_.periapsis_alt_m;
   const double r_e = kR + cfg_.entry_interface_alt_m;
-  const double v_p = std::sqrt(2.0 * mu * r_a / (r_p * (r_p + r_a)));      // I
-  const double e = r_p * v_p * v_p / mu - 1.0;                              // II
+  const double v_p = std::sqrt(2.0 * mu * r_a / (r_p * (r_p + r_a)));  // I
+  const double e = r_p * v_p * v_p / mu - 1.0;                         // II
   const double a = 0.5 * (r_p + r_a);
   const double cos_tau = std::clamp(a * (1.0 - e * e) / (e * r_e) - 1.0 / e, -1.0, 1.0);
-  const double tau = std::acos(cos_tau);                                    // III
-  const double d_free = tau * kR;                                           // IV
+  const double tau = std::acos(cos_tau);                                           // III
+  const double d_free = tau * kR;                                                  // IV
   const double gamma = -std::atan(e * std::sin(tau) / (1.0 + e * std::cos(tau)));  // V
   // VI: the manual's printed formula is not a speed (its units are off); vis-viva is meant.
   const double v_e = std::sqrt(mu * (2.0 / r_e - 1.0 / a));
@@ -124,7 +124,8 @@ void DeorbitProgram::manual_estimate(const NavState& nav, const mars::MarsFrames
   status_.manual_burn_at_km = (kPi * kR + d_free - d_glide) / 1e3;  // VIII, d_start
 }
 
-DeorbitProgram::BurnPlan DeorbitProgram::plan_burn(const NavState& nav, const mars::MarsFrames& frames,
+DeorbitProgram::BurnPlan DeorbitProgram::plan_burn(const NavState& nav,
+                                                   const mars::MarsFrames& frames,
                                                    double t_burn_s) const {
   BurnPlan plan;
   const double dt = t_burn_s - nav.t_s;
@@ -167,7 +168,8 @@ DeorbitProgram::BurnPlan DeorbitProgram::plan_burn(const NavState& nav, const ma
     const double p = el.a_m * (1.0 - el.e * el.e);
     const double nu_e = kTwoPi - std::acos(std::clamp((p / r_e - 1.0) / el.e, -1.0, 1.0));
     const double n = std::sqrt(mars::kGM / std::pow(el.a_m, 3));
-    const double dm = wrap_two_pi(mean_from_true(nu_e, el.e) - mean_from_true(el.true_anomaly_rad, el.e));
+    const double dm =
+        wrap_two_pi(mean_from_true(nu_e, el.e) - mean_from_true(el.true_anomaly_rad, el.e));
     t_coast = dm / n;
   }
   KeplerState e = t_coast > 0.0 ? propagate_coast(s.r, s.v, t_coast) : KeplerState{s.r, s.v};
@@ -219,7 +221,8 @@ void DeorbitProgram::solve(const NavState& nav, const mars::MarsFrames& frames, 
     const double t_release = ref.entry.t_s + ref.prediction.time_to_release_s;
     const double mjd_release = nav.mjd + (t_release - nav.t_s) / 86400.0;
     const Vec3 rel_N = frames.position_P_to_N(
-        unit_on_sphere(ref.prediction.release_geo.lon_rad, ref.prediction.release_geo.lat_rad), mjd_release);
+        unit_on_sphere(ref.prediction.release_geo.lon_rad, ref.prediction.release_geo.lat_rad),
+        mjd_release);
     const Vec3 h0 = b.r.cross(b.v).normalized();
     double phi = angle_about(b.r.normalized(), rel_N, h0);
     if (phi < 0.0) phi += kTwoPi;
@@ -277,7 +280,8 @@ void DeorbitProgram::solve(const NavState& nav, const mars::MarsFrames& frames, 
   BurnPlan best = p0;
   double best_t = t0;
   double t1 = t0 - f0 / rate;
-  for (int k = 0; k < cfg_.max_iterations && std::abs(best.prediction.downrange_m) > cfg_.tolerance_m; ++k) {
+  for (int k = 0;
+       k < cfg_.max_iterations && std::abs(best.prediction.downrange_m) > cfg_.tolerance_m; ++k) {
     t1 = std::max(t1, earliest);
     const BurnPlan p1 = plan_burn(nav, frames, t1);
     if (!p1.ok) break;
@@ -306,7 +310,8 @@ DeorbitStatus DeorbitProgram::update(const NavState& nav, const mars::MarsFrames
   if (!status_.active) return status_;
   // Distance along the orbit since activation: the angle swept in the orbit plane, on the sphere.
   const Vec3 h = nav.r_N.cross(nav.v_N);
-  if (h.norm() > 0.0 && last_r_N_.norm() > 0.0) swept_rad_ += angle_about(last_r_N_, nav.r_N, h.normalized());
+  if (h.norm() > 0.0 && last_r_N_.norm() > 0.0)
+    swept_rad_ += angle_about(last_r_N_, nav.r_N, h.normalized());
   last_r_N_ = nav.r_N;
   status_.so_far_km = swept_rad_ * kR / 1e3;
 
@@ -315,8 +320,10 @@ DeorbitStatus DeorbitProgram::update(const NavState& nav, const mars::MarsFrames
     manual_estimate(nav, frames);
     solve(nav, frames, false);
     next_replan_s_ = nav.t_s + cfg_.replan_period_s;
-  } else if (nav.t_s >= next_replan_s_ && status_.solved && nav.t_s < status_.burn_time_s - cfg_.min_lead_s) {
-    solve(nav, frames, false);
+  } else if (nav.t_s >= next_replan_s_ &&
+             (!status_.solved || nav.t_s < status_.burn_time_s - cfg_.min_lead_s)) {
+    // Refresh the plan from the latest state, or search again if there was none.
+    solve(nav, frames, !status_.solved);
     next_replan_s_ = nav.t_s + cfg_.replan_period_s;
   }
 

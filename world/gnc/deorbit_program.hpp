@@ -51,11 +51,11 @@ struct DeorbitStatus {
   double entry_velocity_mps = 0.0;
   double entry_angle_deg = 0.0;
   // The manual's section 11.1 figures behind them.
-  double periapsis_speed_mps = 0.0;  // I
-  double eccentricity = 0.0;         // II
+  double periapsis_speed_mps = 0.0;     // I
+  double eccentricity = 0.0;            // II
   double entry_true_anomaly_deg = 0.0;  // III
-  double free_km = 0.0;              // IV, d_free
-  double manual_burn_at_km = 0.0;    // VIII, d_start
+  double free_km = 0.0;                 // IV, d_free
+  double manual_burn_at_km = 0.0;       // VIII, d_start
   double manual_to_go_km = 0.0;
   // The predicted solution (better than the manual: finite burn, J2, rotation, real glide).
   bool solved = false;     // a burn time whose predicted release has no downrange error
@@ -83,7 +83,9 @@ class DeorbitProgram {
 
   bool active() const { return status_.active; }
   /// True once the burn time is reached (the autopilot lights the retros and stops the count).
-  bool burn_now(double t_s) const { return status_.active && status_.solved && t_s >= status_.burn_time_s; }
+  bool burn_now(double t_s) const {
+    return status_.active && status_.solved && t_s >= status_.burn_time_s;
+  }
   double burn_time_s() const { return status_.burn_time_s; }
   double distance_to_go_m() const { return status_.distance_to_go_m; }
   const DeorbitStatus& status() const { return status_; }

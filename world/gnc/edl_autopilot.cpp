@@ -35,7 +35,11 @@ EdlAutopilot::EdlAutopilot(Drm1Lander& lander)
     : lander_(lander), descent_(std::make_unique<PoweredDescentGuidance>()) {}
 EdlAutopilot::~EdlAutopilot() = default;
 
-double EdlAutopilot::chute_agl_m() const { return edl::kNominalChuteAglM + chute_offset_m_; }
+double EdlAutopilot::chute_agl_m() const {
+  // The range trigger's height once entry guidance flies; the pilot's offset on top.
+  const double base = entry_command_ ? entry_command_->chute_agl_m : edl::kNominalChuteAglM;
+  return base + chute_offset_m_;
+}
 
 KeyResult EdlAutopilot::adjust_chute_altitude(double delta_m) {
   chute_offset_m_ = std::clamp(chute_offset_m_ + delta_m, -4000.0, 4000.0);
@@ -63,6 +67,7 @@ NavState EdlAutopilot::navigate(StepContext& ctx) const {
   n.agl_m = t.agl_m;
   n.v_surface_H = t.v_surface_H;
   n.mass_kg = lander_.mass_kg();
+  n.accel_nongrav_B = s.q_NB.conjugate() * t.accel_nongrav_N;
   return n;
 }
 
@@ -94,7 +99,7 @@ KeyResult EdlAutopilot::toggle(StepContext& ctx) {
   } else if (nav_.geo.alt_m < edl::kEntryInterfaceAltM) {
     phase_ = Phase::EntryPrograde;
     lander_.set_nav_mode(NavMode::Prograde);
-  } else if (deorbit_active_) {
+  } else if (deorbit_.active()) {
     phase_ = Phase::AwaitBurn;
   } else if (periapsis_radius(nav_.r_N, nav_.v_N) - mars::kReferenceRadiusM < edl::kEntryInterfaceAltM) {
     phase_ = Phase::Coast;
@@ -110,9 +115,15 @@ KeyResult EdlAutopilot::activate_deorbit_program(StepContext& ctx) {
   if (!target_) return KeyResult::refused("no landing target: set TARGET in the scenario or pick one with w and the arrows");
   if (lander_.landed()) return KeyResult::refused("the lander is on the ground");
   nav_ = navigate(ctx);
-  deorbit_active_ = true;
+  DeorbitEngine engine;
+  engine.thrust_n = 0.0;
+  for (const auto& t : lander_.thrusters())
+    if (t.group == ThrusterGroup::Main) {
+      engine.thrust_n += t.max_thrust_n;
+      engine.isp_s = t.isp_s;
+    }
+  deorbit_.activate(nav_, *target_, ctx.world.frames(), engine);
   lander_.set_hud_page('q');
-  plan_deorbit(ctx);
   return KeyResult::ok("deorbit program on");
 }
 
@@ -125,10 +136,14 @@ KeyResult EdlAutopilot::show_entry_hud(StepContext& ctx) {
 KeyResult EdlAutopilot::toggle_programme(int n, StepContext&) {
   const bool descent = lander_.aeroshell() == AeroshellState::Released || lander_.chutes_deployed();
   if (!descent) {
-    bool* p = n == 1 ? &prog_com_ : n == 2 ? &prog_bank_ : n == 3 ? &prog_rcs_ : nullptr;
+    // The manual's entry programmes; switching one by hand hands the downrange and cross-range
+    // to them (the predictor-corrector steps back).
+    auto& c = entry_.config();
+    bool* p = n == 1 ? &c.programme_com : n == 2 ? &c.programme_bank : n == 3 ? &c.programme_rcs : nullptr;
     if (!p) return KeyResult::refused("programme 4 is a powered-descent programme");
     *p = !*p;
-    return KeyResult::ok();
+    c.predictor_corrector = !(c.programme_com || c.programme_bank);
+    return KeyResult::ok(std::string(n == 1 ? "CoM" : n == 2 ? "bank" : "rcs") + (*p ? " on" : " off"));
   }
   if (n < 1 || n > 4) return KeyResult::refused("programmes are 1 to 4");
   // The pilot takes the programmes: the autopilot lets go of the descent.
@@ -144,17 +159,19 @@ KeyResult EdlAutopilot::toggle_programme(int n, StepContext&) {
   return KeyResult::ok(msg);
 }
 
-void EdlAutopilot::plan_deorbit(StepContext&) {
-  burn_time_s_ = nav_.t_s + 300.0;  // EXPERIMENT
-}
-
 double EdlAutopilot::max_coast_step_s() const {
-  if (!engaged_ && !deorbit_active_) return 10.0;
-  if (phase_ == Phase::AwaitBurn && burn_time_s_ > 0.0) {
-    const double to_go = burn_time_s_ - nav_.t_s;
+  if (!deorbit_.active()) return 10.0;
+  if (deorbit_.status().solved) {
+    // Close in on the burn so that it starts on its second, not a coast chunk late.
+    const double to_go = deorbit_.burn_time_s() - nav_.t_s;
     return std::clamp(to_go / 4.0, 0.02, 10.0);
   }
   return 10.0;
+}
+
+void EdlAutopilot::on_contact() {
+  descent_->notify_touchdown();
+  phase_ = Phase::Landed;
 }
 
 void EdlAutopilot::on_touchdown() {
@@ -166,11 +183,24 @@ void EdlAutopilot::on_touchdown() {
 
 void EdlAutopilot::update(StepContext& ctx) {
   nav_ = navigate(ctx);
+  if (deorbit_.active()) deorbit_.update(nav_, ctx.world.frames());
   if (engaged_) sequence(ctx);
   // Powered descent runs once the lander is free, under the autopilot or the pilot's programmes.
   if (lander_.aeroshell() == AeroshellState::Released && !lander_.landed() &&
-      (engaged_ || !descent_->autopilot()))
+      phase_ != Phase::Landed && (engaged_ || !descent_->autopilot()))
     fly_powered_descent(ctx);
+}
+
+void EdlAutopilot::fly_entry(StepContext& ctx) {
+  if (!target_) target_ = lander_.ground_target(ctx.world);
+  if (!target_) return;
+  const EntryCommand cmd = entry_.update(nav_, ctx.world.frames(), *target_, ctx.dt_s);
+  entry_command_ = cmd;
+  lander_.set_bank_command(cmd.bank_rad);
+  lander_.set_com_offset(Drm1Lander::com_for_trim_aoa(cmd.alpha_rad));
+  // Programme 3: sideways RCS translation, as a fraction of what the jets give.
+  const double jets = 2.0 * lander_.rcs().jet_thrust_n / std::max(nav_.mass_kg, 1.0);
+  lander_.set_lateral_rcs(std::clamp(cmd.lateral_accel_mps2 / std::max(jets, 1e-9), -1.0, 1.0));
 }
 
 void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
@@ -223,19 +253,24 @@ void EdlAutopilot::sequence(StepContext& ctx) {
     case Phase::Off:
     case Phase::Landed:
       return;
-    case Phase::AwaitBurn:
-      if (burn_time_s_ < 0.0) return;
-      if (!lander_.engine_doors_open()) lander_.set_engine_doors(true);
-      if (burn_time_s_ - nav_.t_s < 200e3 / nav_.v_N.norm()) lander_.set_nav_mode(NavMode::Retrograde);
-      if (nav_.t_s >= burn_time_s_) {
+    case Phase::AwaitBurn: {
+      if (!deorbit_.active() || !deorbit_.status().solved) return;
+      const double to_go = deorbit_.burn_time_s() - nav_.t_s;
+      if (!lander_.engine_doors_open()) lander_.set_engine_doors(true);  // the manual's n
+      if (to_go * nav_.v_N.norm() < edl::kRetrogradeTurnDistanceM) lander_.set_nav_mode(NavMode::Retrograde);
+      if (deorbit_.burn_now(nav_.t_s)) {
+        // The plan's duration cuts the burn: at ~80 km of downrange per m/s, a cut on the
+        // periapsis test alone would land kilometres off.
+        burn_end_time_s_ = nav_.t_s + deorbit_.status().burn_duration_s;
         lander_.set_group_level(ThrusterGroup::Main, 1.0);
         event(ctx, "deorbit_burn_start");
-        deorbit_active_ = false;
+        deorbit_.deactivate();
         enter(Phase::DeorbitBurn);
       }
       return;
+    }
     case Phase::DeorbitBurn:
-      if (periapsis_radius(nav_.r_N, nav_.v_N) - mars::kReferenceRadiusM <= edl::kDeorbitPeriapsisAltM ||
+      if (nav_.t_s >= burn_end_time_s_ - 1e-9 ||
           lander_.tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0) {
         lander_.set_group_level(ThrusterGroup::Main, 0.0);
         lander_.set_nav_mode(NavMode::None);
@@ -262,24 +297,27 @@ void EdlAutopilot::sequence(StepContext& ctx) {
         lander_.set_nav_mode(NavMode::None);
         lander_.set_com_offset(Drm1Lander::com_for_trim_aoa(edl::kNominalEntryAoaRad));
         lander_.set_bank_command(0.0);
+        entry_.reset();
         event(ctx, "trim_release");
         enter(Phase::GuidedEntry);
       }
       return;
     case Phase::GuidedEntry:
+      fly_entry(ctx);
       if (agl < chute_agl_m() + edl::kBackflipAboveChuteM) {
-        lander_.set_bank_command(std::nullopt);
         lander_.start_backflip(ctx);
         enter(Phase::Backflip);
       }
       return;
     case Phase::Backflip:
+      fly_entry(ctx);
       if (agl < chute_agl_m()) {
         lander_.deploy_chutes(ctx);
         enter(Phase::Parachutes);
       }
       return;
     case Phase::Parachutes:
+      lander_.set_lateral_rcs(0.0);
       if (agl < edl::kBackplateJettisonAglM && lander_.backplate_attached()) lander_.jettison_backplate(ctx);
       if (agl < edl::kLanderReleaseAglM && !lander_.backplate_attached()) {
         lander_.release_lander(ctx);

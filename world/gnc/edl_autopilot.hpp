@@ -8,6 +8,8 @@
 #include <optional>
 #include <string_view>
 
+#include "world/gnc/deorbit_program.hpp"
+#include "world/gnc/entry_guidance.hpp"
 #include "world/gnc/nav_state.hpp"
 #include "world/gnc/powered_descent.hpp"
 #include "world/vessels/keys.hpp"
@@ -16,8 +18,6 @@ namespace drm1 {
 
 class Drm1Lander;
 struct StepContext;
-class DeorbitProgram;
-class EntryGuidance;
 class PoweredDescentGuidance;
 
 class EdlAutopilot {
@@ -52,6 +52,8 @@ class EdlAutopilot {
   /// Runs every step while the lander flies: flight computers always, the sequencer when on.
   void update(StepContext& ctx);
   void on_touchdown();
+  /// First contact of a foot: the descent is over, the engines stay off.
+  void on_contact();
   double max_coast_step_s() const;
 
   bool engaged() const { return engaged_; }
@@ -59,17 +61,20 @@ class EdlAutopilot {
   double chute_agl_m() const;
   double chute_offset_m() const { return chute_offset_m_; }
   const NavState& nav() const { return nav_; }
+  const DeorbitProgram& deorbit_program() const { return deorbit_; }
+  const std::optional<EntryCommand>& entry_command() const { return entry_command_; }
+  const EntryGuidance& entry_guidance() const { return entry_; }
   const PoweredDescentGuidance& descent_guidance() const { return *descent_; }
   const std::optional<PoweredDescentCommand>& descent_command() const { return last_command_; }
-  bool deorbit_program_active() const { return deorbit_active_; }
-  double burn_time_s() const { return burn_time_s_; }
+  bool deorbit_program_active() const { return deorbit_.active(); }
+  double burn_time_s() const { return deorbit_.burn_time_s(); }
 
  private:
   NavState navigate(StepContext& ctx) const;
   void sequence(StepContext& ctx);
   void event(StepContext& ctx, std::string_view name);
   void enter(Phase p) { phase_ = p; }
-  void plan_deorbit(StepContext& ctx);
+  void fly_entry(StepContext& ctx);
   void fly_powered_descent(StepContext& ctx);
 
   Drm1Lander& lander_;
@@ -77,13 +82,14 @@ class EdlAutopilot {
   Phase phase_ = Phase::Off;
   NavState nav_;
   std::optional<GroundTarget> target_;
-  bool deorbit_active_ = false;
-  double burn_time_s_ = -1.0;
   double chute_offset_m_ = 0.0;
-  bool prog_com_ = true, prog_bank_ = true, prog_rcs_ = false;  // entry programmes
   bool engines_lit_ = false;
   double next_guidance_s_ = 0.0;
   std::unique_ptr<PoweredDescentGuidance> descent_;
+  DeorbitProgram deorbit_;
+  EntryGuidance entry_;
+  std::optional<EntryCommand> entry_command_;
+  double burn_end_time_s_ = -1.0;
   bool last_programmes_[4] = {false, false, false, false};
   std::optional<PoweredDescentCommand> last_command_;
 };

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
 #include "world/mars/atmosphere.hpp"
 #include "world/mars/constants.hpp"
@@ -18,19 +17,19 @@ namespace {
 constexpr double kRangeToleranceM = 30.0;
 constexpr double kCrossToleranceM = 30.0;
 // The corrector's unknown u is the bank now (u >= the least bank) or, below that, a cut in the
-// angle of attack of this much per radian of u. With the energy-linear profile the range falls by about
-// 1.3-1.8 km per degree of bank near zero and by 20-40 km per degree of trim, so this ratio keeps
-// the slope nearly the same on both sides of zero, where the secant crosses over.
+// angle of attack of this much per radian of u. With the energy-linear profile the range falls by
+// about 1.3-1.8 km per degree of bank near zero and by 20-40 km per degree of trim, so this ratio
+// keeps the slope nearly the same on both sides of zero, where the secant crosses over.
 constexpr double kAlphaPerLever = 0.05;
-// First secant probe, and the most one iteration may move the unknown.
+// First secant probes, and the most one iteration may move the unknown.
 constexpr double kLeverProbe = 4.0 * kDegToRad;
 constexpr double kMaxLeverMove = 30.0 * kDegToRad;
+constexpr double kAlphaProbeRad = 1.0 * kDegToRad;
+constexpr double kBankProbeRad = 5.0 * kDegToRad;
 // A terminal reversal must gain at least this much cross-range to be worth a roll.
 constexpr double kReversalHysteresisM = 150.0;
 // Guidance starts once drag is this strong in its own model, if no accelerometer speaks first.
 constexpr double kModelDragToStartMps2 = 1.0;
-constexpr double kAlphaProbeRad = 1.0 * kDegToRad;
-constexpr double kBankProbeRad = 5.0 * kDegToRad;
 // The filter's estimates stay within what a sane atmosphere and aeroshell could be.
 constexpr double kMinDensityScale = 0.2, kMaxDensityScale = 5.0;
 constexpr double kMinLdScale = 0.5, kMaxLdScale = 1.5;
@@ -74,7 +73,9 @@ double secant(F&& f, double x0, double lo, double hi, double probe, double max_m
 
 }  // namespace
 
-EntryGuidance::EntryGuidance(EntryGuidanceConfig cfg) : cfg_(cfg) { reset(); }
+EntryGuidance::EntryGuidance(EntryGuidanceConfig cfg) : cfg_(cfg) {
+  reset();
+}
 
 void EntryGuidance::reset() {
   cmd_ = {};
@@ -173,7 +174,8 @@ void EntryGuidance::filter(const NavState& nav, double dt_s) {
   const double k_density = std::clamp(drag / drag_model, kMinDensityScale, kMaxDensityScale);
   const double model_ld = k.cl / k.cd;
   const bool ld_observable = model_ld > kMinModelLd;
-  const double k_ld = ld_observable ? std::clamp((lift / drag) / model_ld, kMinLdScale, kMaxLdScale) : 1.0;
+  const double k_ld =
+      ld_observable ? std::clamp((lift / drag) / model_ld, kMinLdScale, kMaxLdScale) : 1.0;
   if (!filter_started_) {
     filter_started_ = true;
     density_scale_ = k_density;
@@ -234,7 +236,8 @@ void EntryGuidance::correct(const NavState& nav, const mars::MarsFrames& frames,
   const double y = pred.crossrange_m;
   const double want = y > 0.0 ? -1.0 : 1.0;
   const double reversal_s = 2.0 * l.bank_mag / cfg_.bank_rate_rad_s;
-  const bool can_reverse = !pred.reached_chute || pred.time_to_flip_s > reversal_s + cfg_.reversal_margin_s;
+  const bool can_reverse =
+      !pred.reached_chute || pred.time_to_flip_s > reversal_s + cfg_.reversal_margin_s;
   if (!sign_chosen_) {
     sign_chosen_ = true;
     bank_sign_ = want;
@@ -265,23 +268,23 @@ void EntryGuidance::terminal(const NavState& nav, const mars::MarsFrames& frames
   // range trigger must absorb, moves only a little.
   const double lo_mag = std::max(mag - cfg_.terminal_bank_band_rad, 0.0);
   const double hi_mag = std::min(mag + cfg_.terminal_bank_band_rad, 0.5 * kPi);
-  EntryPrediction last;
   auto cross = [&](double b) {
-    last = predict_entry(nav, frames, target, predictor_config(nav, b, b, alpha));
-    return last.crossrange_m;
+    return predict_entry(nav, frames, target, predictor_config(nav, b, b, alpha)).crossrange_m;
   };
   double start_bank = terminal_signed_ != 0.0 ? terminal_signed_ : bank_sign_ * mag;
-  double b = secant(cross, start_bank, -hi_mag, hi_mag, kBankProbeRad, kMaxLeverMove, kCrossToleranceM,
-                    cfg_.max_predictions_per_cycle, 1.0);
+  double b = secant(cross, start_bank, -hi_mag, hi_mag, kBankProbeRad, kMaxLeverMove,
+                    kCrossToleranceM, cfg_.max_predictions_per_cycle, 1.0);
   if (std::abs(b) < lo_mag) {
     // The root lies in the band's gap about zero: take the edge on the side flown unless the
     // other lands clearly closer, so that the bank does not chatter between the two.
     const double here = cross(bank_sign_ * lo_mag), there = cross(-bank_sign_ * lo_mag);
-    b = (std::abs(there) < std::abs(here) - kReversalHysteresisM ? -bank_sign_ : bank_sign_) * lo_mag;
+    b = (std::abs(there) < std::abs(here) - kReversalHysteresisM ? -bank_sign_ : bank_sign_) *
+        lo_mag;
   }
   terminal_signed_ = b;
   bank_sign_ = b < 0.0 ? -1.0 : 1.0;
-  const EntryPrediction keep = predict_entry(nav, frames, target, predictor_config(nav, b, b, alpha));
+  const EntryPrediction keep =
+      predict_entry(nav, frames, target, predictor_config(nav, b, b, alpha));
   cmd_.bank_rad = b;
   cmd_.alpha_rad = alpha;
   cmd_.prediction = keep;
@@ -290,19 +293,16 @@ void EntryGuidance::terminal(const NavState& nav, const mars::MarsFrames& frames
 void EntryGuidance::run_programmes(const NavState& nav, const mars::MarsFrames& frames,
                                    const GroundTarget& target) {
   const int budget = cfg_.max_predictions_per_cycle;
-  EntryPrediction last;
   auto predict = [&](double bank, double alpha) {
-    EntryPredictorConfig c = predictor_config(nav, bank, bank, alpha);
-    last = predict_entry(nav, frames, target, c);
-    return last;
+    return predict_entry(nav, frames, target, predictor_config(nav, bank, bank, alpha));
   };
   double alpha = cfg_.programme_com ? com_alpha_ : cfg_.alpha_rad;
   double bank = cfg_.programme_bank ? programme_bank_ : 0.0;
   if (cfg_.programme_com) {
     // Downrange falls as the angle of attack rises (less L/D, more drag) across 30-50 deg.
     alpha = secant([&](double a) { return predict(bank, a).downrange_m; }, alpha,
-                   cfg_.com_alpha_min_rad, cfg_.com_alpha_max_rad, kAlphaProbeRad,
-                   5.0 * kDegToRad, kRangeToleranceM, budget, -1.0);
+                   cfg_.com_alpha_min_rad, cfg_.com_alpha_max_rad, kAlphaProbeRad, 5.0 * kDegToRad,
+                   kRangeToleranceM, budget, -1.0);
     com_alpha_ = alpha;
   }
   if (cfg_.programme_bank) {
@@ -327,8 +327,10 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
   const double h = nav.geo.alt_m - target.elevation_m;
   const double chute_now = h - edl::kBackflipAboveChuteM;
   if (chute_now > cfg_.trigger_max_chute_agl_m) return;
+  // At the band's floor the trigger fires whatever the prediction says (and a guidance that
+  // wakes up below it fires at once, with the canopies at the floor or straight away).
   bool fire = chute_now <= cfg_.trigger_min_chute_agl_m;
-  double chute_agl = std::max(chute_now, 0.0);
+  double chute_agl = std::max(chute_now, cfg_.trigger_min_chute_agl_m);
   if (!fire) {
     // With the bank actually flown: the back-flip starts now, before any command could act.
     const double bank = measured_bank_rad(nav);
@@ -386,7 +388,8 @@ EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& 
     flip_start_s_ = nav.t_s;
     flip_bank_ = measured_bank_rad(nav);
   }
-  if (chute_start_s_ < 0.0 && flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m) chute_start_s_ = nav.t_s;
+  if (chute_start_s_ < 0.0 && flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m)
+    chute_start_s_ = nav.t_s;
 
   filter(nav, dt_s);
 
@@ -396,12 +399,18 @@ EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& 
       // Past the back-flip there is nothing left to steer: hold the bank the flip began with
       // (the range trigger predicted with it) while the lift fades, and keep the HUD fresh.
       cmd_.bank_rad = flip_bank_;
-      cmd_.prediction =
-          predict_entry(nav, frames, target, predictor_config(nav, flip_bank_, flip_bank_, cmd_.alpha_rad));
+      cmd_.prediction = predict_entry(
+          nav, frames, target, predictor_config(nav, flip_bank_, flip_bank_, cmd_.alpha_rad));
     } else if (cfg_.predictor_corrector) {
       // Wait for the air to be felt (or, lacking an accelerometer, for the model to expect it):
       // predictions on the on-board model alone are least trustworthy high up.
-      if (filter_started_ || model_drag_ >= kModelDragToStartMps2) correct(nav, frames, target);
+      if (filter_started_ || model_drag_ >= kModelDragToStartMps2) {
+        correct(nav, frames, target);
+      } else {
+        EntryPredictorConfig c =
+            predictor_config(nav, cmd_.bank_rad, cmd_.bank_rad, cmd_.alpha_rad);
+        cmd_.prediction = predict_entry(nav, frames, target, c);
+      }
     } else {
       run_programmes(nav, frames, target);
     }
@@ -423,7 +432,8 @@ EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& 
     cmd_.lateral_accel_N = cmd_.lateral_accel_mps2 * vh.cross(up_perp);
   }
 
-  if (cfg_.range_trigger && !triggered_ && flip_start_s_ < 0.0) range_trigger(nav, frames, target, dt_s);
+  if (cfg_.range_trigger && !triggered_ && flip_start_s_ < 0.0)
+    range_trigger(nav, frames, target, dt_s);
   if (!cfg_.range_trigger && !triggered_) cmd_.chute_agl_m = cfg_.nominal_chute_agl_m;
   cmd_.deploy_chutes = flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m;
   cmd_.density_scale = density_scale_;

@@ -47,7 +47,9 @@ struct EntryGuidanceConfig {
   /// var(density) / (var(density) + var(CD)) for the expected +-20 % and +-10 %.
   double density_share = 0.8;
 
-  /// Predictor-corrector on bank (false: the manual's programmes below, or lift-up flight).
+  /// Predictor-corrector on bank (false: the manual's programmes below, or lift-up flight). It
+  /// owns bank and trim, so the CoM and bank programmes act only when it is off; the RCS
+  /// programme works with either.
   bool predictor_corrector = true;
   /// The manual's programmes: CoM nulls downrange by the angle of attack (30-50 deg), bank nulls
   /// cross-range by a constant bank, RCS nulls cross-range with sideways translation.
@@ -79,8 +81,9 @@ struct EntryCommand {
   double bank_rad = 0.0;   // about the air-relative velocity, + = lift to the right
   double alpha_rad = 0.0;  // trim angle of attack to set through the centre of mass
   bool deploy_chutes = false;
-  /// Parachute height above the target ground: the range trigger's result, else nominal. The
-  /// back-flip starts 2500 m above it.
+  /// Parachute height above the target ground; the back-flip starts 2500 m above it. It is the
+  /// range trigger's result once that fires; until then the band's floor, so that a sequencer
+  /// flipping at chute_agl_m + 2500 m waits for the trigger; with the trigger off, the nominal.
   double chute_agl_m = 10000.0;
   /// RCS programme: sideways acceleration request, + = to the right of the flight path, and the
   /// same in N components.
@@ -104,8 +107,8 @@ class EntryGuidance {
 
   /// One call per flight-software step (dt_s since the last call). Runs the filter every call,
   /// the corrector every guidance period and the range trigger every call inside its band.
-  EntryCommand update(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target,
-                      double dt_s);
+  EntryCommand update(const NavState& nav, const mars::MarsFrames& frames,
+                      const GroundTarget& target, double dt_s);
 
   /// Forget the flight (a new entry).
   void reset();
@@ -126,9 +129,10 @@ class EntryGuidance {
   void correct(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target);
   void terminal(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target,
                 double energy);
-  void run_programmes(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target);
-  void range_trigger(const NavState& nav, const mars::MarsFrames& frames, const GroundTarget& target,
-                     double dt_s);
+  void run_programmes(const NavState& nav, const mars::MarsFrames& frames,
+                      const GroundTarget& target);
+  void range_trigger(const NavState& nav, const mars::MarsFrames& frames,
+                     const GroundTarget& target, double dt_s);
   double corridor_m(double speed_mps) const;
   static double measured_bank_rad(const NavState& nav);
 
@@ -136,7 +140,7 @@ class EntryGuidance {
   EntryCommand cmd_;
   bool started_ = false;
   double next_cycle_s_ = 0.0;
-  double lever_ = 0.0;  // the corrector's unknown (see kAlphaPerLeverRad in the .cpp)
+  double lever_ = 0.0;  // the corrector's unknown (see kAlphaPerLever in the .cpp)
   double bank_sign_ = 1.0;
   double density_scale_ = 1.0;
   double ld_scale_ = 1.0;

@@ -1,4 +1,4 @@
-// Fixed-schedule RK4 prediction of the lander's entry, back-flip and parachute descent.
+// Scheduled-step RK4 prediction of the lander's entry, back-flip and parachute descent.
 #include "world/gnc/entry_predictor.hpp"
 
 #include <algorithm>
@@ -116,7 +116,8 @@ Vec3 unit_on_sphere(double lon, double lat) {
 }  // namespace
 
 double entry_bank_profile_end_energy(double target_elevation_m, double chute_agl_m) {
-  const double r = mars::kReferenceRadiusM + target_elevation_m + chute_agl_m + edl::kBackflipAboveChuteM;
+  const double r =
+      mars::kReferenceRadiusM + target_elevation_m + chute_agl_m + edl::kBackflipAboveChuteM;
   return 0.5 * kBankProfileEndSpeedMps * kBankProfileEndSpeedMps - mars::kGM / r;
 }
 
@@ -163,7 +164,8 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
   auto geo_at = [&](const Vec3& r_N, double t) {
     const double th = theta0 + veh.omega * t;
     const double c = std::cos(th), s = std::sin(th);
-    return mars::geo_from_fixed(Vec3(c * r_N.x() + s * r_N.y(), -s * r_N.x() + c * r_N.y(), r_N.z()));
+    return mars::geo_from_fixed(
+        Vec3(c * r_N.x() + s * r_N.y(), -s * r_N.x() + c * r_N.y(), r_N.z()));
   };
   const mars::Geo start_geo = geo_at(nav.r_N, 0.0);
 
@@ -316,14 +318,15 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
     out.time_to_chute_s = t;
     out.chute_speed_mps = air_speed(r, v);
   }
-  out.glide_m = mars::surface_distance_m(start_geo.lon_rad, start_geo.lat_rad, out.chute_geo.lon_rad,
-                                         out.chute_geo.lat_rad);
-  if (released || !cfg.include_chute_descent || !out.reached_chute) {
-    out.release_geo = released ? geo_at(r, t) : out.chute_geo;
-    out.time_to_release_s = released ? t : out.time_to_chute_s;
-  } else {
+  out.glide_m = mars::surface_distance_m(start_geo.lon_rad, start_geo.lat_rad,
+                                         out.chute_geo.lon_rad, out.chute_geo.lat_rad);
+  if (released || (out.reached_chute && cfg.include_chute_descent)) {
+    // Released, or still hanging when the time ran out: where the prediction ended.
     out.release_geo = geo_at(r, t);
     out.time_to_release_s = t;
+  } else {
+    out.release_geo = out.chute_geo;
+    out.time_to_release_s = out.time_to_chute_s;
   }
   const RangeSplit split = split_range(start_geo, target, out.release_geo);
   out.downrange_m = split.downrange_m;

@@ -9,20 +9,24 @@
 namespace drm1 {
 
 struct EntryPredictorConfig {
-  double mass_kg = 0.0;
+  double mass_kg = 0.0;  // 0 or less: the navigation state's mass estimate
   double alpha_rad = 0.0;
   /// Bank about the air-relative velocity: 0 = lift up, positive = lift to the right. It runs
   /// linearly in specific energy from bank_start_rad now to bank_end_rad at the back-flip.
   double bank_start_rad = 0.0;
   double bank_end_rad = 0.0;
-  /// Parachute deployment height above the target's ground; the back-flip starts 2500 m above.
+  /// Parachute deployment height above the target's ground; the back-flip starts 2500 m above
+  /// it and blends lift and drag from the trimmed shell to the flipped one over its 25 s, as
+  /// the vehicle does; the canopies then add their drag area as they inflate.
   double chute_agl_m = 10000.0;
-  /// Estimates of the truth's departures from the on-board models (guidance filters them).
+  /// Estimates of the truth's departures from the on-board models (guidance filters them):
+  /// density scales all air forces, drag_scale the shell's drag only (not the canopies').
   double density_scale = 1.0;
   double lift_scale = 1.0;
   double drag_scale = 1.0;
-  /// Base step [s]: taken as is between 30 and 80 km, coarser above, finer below and under the
-  /// canopies, where the dynamics are quicker.
+  /// Base step [s]; the schedule scales with it: 10x through the near vacuum, 0.5-4x in the
+  /// glide (a fiftieth of speed over deceleration), 1x in the flip, 0.25x while the canopies
+  /// inflate and 0.25-2x under them.
   double step_s = 1.0;
   /// false: stop at parachute deployment (the release fields then repeat the chute point).
   bool include_chute_descent = true;
@@ -43,7 +47,7 @@ struct EntryPrediction {
   double chute_speed_mps = 0.0;  // air-relative, at deployment
   double max_g = 0.0;            // non-gravitational acceleration, in standard g
   double time_to_max_g_s = 0.0;
-  double glide_m = 0.0;  // ground distance from now to the chute point
+  double glide_m = 0.0;   // ground distance from now to the chute point
   mars::Geo release_geo;  // under the canopies at 4 km above the target's ground
   double time_to_release_s = 0.0;
   /// Of the release point w.r.t. the target: downrange along the great circle from the current
@@ -56,8 +60,10 @@ struct EntryPrediction {
 };
 
 /// Predicts the flight from `nav` to the release point (or the chute, see the config).
-/// Cost (Release build, one core of the development machine): about 25 us per call from
-/// 120 km through release, about 5 us from 17 km; see the figures in test_entry.cpp.
+/// Cost, Release build, one core of a 2-core AMD EPYC VM (a scratch benchmark timing 2000
+/// calls): ~80 us from 120 km (310 RK4 steps), ~57 us from 100 km, ~16 us from 17 km;
+/// about 250 ns a step. Accuracy: release within 30 m of a 0.01 s integration of the same
+/// models (test_entry.cpp).
 EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frames,
                               const GroundTarget& target, const EntryPredictorConfig& cfg);
 

@@ -58,6 +58,8 @@ class Drm1Lander : public Vessel {
 
   void pre_step(StepContext& ctx) override;
   void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx) override;
+  void on_ground_contact(StepContext& ctx) override;
+  std::optional<ContactBodyShape> contact_shape() const override;
   double max_coast_step_s() const override;
 
   // ---- EDL hardware ------------------------------------------------------------------------

@@ -345,6 +345,26 @@ void Drm1Lander::on_touchdown(bool crashed_now, const Telemetry& impact, StepCon
   autopilot_->on_touchdown();
 }
 
+std::optional<ContactBodyShape> Drm1Lander::contact_shape() const {
+  if (aeroshell() != AeroshellState::Released || !legs_deployed_) return std::nullopt;
+  const MassProperties mp = mass_properties();
+  ContactBodyShape s;
+  s.mass_kg = mp.mass_kg;
+  s.inertia_B = mp.inertia_B;
+  // Four legs at the corners of a 5 m square, feet 3 m below the centre of mass.
+  for (double x : {-2.5, 2.5})
+    for (double y : {-2.5, 2.5}) s.feet_B.emplace_back(x, y, contact_height_m());
+  s.hull_half_extents_B = Vec3(3.0, 3.0, 1.8);
+  return s;
+}
+
+void Drm1Lander::on_ground_contact(StepContext&) {
+  // Contact light: engines off, the legs take the rest.
+  set_group_level(ThrusterGroup::Hover, 0.0);
+  set_attitude_command(std::nullopt);
+  autopilot_->on_contact();
+}
+
 double Drm1Lander::contact_height_m() const {
   if (aeroshell() != AeroshellState::Released) return 5.0;
   return legs_deployed_ ? 3.0 : 1.5;

@@ -39,6 +39,7 @@ void Vessel::save_state(std::vector<std::pair<std::string, std::string>>&) const
 void Vessel::post_step(StepContext&) {}
 void Vessel::dock_event(int, Vessel*) {}
 void Vessel::on_touchdown(bool, const Telemetry&, StepContext&) {}
+void Vessel::on_ground_contact(StepContext&) {}
 AeroForces Vessel::aerodynamics(const AeroInput&) const { return {}; }
 
 void Vessel::pre_step(StepContext&) {

@@ -12,6 +12,7 @@
 
 #include "world/gnc/nav_modes.hpp"
 #include "world/mars/frames.hpp"
+#include "world/physics/surface_contact.hpp"
 #include "world/math.hpp"
 #include "world/vessels/keys.hpp"
 #include "world/vessels/parts.hpp"
@@ -130,6 +131,10 @@ class Vessel {
   virtual void pre_step(StepContext& ctx);
   virtual void post_step(StepContext& ctx);
   virtual void dock_event(int port, Vessel* mate);
+  /// Legs or wheels for the Bullet contact model; nothing means the simple touchdown check.
+  virtual std::optional<ContactBodyShape> contact_shape() const { return std::nullopt; }
+  /// First touch of the ground (a contact light): engines usually stop here.
+  virtual void on_ground_contact(StepContext& ctx);
   /// The world found the vessel on the ground: `impact` holds the speeds it arrived with.
   virtual void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx);
   /// The class's own keys, consulted before Orbiter's default flight keys.
