@@ -79,7 +79,7 @@ TEST(EdlAutopilot, DescendsFromTheChutesToASoftTouchdownOnTarget) {
   EXPECT_GT(l.tanks()[Drm1Lander::kLanderTank].mass_kg, 2000.0);
   EXPECT_EQ(events_of(*w, "lander"),
             (std::vector<std::string>{"backflip_start", "parachutes_deploy", "backplate_jettison",
-                                      "lander_release", "engines_ignite", "legs_deploy", "touchdown"}));
+                                      "lander_release", "legs_deploy", "engines_ignite", "touchdown"}));
 }
 
 TEST(EdlAutopilot, KeysRefuseWhatTheyCannotDo) {

@@ -7,7 +7,7 @@ namespace drm1::edl {
 
 double chute_drag_area_m2(double t) {
   const double f = std::clamp(t / kChuteInflationS, 0.0, 1.0);
-  return kChuteDragAreaM2 * f * f;
+  return kChuteDragAreaM2 * f * f * f;
 }
 
 }  // namespace drm1::edl
