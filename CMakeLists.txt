@@ -22,8 +22,9 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(Threads REQUIRED)
 
 add_library(drm1_warnings INTERFACE)
+# -Wno-restrict: GCC 12 reports false overlaps in inlined std::string concatenation (GCC PR 105329).
 target_compile_options(drm1_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                       -Wno-sign-conversion $<$<BOOL:${DRM1_WERROR}>:-Werror>)
+                       -Wno-sign-conversion -Wno-restrict $<$<BOOL:${DRM1_WERROR}>:-Werror>)
 
 add_subdirectory(protocol)
 add_subdirectory(world)
