@@ -6,7 +6,7 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libboost-dev libboost-progra
   libgmock-dev libbenchmark-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SCENARIO ?= scenarios/deorbit-autopilot.scn
-RUN_ARGS ?= --until 7200
+RUN_ARGS ?= --key cargo_lander1:q --key cargo_lander1:u --until landed
 
 .PHONY: deps build run test test-sanitize bench format clean
 

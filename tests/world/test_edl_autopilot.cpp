@@ -12,37 +12,19 @@
 #include "world/scenario/scenario_world.hpp"
 #include "world/vessels/drm1_lander.hpp"
 #include "world/vessels/registry.hpp"
+#include "tests/world/flight_fixtures.hpp"
 
 using namespace drm1;
 
 namespace {
 
 std::unique_ptr<World> low_entry_world(std::optional<std::pair<double, double>> target_deg) {
-  auto w = std::make_unique<World>(54613.125);
-  auto v = create_vessel("DRM1_cargo", "lander");
-  const double lon = 80.0 * kDegToRad, lat = 2.59 * kDegToRad;
-  const double alt = mars::terrain_elevation_m(lon, lat) + 16000.0;
-  const Vec3 r_P = mars::fixed_from_geo({lon, lat, alt});
-  const Mat3 H = mars::R_PH(lon, lat);
-  const double g = -6.0 * kDegToRad;
-  const Vec3 v_P = 1400.0 * (std::cos(g) * H.col(1) + std::sin(g) * H.col(2));
-  RigidState s;
-  s.r_N = w->frames().position_P_to_N(r_P, w->mjd());
-  s.v_N = w->frames().velocity_P_to_N(r_P, v_P, w->mjd());
-  Mat3 m;
-  m.col(0) = w->frames().R_NP(w->mjd()) * v_P.normalized();
-  m.col(2) = -(w->frames().R_NP(w->mjd()) * H.col(2));
-  m.col(2) = (m.col(2) - m.col(2).dot(m.col(0)) * m.col(0)).normalized();
-  m.col(1) = m.col(2).cross(m.col(0));
-  s.q_NB = Quat(m);
-  v->set_state(s);
-  if (target_deg)
-    static_cast<Drm1Lander&>(*v).set_target({"", target_deg->first * kDegToRad, target_deg->second * kDegToRad, true});
-  w->add_vessel(std::move(v));
-  return w;
+  std::optional<LandingTarget> t;
+  if (target_deg) t = LandingTarget{"", target_deg->first * kDegToRad, target_deg->second * kDegToRad, true};
+  return fixtures::lander_in_flight(16000.0, 1400.0, -6.0, t);
 }
 
-Drm1Lander& lander(World& w) { return static_cast<Drm1Lander&>(*w.find_vessel("lander")); }
+using fixtures::lander;
 
 void fly_down(World& w) {
   for (int i = 0; i < 2000 && !lander(w).landed() && !lander(w).crashed(); ++i) w.advance(1.0);
