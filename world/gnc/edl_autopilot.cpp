@@ -7,6 +7,7 @@
 #include "world/gnc/nav_modes.hpp"
 #include "world/gnc/powered_descent.hpp"
 #include "world/mars/constants.hpp"
+#include "world/mars/terrain.hpp"
 #include "world/physics/orbit.hpp"
 #include "world/vessels/drm1_edl_figures.hpp"
 #include "world/vessels/drm1_lander.hpp"
@@ -31,8 +32,24 @@ std::string_view EdlAutopilot::phase_name(Phase p) {
   return "Off";
 }
 
+namespace {
+
+// Plan the deorbit for a banked entry, not lift-up: the entry guidance then has range to give
+// and to take (lift up stretches, more bank shortens) against a shallow or steep entry.
+DeorbitConfig deorbit_config() {
+  DeorbitConfig c;
+  c.planning_bank_rad = 0.0;
+  return c;
+}
+
+// Farthest divert the descent is asked to fly: beyond it the lander lands softly short of the
+// target rather than run out of height trying.
+constexpr double kMaxDivertM = 1500.0;
+
+}  // namespace
+
 EdlAutopilot::EdlAutopilot(Drm1Lander& lander)
-    : lander_(lander), descent_(std::make_unique<PoweredDescentGuidance>()) {}
+    : lander_(lander), descent_(std::make_unique<PoweredDescentGuidance>()), deorbit_(deorbit_config()) {}
 EdlAutopilot::~EdlAutopilot() = default;
 
 double EdlAutopilot::chute_agl_m() const {
@@ -205,9 +222,22 @@ void EdlAutopilot::fly_entry(StepContext& ctx) {
 
 void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
   if (!target_) target_ = lander_.ground_target(ctx.world);
-  const GroundTarget tgt = target_.value_or(GroundTarget{nav_.geo.lon_rad, nav_.geo.lat_rad,
-                                                          nav_.geo.alt_m - nav_.agl_m});
   const double R = mars::kReferenceRadiusM;
+  if (!descent_target_) {
+    // Fixed once, at release: the target, or the point short of it the engines can reach.
+    GroundTarget t = target_.value_or(GroundTarget{nav_.geo.lon_rad, nav_.geo.lat_rad, nav_.geo.alt_m - nav_.agl_m});
+    const double dn = (t.lat_rad - nav_.geo.lat_rad) * R;
+    const double de = wrap_pi(t.lon_rad - nav_.geo.lon_rad) * std::cos(nav_.geo.lat_rad) * R;
+    const double off = std::hypot(dn, de);
+    if (off > kMaxDivertM) {
+      const double k = kMaxDivertM / off;
+      t.lat_rad = nav_.geo.lat_rad + k * dn / R;
+      t.lon_rad = nav_.geo.lon_rad + k * de / (R * std::cos(nav_.geo.lat_rad));
+      t.elevation_m = mars::terrain_elevation_m(t.lon_rad, t.lat_rad);
+    }
+    descent_target_ = t;
+  }
+  const GroundTarget tgt = *descent_target_;
   PoweredDescentInput in;
   // Relative to the target in its local horizon; "up" is the height of the feet above the
   // target's ground, from the navigated altitude and the target's known elevation.

@@ -82,6 +82,7 @@ class EdlAutopilot {
   Phase phase_ = Phase::Off;
   NavState nav_;
   std::optional<GroundTarget> target_;
+  std::optional<GroundTarget> descent_target_;  // where the powered descent aims
   double chute_offset_m_ = 0.0;
   bool engines_lit_ = false;
   double next_guidance_s_ = 0.0;
