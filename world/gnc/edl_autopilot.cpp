@@ -42,9 +42,9 @@ DeorbitConfig deorbit_config() {
   return c;
 }
 
-// Farthest divert the descent is asked to fly: beyond it the lander lands softly short of the
+// Farthest divert the descent is asked to fly (dispersed runs land from up to ~5 km): beyond it the lander lands softly short of the
 // target rather than run out of height trying.
-constexpr double kMaxDivertM = 1500.0;
+constexpr double kMaxDivertM = 4000.0;
 
 }  // namespace
 
