@@ -78,38 +78,30 @@ void expect_tutorial_landing(const json& report, const std::string& name) {
 
 std::string scenario(const char* f) { return std::string(DRM1_SOURCE_DIR) + "/scenarios/" + f; }
 
+// Flies a shipped scenario with the given keys until the lander is down, and checks it.
+json fly(const char* file, const std::string& keys, const std::string& lander) {
+  int rc = -1;
+  std::string out;
+  const json r = run_report("--scenario " + scenario(file) + " " + keys + " --until landed", rc, out);
+  EXPECT_EQ(rc, 0) << out;
+  expect_tutorial_landing(r, lander);
+  return r;
+}
+
 }  // namespace
 
 TEST(Tutorial, CargoLanderPressQThenULandsOnTheBase) {
-  int rc = -1;
-  std::string out;
-  const json r = run_report("--scenario " + scenario("deorbit-autopilot.scn") +
-                                " --key cargo_lander1:q --key cargo_lander1:u --until landed",
-                            rc, out);
-  ASSERT_EQ(rc, 0) << out;
-  expect_tutorial_landing(r, "cargo_lander1");
+  const json r = fly("deorbit-autopilot.scn", "--key cargo_lander1:q --key cargo_lander1:u", "cargo_lander1");
   // The jettisoned parts became vessels named after the lander.
   for (const char* part : {"cargo_lander1_backplate", "cargo_lander1_aeroshell"}) EXPECT_NE(vessel(r, part), nullptr) << part;
 }
 
 TEST(Tutorial, QTheManualsWayAtTheTargetLatitudeOneOrbitBefore) {
   // The lander crosses 2.59 N northbound about 750 s in, one orbit before the pass.
-  int rc = -1;
-  std::string out;
-  const json r = run_report("--scenario " + scenario("deorbit-autopilot.scn") +
-                                " --key cargo_lander1:q@750 --key cargo_lander1:u@760 --until landed",
-                            rc, out);
-  ASSERT_EQ(rc, 0) << out;
-  expect_tutorial_landing(r, "cargo_lander1");
+  fly("deorbit-autopilot.scn", "--key cargo_lander1:q@750 --key cargo_lander1:u@760", "cargo_lander1");
 }
 
 TEST(Tutorial, HabitatLanderLandsOnTheBaseToo) {
-  int rc = -1;
-  std::string out;
-  const json r = run_report("--scenario " + scenario("habitat-crewed-orbit.scn") +
-                                " --key habitat1:q --key habitat1:u --until landed",
-                            rc, out);
-  ASSERT_EQ(rc, 0) << out;
-  expect_tutorial_landing(r, "habitat1");
+  const json r = fly("habitat-crewed-orbit.scn", "--key habitat1:q --key habitat1:u", "habitat1");
   EXPECT_GT(vessel(r, "habitat1")->at("propellant_kg").get<double>(), 2000.0);
 }
