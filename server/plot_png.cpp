@@ -1,5 +1,5 @@
-// Touchdown scatter plot as a PNG: target at the centre, rings at 10 m and 50 m (and every
-// 100 m beyond when the spread needs them), landed runs in green, crashes in red.
+// Touchdown scatter plot as a PNG: target at the centre, rings at 10 m and 50 m (and at 100 m,
+// 500 m, 1, 2, 5, 10 and 20 km when the spread reaches them), landed runs green, crashes red.
 #include <png.h>
 
 #include <algorithm>
@@ -55,7 +55,8 @@ void write_touchdown_plot(const MonteCarloResult& result, const std::string& pat
   }
   c.ring(cx, cy, 10 * px_per_m, 120);
   c.ring(cx, cy, 50 * px_per_m, 160);
-  for (double r = 100; r < extent; r += 100) c.ring(cx, cy, r * px_per_m, 210);
+  for (double r : {100.0, 500.0, 1000.0, 2000.0, 5000.0, 10000.0, 20000.0})
+    if (r < extent) c.ring(cx, cy, r * px_per_m, 210);
   for (const auto& s : result.samples) {
     if (!s.landed && !s.crashed) continue;
     const int x = cx + static_cast<int>(std::lround(s.touchdown_east_m * px_per_m));

@@ -179,6 +179,7 @@ AeroForces World::aero_on(const Vessel& v, const RigidState& s, const Loads& L) 
   in.mach = v_air_B.norm() / std::max(air.speed_of_sound_mps, 1.0);
   in.w_B = s.w_B;
   in.up_B = s.q_NB.conjugate() * s.r_N.normalized();
+  in.inertia_B = L.mp.inertia_B;
   return v.aerodynamics(in);
 }
 

@@ -128,7 +128,7 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
   const double beta = std::asin(std::clamp(v_hat.y(), -1.0, 1.0));
   const double trim = flipped_ ? kPi : trim_aoa_rad() + flip * (kPi - trim_aoa_rad());
   const double stiffness = kMomentCoefficient * in.dynamic_pressure_pa * kBiconicReferenceAreaM2 * kShellLengthM;
-  const Mat3 I = mass_properties().inertia_B;
+  const Mat3& I = in.inertia_B;
   f.torque_B.y() = -stiffness * std::sin(wrap_pi(alpha - trim)) -
                    2.0 * kDampingRatio * std::sqrt(stiffness * I(1, 1)) * in.w_B.y();
   f.torque_B.z() = stiffness * std::sin(beta) - 2.0 * kDampingRatio * std::sqrt(stiffness * I(2, 2)) * in.w_B.z();

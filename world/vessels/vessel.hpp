@@ -51,6 +51,7 @@ struct AeroInput {
   double mach = 0.0;
   Vec3 w_B = Vec3::Zero();         // body rates, for aerodynamic damping
   Vec3 up_B = Vec3::Zero();        // local vertical in body axes
+  Mat3 inertia_B = Mat3::Identity();  // the vessel's, this step (no need to sum the parts again)
 };
 struct AeroForces {
   Vec3 force_B = Vec3::Zero();
