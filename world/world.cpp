@@ -15,10 +15,6 @@
 namespace drm1 {
 namespace {
 
-Vec3 surface_velocity_N(const RigidState& s) {
-  return s.v_N - mars::MarsFrames::spin_N().cross(s.r_N);
-}
-
 
 World::Firing plan_firing(const Vessel& v, const MassProperties& mp, double h) {
   World::Firing f;
@@ -170,7 +166,7 @@ World::Loads World::loads_on(const Vessel& v, double h) const {
 AeroForces World::aero_on(const Vessel& v, const RigidState& s, const Loads& L) const {
   const double alt = s.r_N.norm() - mars::kReferenceRadiusM;
   const mars::AtmosphereSample air = atmosphere_->sample(alt, L.geo0.lon_rad, L.geo0.lat_rad);
-  const Vec3 v_air_B = s.q_NB.conjugate() * (surface_velocity_N(s) - L.wind_N);
+  const Vec3 v_air_B = s.q_NB.conjugate() * (mars::velocity_over_ground_N(s.r_N, s.v_N) - L.wind_N);
   AeroInput in;
   in.airspeed_B = v_air_B;
   in.density_kgm3 = air.density_kgm3;

@@ -85,7 +85,6 @@ class EdlAutopilot {
   std::optional<GroundTarget> descent_target_;  // where the powered descent aims
   double chute_offset_m_ = 0.0;
   bool engines_lit_ = false;
-  double next_guidance_s_ = 0.0;
   std::unique_ptr<PoweredDescentGuidance> descent_;
   DeorbitProgram deorbit_;
   EntryGuidance entry_;

@@ -37,7 +37,7 @@ constexpr double kMinLdScale = 0.5, kMaxLdScale = 1.5;
 constexpr double kMinModelLd = 0.1;
 
 Vec3 air_velocity_N(const NavState& nav) {
-  return nav.v_N - Vec3(0.0, 0.0, mars::kSiderealRateRadS).cross(nav.r_N);
+  return mars::velocity_over_ground_N(nav.r_N, nav.v_N);
 }
 
 // Secant search for f(x) = 0 from x0, bounded to [lo, hi], at most `budget` evaluations; f is

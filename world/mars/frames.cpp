@@ -64,6 +64,10 @@ Vec3 MarsFrames::velocity_P_to_N(const Vec3& r_P, const Vec3& v_P, double mjd) c
   return R * v_P + spin_N().cross(r_N);
 }
 
+Vec3 velocity_over_ground_N(const Vec3& r_N, const Vec3& v_N) {
+  return v_N - MarsFrames::spin_N().cross(r_N);
+}
+
 Geo geo_from_fixed(const Vec3& r_P) {
   const double rho = std::hypot(r_P.x(), r_P.y());
   return {std::atan2(r_P.y(), r_P.x()), std::atan2(r_P.z(), rho), r_P.norm() - kReferenceRadiusM};

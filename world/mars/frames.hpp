@@ -52,6 +52,9 @@ class MarsFrames {
   double rotation_at_epoch_rad_;
 };
 
+/// Velocity relative to the rotating surface (and the air it carries), in N components.
+Vec3 velocity_over_ground_N(const Vec3& r_N, const Vec3& v_N);
+
 Geo geo_from_fixed(const Vec3& r_P);
 Vec3 fixed_from_geo(const Geo& g);
 /// Columns are the north, east and up unit vectors at (lon, lat), in P components.

@@ -8,6 +8,7 @@
 #include "world/gnc/edl_autopilot.hpp"
 
 #include "world/physics/biconic_aero.hpp"
+#include "world/scenario/scenario_text.hpp"
 #include "world/vessels/drm1_mass_budget.hpp"
 
 namespace drm1 {
@@ -37,14 +38,6 @@ MassPart* find_part(std::vector<MassPart>& parts, std::string_view name) {
   for (auto& p : parts)
     if (p.name == name) return &p;
   return nullptr;
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i])))
-      return false;
-  return true;
 }
 
 }  // namespace
@@ -110,7 +103,7 @@ void Drm1Lander::refill_tanks() {
 
 bool Drm1Lander::load_state_line(std::string_view key, std::string_view value,
                                  std::optional<StateLineError>& error) {
-  if (iequals(key, "CARGO") || iequals(key, "CONFIG")) {
+  if (scenario::key_equals(key, "CARGO") || scenario::key_equals(key, "CONFIG")) {
     config_keyword_ = std::string(key);
     std::vector<int> v;
     const int n = config_value_count();
@@ -142,7 +135,7 @@ bool Drm1Lander::load_state_line(std::string_view key, std::string_view value,
     }
     return true;
   }
-  if (iequals(key, "TARGET")) {
+  if (scenario::key_equals(key, "TARGET")) {
     std::istringstream in{std::string(value)};
     double lon = 0, lat = 0;
     LandingTarget t;
@@ -163,7 +156,7 @@ bool Drm1Lander::load_state_line(std::string_view key, std::string_view value,
     target_ = t;
     return true;
   }
-  if (iequals(key, "DOORS")) {
+  if (scenario::key_equals(key, "DOORS")) {
     set_engine_doors(value == "1");
     return true;
   }

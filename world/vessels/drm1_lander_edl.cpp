@@ -39,9 +39,7 @@ Mat3 R_composite_lander() {
   return m;
 }
 
-Vec3 air_velocity_N(const RigidState& s) {
-  return s.v_N - Vec3(0, 0, mars::kSiderealRateRadS).cross(s.r_N);
-}
+Vec3 air_velocity_N(const RigidState& s) { return mars::velocity_over_ground_N(s.r_N, s.v_N); }
 
 }  // namespace
 

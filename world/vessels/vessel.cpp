@@ -51,7 +51,7 @@ void Vessel::pre_step(StepContext&) {
   in.w_B = state_.w_B;
   in.r_N = state_.r_N;
   in.v_N = state_.v_N;
-  in.v_surface_N = state_.v_N - Vec3(0, 0, mars::kSiderealRateRadS).cross(state_.r_N);
+  in.v_surface_N = mars::velocity_over_ground_N(state_.r_N, state_.v_N);
   in.inertia_B = mp.inertia_B;
   in.max_torque_B = 2.0 * rcs_.jet_thrust_n * rcs_.moment_arm_m;
   controls_.rcs_rotation = nav_rcs_command(nav_mode_, in);

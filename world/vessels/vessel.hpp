@@ -155,7 +155,6 @@ class Vessel {
 
   // ---- identity and scenario bookkeeping -------------------------------------------------
   const std::string& name() const { return name_; }
-  void rename(std::string n) { name_ = std::move(n); }
   /// Lines of the scenario block nobody understood; written back unchanged.
   std::vector<std::pair<std::string, std::string>>& preserved_lines() { return preserved_; }
   const std::vector<std::pair<std::string, std::string>>& preserved_lines() const {
