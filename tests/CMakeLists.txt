@@ -17,3 +17,10 @@ if(DRM1_SERVER_TESTS)
   add_dependencies(server_tests drm1-server)
   gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
 endif()
+
+# The client, the renderer and the Docker integration test bring their own suites.
+foreach(suite client render docker)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
+    add_subdirectory(${suite})
+  endif()
+endforeach()
