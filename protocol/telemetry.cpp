@@ -5,6 +5,14 @@
 
 namespace drm1::protocol {
 
+const std::vector<std::string>& vessel_field_names() {
+  static const std::vector<std::string> kNames = {
+      "name", "class", "status", "owner", "lon_deg", "lat_deg", "alt_m", "agl_m",
+      "v_vertical_mps", "v_horizontal_mps", "mass_kg", "propellant_kg", "peak_g", "events",
+      "elements", "target", "release_miss_m", "touchdown"};
+  return kNames;
+}
+
 void to_json(nlohmann::json& j, const ElementsReport& r) {
   j = {{"a_m", r.a_m}, {"e", r.e}, {"i_deg", r.i_deg}, {"node_deg", r.node_deg}, {"argp_deg", r.argp_deg}};
 }

@@ -71,6 +71,9 @@ struct RunReport {
   std::vector<VesselReport> vessels;
 };
 
+/// The names a vessel record may carry (as `subscribe.fields` names them), plus `owner`.
+const std::vector<std::string>& vessel_field_names();
+
 void to_json(nlohmann::json& j, const ElementsReport& r);
 void to_json(nlohmann::json& j, const EventReport& r);
 void to_json(nlohmann::json& j, const TargetReport& r);

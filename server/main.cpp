@@ -1,4 +1,5 @@
 // drm1-server: one program, subcommands. `run` steps a scenario headless and reports.
+#include <cctype>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -13,6 +14,8 @@
 
 #include "server/montecarlo.hpp"
 #include "server/runner.hpp"
+#include "server/log.hpp"
+#include "server/serve.hpp"
 #include "world/scenario/scenario_text.hpp"
 
 namespace po = boost::program_options;
@@ -20,8 +23,11 @@ namespace po = boost::program_options;
 namespace {
 
 constexpr const char* kUsage =
-    "usage: drm1-server <command> [options]\n"
+    "usage: drm1-server [command] [options]\n"
     "commands:\n"
+    "  serve [--scenario FILE] [--host 127.0.0.1] [--port 7777] [--tick-hz 50]\n"
+    "      [--admin-token-file FILE] [--state-dir DIR] [--max-clients N] [--warp-vote] [--resume]\n"
+    "      the mission server (the default command); `serve --help` lists every option\n"
     "  run --scenario FILE [--until SECONDS|landed] [--key VESSEL:KEY[@SIMTIME]]...\n"
     "      [--seed N] [--report FILE.json]   step a scenario headless, as fast as possible\n"
     "  montecarlo --scenario FILE --vessel NAME --runs N [--seed S] [--threads T]\n"
@@ -141,16 +147,91 @@ int montecarlo_command(const std::vector<std::string>& args) {
   }
 }
 
+
+int serve_command(const std::vector<std::string>& args) {
+  drm1::server::ServeOptions o;
+  auto& so = o.server;
+  std::string token_file, state_dir = "state", log_level = "info";
+  int port = so.port;
+  po::options_description desc("drm1-server serve");
+  desc.add_options()("help", "this text")(
+      "scenario", po::value(&o.scenario_path)->default_value(o.scenario_path), "scenario of the default mission")(
+      "mission", po::value(&o.mission_name)->default_value(o.mission_name), "name of the default mission")(
+      "host", po::value(&so.host)->default_value(so.host), "address to listen on (loopback unless told otherwise)")(
+      "port", po::value(&port)->default_value(port), "TCP port (0: any free port)")(
+      "port-file", po::value(&o.port_file), "write the bound port to this file")(
+      "tick-hz", po::value(&so.mission.tick_hz)->default_value(so.mission.tick_hz), "ticks per wall second")(
+      "admin-token-file", po::value(&token_file), "file holding the admin token")(
+      "state-dir", po::value(&state_dir)->default_value(state_dir), "saves live here ('' for none)")(
+      "resume", po::bool_switch(&o.resume), "continue from the newest save in the state directory")(
+      "autosave", po::value(&so.mission.autosave_period_s)->default_value(so.mission.autosave_period_s),
+      "wall seconds between autosaves (0: only on shutdown)")(
+      "max-clients", po::value(&so.max_clients)->default_value(so.max_clients), "connections at most")(
+      "warp-vote", po::bool_switch(&so.warp_vote), "pilots may set warp when every connected pilot asks")(
+      "claim-grace", po::value(&so.claim_grace_s)->default_value(so.claim_grace_s),
+      "seconds a disconnected owner keeps its claims")(
+      "stall-timeout", po::value(&so.limits.stall_timeout_s)->default_value(so.limits.stall_timeout_s),
+      "seconds a client may leave data unread before it is disconnected")(
+      "rate-limit", po::value(&so.limits.rate_per_s)->default_value(so.limits.rate_per_s),
+      "messages a second a client may send")(
+      "log-level", po::value(&log_level)->default_value(log_level), "debug, info, warn or error");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "drm1-server serve: " << e.what() << "\n" << desc;
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << desc;
+    return 0;
+  }
+  drm1::server::LogLevel level{};
+  if (!drm1::server::parse_log_level(log_level, level)) {
+    std::cerr << "drm1-server serve: --log-level must be debug, info, warn or error\n";
+    return 2;
+  }
+  drm1::server::set_log_level(level);
+  if (port < 0 || port > 65535 || !(so.mission.tick_hz >= 1 && so.mission.tick_hz <= 1000) || so.max_clients < 1 ||
+      !(so.claim_grace_s >= 0) || !(so.limits.stall_timeout_s > 0) || !(so.limits.rate_per_s > 0) ||
+      !(so.mission.autosave_period_s >= 0)) {
+    std::cerr << "drm1-server serve: --port 0..65535, --tick-hz 1..1000, --max-clients >= 1, positive limits\n";
+    return 2;
+  }
+  so.port = static_cast<unsigned short>(port);
+  so.limits.burst = 2 * so.limits.rate_per_s;
+  so.state_dir = state_dir;
+  if (!token_file.empty()) {
+    try {
+      so.admin_token = drm1::server::read_text_file(token_file);
+    } catch (const std::exception& e) {
+      std::cerr << "drm1-server serve: " << e.what() << "\n";
+      return 1;
+    }
+    while (!so.admin_token.empty() && std::isspace(static_cast<unsigned char>(so.admin_token.back())))
+      so.admin_token.pop_back();
+    if (so.admin_token.empty()) {
+      std::cerr << "drm1-server serve: the admin token file '" << token_file << "' is empty\n";
+      return 2;
+    }
+  }
+  return drm1::server::serve(o);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
+  if (!args.empty() && (args[0] == "help" || args[0] == "--help" || args[0] == "-h")) {
     std::cout << kUsage;
-    return args.empty() ? 2 : 0;
+    return 0;
   }
+  // `serve` is the default: no command, or options straight away, start the server.
+  if (args.empty() || args[0].starts_with("-")) return serve_command(args);
   const std::string cmd = args[0];
   args.erase(args.begin());
+  if (cmd == "serve") return serve_command(args);
   if (cmd == "run") return run_command(args);
   if (cmd == "montecarlo") return montecarlo_command(args);
   std::cerr << "drm1-server: unknown command '" << cmd << "'\n" << kUsage;

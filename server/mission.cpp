@@ -1,0 +1,344 @@
+// The mission tick loop: fixed physics steps paid for by wall time times warp, commands at tick
+// boundaries, one immutable snapshot per tick, saves written off the tick thread.
+#include "server/mission.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+
+#include "server/log.hpp"
+#include "server/report.hpp"
+#include "server/runner.hpp"
+#include "world/scenario/scenario_world.hpp"
+#include "world/world.hpp"
+
+namespace drm1::server {
+
+namespace {
+
+constexpr std::size_t kStatsWindow = 3000;  // one minute of ticks at 50 Hz
+// Before the first measurement in the air, assume 5 us a 0.02 s step (bench: 2.6 us).
+constexpr double kInitialCostPerSimS = 2.5e-4;
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+const protocol::VesselReport* MissionSnapshot::find(std::string_view name) const {
+  for (const auto& v : vessels)
+    if (v.name == name) return &v;
+  return nullptr;
+}
+
+// ---- MissionControl ----------------------------------------------------------------------
+
+World& MissionControl::world() { return *mission_.world_; }
+
+void MissionControl::set_warp(double factor) {
+  mission_.warp_requested_ = std::clamp(factor, 0.0, mission_.options_.max_warp);
+}
+
+void MissionControl::set_paused(bool paused) {
+  mission_.paused_ = paused;
+  mission_.sim_owed_s_ = 0.0;
+}
+
+void MissionControl::replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc original) {
+  mission_.world_ = std::move(world);
+  mission_.original_ = std::move(original);
+  mission_.world_->update_telemetry();
+  mission_.world_events_seen_ = mission_.world_->events().size();
+  mission_.sim_owed_s_ = 0.0;
+  mission_.cost_per_sim_s_ = kInitialCostPerSimS;
+}
+
+std::filesystem::path MissionControl::save(const std::string& name) { return mission_.write_save(name); }
+
+const MissionOptions& MissionControl::options() const { return mission_.options_; }
+
+// ---- Mission -----------------------------------------------------------------------------
+
+Mission::Mission(std::string name, std::unique_ptr<World> world, scenario::ScenarioDoc original,
+                 MissionOptions options)
+    : name_(std::move(name)),
+      options_(std::move(options)),
+      world_(std::move(world)),
+      original_(std::move(original)),
+      cost_per_sim_s_(kInitialCostPerSimS),
+      events_(std::make_shared<std::vector<MissionEvent>>()),
+      keys_by_class_(std::make_shared<std::map<std::string, KeyTable>>()) {
+  world_->update_telemetry();
+  world_events_seen_ = world_->events().size();
+  durations_ms_.reserve(kStatsWindow);
+  if (!options_.save_dir.empty()) std::filesystem::create_directories(options_.save_dir);
+  publish(0);
+  saver_ = std::thread([this] { saver_loop(); });
+}
+
+Mission::~Mission() {
+  stop();
+  stop_saver();
+}
+
+void Mission::stop_saver() {
+  {
+    std::lock_guard lock(save_mutex_);
+    saver_stop_ = true;
+  }
+  save_cv_.notify_all();
+  if (saver_.joinable()) saver_.join();
+}
+
+void Mission::start() {
+  if (running_.exchange(true)) return;
+  last_autosave_ = Clock::now();
+  thread_ = std::thread([this] { run_loop(); });
+}
+
+void Mission::stop() {
+  if (!running_.exchange(false)) return;
+  if (thread_.joinable()) thread_.join();
+  // The saver finishes what it holds first: two writers of one file would race on its temp.
+  stop_saver();
+  if (!options_.save_dir.empty()) {
+    try {
+      write_save("autosave");
+    } catch (const std::exception& e) {
+      log(LogLevel::Error, "mission ", name_, ": final save failed: ", e.what());
+    }
+  }
+}
+
+std::int64_t Mission::submit(Command c) {
+  std::lock_guard lock(queue_mutex_);
+  queue_.push_back(std::move(c));
+  return next_tick_;
+}
+
+std::shared_ptr<const MissionSnapshot> Mission::snapshot() const {
+  std::lock_guard lock(snapshot_mutex_);
+  return snapshot_;
+}
+
+TickStats Mission::tick_stats() const {
+  std::lock_guard lock(stats_mutex_);
+  TickStats s = stats_;
+  std::vector<float> d = durations_ms_;
+  s.window = static_cast<std::int64_t>(d.size());
+  if (!d.empty()) {
+    auto pct = [&](double p) {
+      const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(d.size() - 1),
+                                                               std::floor(p * static_cast<double>(d.size()))));
+      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
+      return static_cast<double>(d[k]);
+    };
+    s.p50_ms = pct(0.50);
+    s.p99_ms = pct(0.99);
+    s.max_ms = static_cast<double>(*std::max_element(d.begin(), d.end()));
+  }
+  return s;
+}
+
+void Mission::run_loop() {
+  const double period_s = 1.0 / options_.tick_hz;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
+  auto next = Clock::now();
+  auto last = next;
+  while (running_) {
+    const auto start = Clock::now();
+    const double wall_dt = std::chrono::duration<double>(start - last).count();
+    last = start;
+    tick_once(wall_dt);
+    next += period;
+    const auto end = Clock::now();
+    // Far behind (a stall, a debugger, a suspended machine): restart the schedule from now
+    // rather than running a burst of ticks; the physics catch-up cap has already dropped it.
+    if (end - next > period * options_.max_catchup_ticks) next = end;
+    std::this_thread::sleep_until(next);
+  }
+}
+
+void Mission::tick_once(double wall_dt_s) {
+  const auto start = Clock::now();
+  std::int64_t tick = 0;
+  drain_and_apply(tick);
+  step_physics(wall_dt_s, 1.0 / options_.tick_hz);
+  publish(tick);
+  autosave_if_due();
+  record_tick_duration(seconds_since(start) * 1e3, 1e3 / options_.tick_hz);
+}
+
+void Mission::drain_and_apply(std::int64_t& tick_out) {
+  std::vector<Command> batch;
+  {
+    std::lock_guard lock(queue_mutex_);
+    batch.swap(queue_);
+    tick_out = next_tick_++;
+  }
+  MissionControl control(*this, tick_out);
+  for (auto& c : batch) {
+    try {
+      c.apply(control);
+    } catch (const std::exception& e) {
+      // A command is validated before it is queued; one that still throws is a bug, and it
+      // must not take the mission down with it.
+      log(LogLevel::Error, "mission ", name_, ": command failed at tick ", tick_out, ": ", e.what());
+    }
+  }
+}
+
+bool Mission::world_busy() const {
+  for (const auto& v : world_->vessels()) {
+    if (v->landed() || v->crashed()) continue;
+    if (v->under_thrust() || v->nav_mode() != NavMode::None) return true;
+    if (v->telemetry().geo.alt_m < kDragCeilingM) return true;
+  }
+  return false;
+}
+
+void Mission::step_physics(double wall_dt_s, double tick_period_s) {
+  if (paused_) {
+    warp_effective_ = 0.0;
+    return;
+  }
+  const double dt = world_->options().dt_s;
+  const bool busy = world_busy();
+  const double cap = busy ? options_.busy_budget / std::max(cost_per_sim_s_, 1e-9) : options_.max_warp;
+  warp_effective_ = std::min(warp_requested_, cap);
+  sim_owed_s_ += std::max(0.0, wall_dt_s) * warp_effective_;
+  const double max_owed = std::max(dt, warp_effective_ * tick_period_s * options_.max_catchup_ticks);
+  if (sim_owed_s_ > max_owed) {
+    std::lock_guard lock(stats_mutex_);
+    stats_.dropped_sim_s += sim_owed_s_ - max_owed;
+    sim_owed_s_ = max_owed;
+  }
+  const auto steps = static_cast<std::int64_t>(std::floor(sim_owed_s_ / dt + 1e-9));
+  if (steps <= 0) return;
+  const auto t0 = Clock::now();
+  world_->advance(static_cast<double>(steps) * dt);
+  sim_owed_s_ -= static_cast<double>(steps) * dt;
+  if (busy) {
+    // Follow a rise at once (entering the air at high warp), forget it slowly.
+    const double sample = seconds_since(t0) / (static_cast<double>(steps) * dt);
+    cost_per_sim_s_ = std::max(sample, 0.9 * cost_per_sim_s_ + 0.1 * sample);
+  }
+}
+
+void Mission::publish(std::int64_t tick) {
+  auto snap = std::make_shared<MissionSnapshot>();
+  snap->tick = tick;
+  snap->t_s = world_->mission_time_s();
+  snap->mjd = world_->mjd();
+  snap->warp = warp_effective_;
+  snap->warp_requested = warp_requested_;
+  snap->paused = paused_;
+  snap->vessels = vessel_reports(*world_);
+
+  const auto& world_events = world_->events();
+  if (world_events.size() > world_events_seen_) {
+    auto next = std::make_shared<std::vector<MissionEvent>>(*events_);
+    for (std::size_t i = world_events_seen_; i < world_events.size(); ++i) {
+      const WorldEvent& e = world_events[i];
+      next->push_back({tick, e.vessel, {e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps}});
+    }
+    world_events_seen_ = world_events.size();
+    events_ = std::move(next);
+  }
+  snap->events = events_;
+
+  bool new_class = false;
+  for (const auto& v : world_->vessels()) new_class = new_class || !keys_by_class_->count(std::string(v->class_name()));
+  if (new_class) {
+    auto next = std::make_shared<std::map<std::string, KeyTable>>(*keys_by_class_);
+    for (const auto& v : world_->vessels()) {
+      auto& table = (*next)[std::string(v->class_name())];
+      if (!table.empty()) continue;
+      for (const auto& b : v->class_keys()) table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
+      for (const auto& b : Vessel::default_flight_keys())
+        table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
+    }
+    keys_by_class_ = std::move(next);
+  }
+  snap->keys_by_class = keys_by_class_;
+
+  std::shared_ptr<const MissionSnapshot> published = std::move(snap);
+  {
+    std::lock_guard lock(snapshot_mutex_);
+    snapshot_ = published;
+  }
+  if (on_published_) on_published_(published);
+}
+
+void Mission::record_tick_duration(double ms, double period_ms) {
+  std::lock_guard lock(stats_mutex_);
+  ++stats_.ticks;
+  if (ms > period_ms) ++stats_.overruns;
+  if (durations_ms_.size() < kStatsWindow) {
+    durations_ms_.push_back(static_cast<float>(ms));
+  } else {
+    durations_ms_[durations_next_] = static_cast<float>(ms);
+    durations_next_ = (durations_next_ + 1) % kStatsWindow;
+  }
+}
+
+void Mission::autosave_if_due() {
+  if (options_.save_dir.empty() || options_.autosave_period_s <= 0) return;
+  if (seconds_since(last_autosave_) < options_.autosave_period_s) return;
+  last_autosave_ = Clock::now();
+  // Capturing the world must happen here, on the tick thread; writing it need not.
+  std::string text = scenario::write_scenario(scenario::capture_world(*world_, &original_));
+  {
+    std::lock_guard lock(save_mutex_);
+    pending_save_.emplace(options_.save_dir / "autosave.scn", std::move(text));
+  }
+  save_cv_.notify_one();
+}
+
+std::filesystem::path Mission::write_save(const std::string& name) {
+  if (options_.save_dir.empty()) throw std::runtime_error("this server has no state directory");
+  const auto path = options_.save_dir / (name + ".scn");
+  write_text_file_atomic(path.string(), scenario::write_scenario(scenario::capture_world(*world_, &original_)));
+  return path;
+}
+
+void Mission::saver_loop() {
+  std::unique_lock lock(save_mutex_);
+  for (;;) {
+    save_cv_.wait(lock, [this] { return saver_stop_ || pending_save_.has_value(); });
+    if (pending_save_) {
+      auto job = std::move(*pending_save_);
+      pending_save_.reset();
+      lock.unlock();
+      try {
+        write_text_file_atomic(job.first.string(), job.second);
+      } catch (const std::exception& e) {
+        log(LogLevel::Error, "mission ", name_, ": autosave failed: ", e.what());
+      }
+      lock.lock();
+    } else if (saver_stop_) {
+      return;
+    }
+  }
+}
+
+std::optional<std::filesystem::path> newest_save(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::optional<std::filesystem::path> best;
+  std::filesystem::file_time_type best_time{};
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".scn") continue;
+    const auto t = entry.last_write_time(ec);
+    if (ec) continue;
+    if (!best || t > best_time) {
+      best = entry.path();
+      best_time = t;
+    }
+  }
+  return best;
+}
+
+}  // namespace drm1::server

@@ -1,0 +1,196 @@
+// One mission: an authoritative world, the real-time tick loop that steps it on its own thread,
+// the command queue it drains at tick boundaries, the snapshots it publishes, and its saves.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "protocol/telemetry.hpp"
+#include "world/scenario/scenario_text.hpp"
+
+namespace drm1 {
+class World;
+}
+
+namespace drm1::server {
+
+struct MissionOptions {
+  double tick_hz = 50.0;
+  /// Wall seconds between autosaves (0: none). Saves also happen on stop.
+  double autosave_period_s = 5.0;
+  /// At most this many ticks' worth of physics run in one tick to catch up after an overrun;
+  /// what is left beyond is dropped (counted) rather than letting the loop spiral.
+  int max_catchup_ticks = 4;
+  /// While any vessel is in the air or under thrust, physics may take this fraction of a tick.
+  double busy_budget = 0.6;
+  double max_warp = 100000.0;
+  /// Folder for this mission's saves; empty: never saved.
+  std::filesystem::path save_dir;
+};
+
+/// A world event with the tick it happened in.
+struct MissionEvent {
+  std::int64_t tick = 0;
+  std::string vessel;
+  protocol::EventReport event;
+};
+
+struct KeyHelp {
+  std::string key;
+  bool shift = false;
+  bool ctrl = false;
+  std::string description;
+};
+using KeyTable = std::vector<KeyHelp>;
+
+/// Recent tick durations, for `stats` and the load benchmark.
+struct TickStats {
+  std::int64_t ticks = 0;
+  std::int64_t overruns = 0;       // ticks that took longer than their period
+  double dropped_sim_s = 0.0;      // physics skipped because catch-up was capped
+  double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;  // over the last window
+  std::int64_t window = 0;
+};
+
+/// What the mission looked like after one tick. Immutable once published; shared by every
+/// session that reads it.
+struct MissionSnapshot {
+  std::int64_t tick = 0;
+  double t_s = 0.0;
+  double mjd = 0.0;
+  double warp = 1.0;            // effective
+  double warp_requested = 1.0;
+  bool paused = false;
+  std::vector<protocol::VesselReport> vessels;
+  /// Every event so far, oldest first (shared between snapshots until a new one arrives).
+  std::shared_ptr<const std::vector<MissionEvent>> events;
+  /// Keys of each vessel class present, by class name.
+  std::shared_ptr<const std::map<std::string, KeyTable>> keys_by_class;
+
+  const protocol::VesselReport* find(std::string_view name) const;
+};
+
+class Mission;
+
+/// What a command may do when the tick thread applies it. Only valid inside `apply`.
+class MissionControl {
+ public:
+  World& world();
+  std::int64_t tick() const { return tick_; }
+  void set_warp(double factor);
+  void set_paused(bool paused);
+  /// Replaces the world (a load); the original document keeps unknown sections for saves.
+  void replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc original);
+  /// Writes a save now; returns the file written. Throws std::runtime_error on I/O failure.
+  std::filesystem::path save(const std::string& name);
+  const MissionOptions& options() const;
+
+ private:
+  friend class Mission;
+  MissionControl(Mission& m, std::int64_t tick) : mission_(m), tick_(tick) {}
+  Mission& mission_;
+  std::int64_t tick_;
+};
+
+struct Command {
+  /// Applied on the tick thread at the start of the tick it was stamped with.
+  std::function<void(MissionControl&)> apply;
+};
+
+class Mission {
+ public:
+  Mission(std::string name, std::unique_ptr<World> world, scenario::ScenarioDoc original,
+          MissionOptions options);
+  ~Mission();
+  Mission(const Mission&) = delete;
+  Mission& operator=(const Mission&) = delete;
+
+  const std::string& name() const { return name_; }
+  const MissionOptions& options() const { return options_; }
+
+  /// Called on the tick thread after each tick's snapshot is published. Set before start().
+  void set_on_published(std::function<void(std::shared_ptr<const MissionSnapshot>)> f) {
+    on_published_ = std::move(f);
+  }
+  void start();
+  /// Stops the loop, joins it and writes a final save.
+  void stop();
+
+  /// Queues a command; returns the tick at which it applies. Any thread.
+  std::int64_t submit(Command c);
+  /// The newest snapshot. Any thread.
+  std::shared_ptr<const MissionSnapshot> snapshot() const;
+  TickStats tick_stats() const;
+
+  /// Runs one tick now without the real-time loop (tests and benchmarks drive it this way).
+  void tick_once(double wall_dt_s);
+
+ private:
+  friend class MissionControl;
+  void run_loop();
+  void drain_and_apply(std::int64_t& tick_out);
+  void step_physics(double wall_dt_s, double tick_period_s);
+  void publish(std::int64_t tick);
+  void record_tick_duration(double ms, double period_ms);
+  bool world_busy() const;
+  void autosave_if_due();
+  std::filesystem::path write_save(const std::string& name);
+  void saver_loop();
+  void stop_saver();
+
+  std::string name_;
+  MissionOptions options_;
+  std::unique_ptr<World> world_;
+  scenario::ScenarioDoc original_;
+  std::function<void(std::shared_ptr<const MissionSnapshot>)> on_published_;
+
+  // Commands: stamped and drained under one mutex so that a stamp is the tick that drains it.
+  std::mutex queue_mutex_;
+  std::vector<Command> queue_;
+  std::int64_t next_tick_ = 1;
+
+  mutable std::mutex snapshot_mutex_;
+  std::shared_ptr<const MissionSnapshot> snapshot_;
+
+  // Tick-thread state.
+  double warp_requested_ = 1.0;
+  double warp_effective_ = 1.0;
+  bool paused_ = false;
+  double sim_owed_s_ = 0.0;
+  double cost_per_sim_s_ = 0.0;  // wall seconds of physics per simulated second, while busy
+  std::shared_ptr<std::vector<MissionEvent>> events_;
+  std::size_t world_events_seen_ = 0;
+  std::shared_ptr<std::map<std::string, KeyTable>> keys_by_class_;
+  std::chrono::steady_clock::time_point last_autosave_{};
+
+  mutable std::mutex stats_mutex_;
+  std::vector<float> durations_ms_;  // ring of the last kWindow ticks
+  std::size_t durations_next_ = 0;
+  TickStats stats_;
+
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+
+  // Saves are written off the tick thread: the tick hands over the text, the saver writes it.
+  std::mutex save_mutex_;
+  std::condition_variable save_cv_;
+  std::optional<std::pair<std::filesystem::path, std::string>> pending_save_;
+  bool saver_stop_ = false;
+  std::thread saver_;
+};
+
+/// The newest `.scn` in a folder (by modification time), if any.
+std::optional<std::filesystem::path> newest_save(const std::filesystem::path& dir);
+
+}  // namespace drm1::server

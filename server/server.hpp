@@ -1,0 +1,143 @@
+// The mission server: the listener, the missions it hosts, who is connected, who owns which
+// vessel, and the handlers that turn protocol messages into mission commands. Everything here
+// runs on the io thread; missions tick on their own threads and talk back through posts.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "server/asio.hpp"
+#include "server/mission.hpp"
+#include "server/session.hpp"
+
+namespace drm1::server {
+
+class RenderGateway;
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  unsigned short port = 7777;  // 0: any free port (tests)
+  std::string admin_token;     // empty: nobody can be admin
+  std::filesystem::path state_dir;
+  int max_clients = 256;
+  bool warp_vote = false;
+  double claim_grace_s = 60.0;
+  SessionLimits limits;
+  MissionOptions mission;  // template for every mission (save_dir is set per mission)
+};
+
+/// A disconnected client's claims, kept for `resume` until `expires`.
+struct HeldSession {
+  std::string name;
+  std::string mission;
+  Role role = Role::Observer;
+  std::chrono::steady_clock::time_point expires;
+};
+
+class Server {
+ public:
+  Server(asio::io_context& io, ServerOptions options);
+  ~Server();
+
+  /// Adds a mission (the first is the default) and starts its tick loop.
+  void add_mission(std::unique_ptr<Mission> mission);
+  /// Builds a mission from a scenario file, with its save folder under the state directory.
+  std::unique_ptr<Mission> make_mission(const std::string& name, const std::filesystem::path& scenario,
+                                        bool resume);
+  /// Binds and starts accepting. Throws boost::system::system_error when it cannot bind.
+  void listen();
+  unsigned short port() const { return bound_port_; }
+  /// Says goodbye to every client, stops and saves the missions, then stops the io context.
+  void shutdown(std::string_view why);
+
+  Mission* find_mission(std::string_view name);
+  /// The client message types, as `help` lists them.
+  static std::vector<std::string> message_types();
+  std::size_t client_count() const { return sessions_.size(); }
+
+  // ---- called by sessions -----------------------------------------------------------------
+  void on_line(Session& s, std::string_view line);
+  void on_closed(Session& s);
+
+ private:
+  /// One mission and its link back to the io thread.
+  struct Hub {
+    std::unique_ptr<Mission> mission;
+    std::mutex mutex;
+    std::shared_ptr<const MissionSnapshot> pending;  // newest snapshot not yet fanned out
+    bool posted = false;
+  };
+
+  asio::awaitable<void> accept_loop();
+  void housekeeping();
+  void fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap);
+  void broadcast(const std::string& mission, const nlohmann::json& message);
+  /// Routes a reply from the tick thread back to a session on the io thread.
+  std::function<void(nlohmann::json)> replier(Session& s);
+
+  void dispatch(Session& s, const nlohmann::json& m, const nlohmann::json& id);
+  using Handler = void (Server::*)(Session&, const nlohmann::json&, const nlohmann::json&);
+  static const std::map<std::string, Handler, std::less<>>& handlers();
+
+  void on_hello(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_ping(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_bye(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_list(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_claim(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_release(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_key(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_control(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_subscribe(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_unsubscribe(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_snapshot(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_hud(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_help(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_warp(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_pause(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_resume(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_save(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_load(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_open(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_stats(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_render(Session&, const nlohmann::json&, const nlohmann::json&);
+
+  // Checks shared by handlers; each throws ProtocolError.
+  Mission& mission_of(const Session& s);
+  std::shared_ptr<const MissionSnapshot> snapshot_of(const Session& s);
+  const protocol::VesselReport& vessel_in(const MissionSnapshot& snap, const std::string& name);
+  void require_admin(const Session& s, std::string_view what);
+  void require_commander(const Session& s, const std::string& vessel);
+  std::string owner_of(const std::string& mission, const std::string& vessel) const;
+  void release_claims(const std::string& session_token, const std::string& mission, std::string_view event);
+  void count_warp_votes(const std::string& mission);
+  nlohmann::json state_message(const MissionSnapshot& snap, const Subscription& sub) const;
+
+  asio::io_context& io_;
+  ServerOptions options_;
+  tcp::acceptor acceptor_;
+  unsigned short bound_port_ = 0;
+  asio::steady_timer housekeeping_timer_;
+  std::uint64_t next_serial_ = 1;
+  bool shutting_down_ = false;
+
+  std::vector<std::unique_ptr<Hub>> hubs_;  // by mission, first is the default
+  std::map<std::uint64_t, std::shared_ptr<Session>> sessions_;
+  /// mission -> vessel -> the owner's session token
+  std::map<std::string, std::map<std::string, std::string>> claims_;
+  std::map<std::string, std::string> owner_names_;  // session token -> client name
+  std::map<std::string, HeldSession> held_;          // by session token
+  std::unique_ptr<RenderGateway> render_;
+};
+
+}  // namespace drm1::server

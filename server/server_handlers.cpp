@@ -1,0 +1,533 @@
+// One handler per client message type: validate everything first, then act. A handler that
+// throws ProtocolError has changed nothing.
+#include <algorithm>
+#include <cstdio>
+#include <random>
+
+#include "protocol/wire.hpp"
+#include "server/log.hpp"
+#include "server/runner.hpp"
+#include "server/server.hpp"
+#include "world/gnc/hud.hpp"
+#include "world/mars/sites.hpp"
+#include "world/scenario/scenario_world.hpp"
+#include "world/vessels/drm1_lander.hpp"
+#include "world/world.hpp"
+
+namespace drm1::server {
+
+using protocol::ErrorCode;
+using protocol::ProtocolError;
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kServerVersion = "drm1-server 0.2.0";
+
+std::string random_token() {
+  std::random_device rd;
+  std::uniform_int_distribution<std::uint64_t> d;
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(d(rd)),
+                static_cast<unsigned long long>(d(rd)));
+  return buf;
+}
+
+bool constant_time_equal(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+
+json hud_json(const HudPanel& p) {
+  json rows = json::array();
+  for (const auto& row : p.rows) {
+    json r = json::array();
+    for (const auto& f : row) r.push_back({{"label", f.label}, {"key", f.key}, {"value", f.value}, {"text", f.text}});
+    rows.push_back(std::move(r));
+  }
+  return {{"page", p.page}, {"title", p.title}, {"header", p.header}, {"rows", std::move(rows)}, {"footer", p.footer}};
+}
+
+const KeyHelp* find_key(const KeyTable& table, const KeyPress& k) {
+  for (const auto& h : table)
+    if (h.key == k.key && h.shift == k.shift && h.ctrl == k.ctrl) return &h;
+  return nullptr;
+}
+
+std::string key_label(const KeyHelp& h) {
+  return std::string(h.ctrl ? "ctrl+" : "") + (h.shift ? "shift+" : "") + h.key;
+}
+
+json keys_json(const KeyTable& table) {
+  json keys = json::array();
+  for (const auto& h : table)
+    keys.push_back({{"key", h.key}, {"shift", h.shift}, {"ctrl", h.ctrl}, {"description", h.description}});
+  return keys;
+}
+
+/// `vessels` and `fields` of subscribe and snapshot, checked against the mission now.
+Subscription read_selection(const json& m, const MissionSnapshot& snap, bool vessels_required) {
+  Subscription sub;
+  auto vessels = protocol::optional_string_list(m, "vessels", 256);
+  if (!vessels && vessels_required) throw ProtocolError(ErrorCode::MissingField, "missing field 'vessels' ([\"*\"] or names)");
+  sub.all_vessels = !vessels || (vessels->size() == 1 && (*vessels)[0] == "*");
+  if (!sub.all_vessels) {
+    for (const auto& name : *vessels)
+      if (!snap.find(name)) throw ProtocolError(ErrorCode::UnknownVessel, "no vessel '" + name + "' in this mission");
+    sub.vessels = *vessels;
+  }
+  if (auto fields = protocol::optional_string_list(m, "fields", 64)) {
+    const auto& known = protocol::vessel_field_names();
+    for (const auto& f : *fields)
+      if (std::find(known.begin(), known.end(), f) == known.end()) {
+        std::string names;
+        for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
+        throw ProtocolError(ErrorCode::BadValue, "unknown field '" + f + "'; the fields are " + names);
+      }
+    sub.fields = *fields;
+  }
+  std::string key = sub.all_vessels ? "*" : "";
+  for (const auto& v : sub.vessels) key += v + ",";
+  key += "|";
+  for (const auto& f : sub.fields) key += f + ",";
+  sub.cache_key = key;
+  return sub;
+}
+
+json snapshot_header(const MissionSnapshot& snap) {
+  return {{"tick", snap.tick}, {"t", snap.t_s}, {"mjd", snap.mjd}, {"warp", snap.warp},
+          {"warp_requested", snap.warp_requested}, {"paused", snap.paused}};
+}
+
+}  // namespace
+
+std::vector<std::string> Server::message_types() {
+  std::vector<std::string> out;
+  for (const auto& [name, h] : handlers()) out.push_back(name);
+  return out;
+}
+
+void Server::on_hello(Session& s, const json& m, const json& id) {
+  if (s.welcomed) throw ProtocolError(ErrorCode::AlreadyWelcomed, "this connection has already said hello");
+  const auto version = protocol::require_integer(m, "protocol", 0, 1000000);
+  if (version != protocol::kProtocolVersion)
+    throw ProtocolError(ErrorCode::BadProtocol, "this server speaks protocol " + std::to_string(protocol::kProtocolVersion));
+  const std::string name = protocol::require_string(m, "name", 64);
+  const std::string mission_name =
+      protocol::optional_string(m, "mission", 64).value_or(hubs_.empty() ? std::string() : hubs_.front()->mission->name());
+  Mission* mission = find_mission(mission_name);
+  if (!mission) throw ProtocolError(ErrorCode::UnknownMission, "no mission '" + mission_name + "'");
+  Role role = Role::Pilot;
+  if (auto r = protocol::optional_string(m, "role", 16)) {
+    if (*r == "observer") role = Role::Observer;
+    else if (*r == "pilot") role = Role::Pilot;
+    else if (*r != "admin") throw ProtocolError(ErrorCode::BadValue, "field 'role' must be observer or pilot");
+  }
+  if (auto token = protocol::optional_string(m, "token", 1024)) {
+    if (options_.admin_token.empty() || !constant_time_equal(*token, options_.admin_token))
+      throw ProtocolError(ErrorCode::BadToken, "that is not this server's admin token");
+    role = Role::Admin;
+  } else if (m.contains("role") && m["role"] == "admin") {
+    throw ProtocolError(ErrorCode::BadToken, "the admin role needs the admin token");
+  }
+  std::string session_token;
+  if (auto resume = protocol::optional_string(m, "resume", 64)) {
+    auto it = held_.find(*resume);
+    if (it == held_.end() || it->second.mission != mission_name)
+      throw ProtocolError(ErrorCode::UnknownSession, "no claims are held for session '" + *resume + "' in mission '" + mission_name + "'");
+    session_token = *resume;
+    held_.erase(it);
+  } else {
+    session_token = random_token();
+  }
+  s.welcomed = true;
+  s.name = name;
+  s.role = role;
+  s.mission = mission_name;
+  s.token = session_token;
+  owner_names_[session_token] = name;
+  const auto snap = mission->snapshot();
+  s.events_sent = snap->events->size();
+  json vessels = json::array(), claims = json::array();
+  for (const auto& v : snap->vessels) vessels.push_back(v.name);
+  for (const auto& [vessel, token] : claims_[mission_name])
+    if (token == session_token) claims.push_back(vessel);
+  json w = {{"type", "welcome"}, {"protocol", protocol::kProtocolVersion}, {"server", kServerVersion},
+            {"session", session_token}, {"role", to_string(role)}, {"mission", mission_name},
+            {"tick", snap->tick}, {"t", snap->t_s}, {"mjd", snap->mjd},
+            {"tick_hz", mission->options().tick_hz}, {"dt_s", 0.02}, {"vessels", std::move(vessels)},
+            {"claims", std::move(claims)}};
+  if (!id.is_null()) w["id"] = id;
+  s.send(w);
+  log(LogLevel::Info, "client ", s.remote(), " is ", name, " (", to_string(role), ") in mission ", mission_name);
+}
+
+void Server::on_ping(Session& s, const json&, const json& id) {
+  json p = {{"type", "pong"},
+            {"server_time_ms", std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch()).count()}};
+  if (Mission* mission = s.welcomed ? find_mission(s.mission) : (hubs_.empty() ? nullptr : hubs_.front()->mission.get())) {
+    const auto snap = mission->snapshot();
+    p["tick"] = snap->tick;
+    p["t"] = snap->t_s;
+  }
+  if (!id.is_null()) p["id"] = id;
+  s.send(p);
+}
+
+void Server::on_bye(Session& s, const json&, const json& id) {
+  s.said_bye = true;
+  if (s.welcomed) release_claims(s.token, s.mission, "released");
+  s.send(protocol::ok_reply(id));
+  s.disconnect("bye", "goodbye");
+}
+
+void Server::on_list(Session& s, const json&, const json& id) {
+  const auto snap = snapshot_of(s);
+  json vessels = json::array();
+  for (const auto& v : snap->vessels) {
+    const std::string owner = owner_of(s.mission, v.name);
+    vessels.push_back({{"name", v.name}, {"class", v.class_name}, {"status", v.status},
+                       {"owner", owner.empty() ? json(nullptr) : json(owner)}});
+  }
+  json bases = json::array();
+  for (const auto& site : mars::known_sites())
+    bases.push_back({{"name", site.name}, {"lon_deg", site.lon_deg}, {"lat_deg", site.lat_deg}, {"elevation_m", site.elevation_m}});
+  json missions = json::array();
+  for (const auto& h : hubs_) missions.push_back(h->mission->name());
+  json r = protocol::ok_reply(id);
+  r.update(snapshot_header(*snap));
+  r["vessels"] = std::move(vessels);
+  r["bases"] = std::move(bases);
+  r["missions"] = std::move(missions);
+  s.send(r);
+}
+
+void Server::on_claim(Session& s, const json& m, const json& id) {
+  const std::string vessel = protocol::require_string(m, "vessel", 128);
+  if (s.role == Role::Observer) throw ProtocolError(ErrorCode::Forbidden, "observers cannot claim vessels");
+  const auto snap = snapshot_of(s);
+  vessel_in(*snap, vessel);
+  auto& claims = claims_[s.mission];
+  if (auto it = claims.find(vessel); it != claims.end() && it->second != s.token)
+    throw ProtocolError(ErrorCode::Claimed, "vessel '" + vessel + "' is claimed by " + owner_of(s.mission, vessel));
+  const bool fresh = !claims.count(vessel);
+  claims[vessel] = s.token;
+  json r = protocol::ok_reply(id);
+  r["vessel"] = vessel;
+  r["owner"] = s.name;
+  s.send(r);
+  if (fresh)
+    broadcast(s.mission, {{"type", "event"}, {"vessel", vessel}, {"event", "claimed"}, {"owner", s.name},
+                          {"t", snap->t_s}, {"tick", snap->tick}});
+}
+
+void Server::on_release(Session& s, const json& m, const json& id) {
+  const std::string vessel = protocol::require_string(m, "vessel", 128);
+  const auto snap = snapshot_of(s);
+  vessel_in(*snap, vessel);
+  auto& claims = claims_[s.mission];
+  auto it = claims.find(vessel);
+  if (it == claims.end()) throw ProtocolError(ErrorCode::NotOwner, "vessel '" + vessel + "' is not claimed");
+  if (it->second != s.token && s.role != Role::Admin)
+    throw ProtocolError(ErrorCode::NotOwner, "vessel '" + vessel + "' is owned by " + owner_of(s.mission, vessel));
+  const std::string owner = owner_of(s.mission, vessel);
+  claims.erase(it);
+  json r = protocol::ok_reply(id);
+  r["vessel"] = vessel;
+  s.send(r);
+  broadcast(s.mission, {{"type", "event"}, {"vessel", vessel}, {"event", "released"}, {"owner", owner},
+                        {"t", snap->t_s}, {"tick", snap->tick}});
+}
+
+void Server::on_key(Session& s, const json& m, const json& id) {
+  const std::string vessel = protocol::require_string(m, "vessel", 128);
+  KeyPress key;
+  key.key = protocol::require_string(m, "key", 16);
+  key.shift = protocol::optional_bool(m, "shift", false);
+  key.ctrl = protocol::optional_bool(m, "ctrl", false);
+  const auto snap = snapshot_of(s);
+  const auto& report = vessel_in(*snap, vessel);
+  if (!is_valid_key_name(key.key))
+    throw ProtocolError(ErrorCode::UnknownKey, "'" + key.key + "' is not a key name (single characters, up/down/left/right, num0..num9, num+ num- num* num/ num.)");
+  const auto table = snap->keys_by_class->find(report.class_name);
+  if (table == snap->keys_by_class->end() || !find_key(table->second, key)) {
+    std::string names;
+    if (table != snap->keys_by_class->end())
+      for (const auto& h : table->second) names += (names.empty() ? "" : " ") + key_label(h);
+    throw ProtocolError(ErrorCode::UnknownKey, "a " + report.class_name + " has no key '" +
+                                                   key_label({key.key, key.shift, key.ctrl, {}}) + "'; its keys: " + names);
+  }
+  require_commander(s, vessel);
+  auto reply = replier(s);
+  const json ref = id;
+  const std::int64_t tick = mission_of(s).submit({[vessel, key, reply, ref](MissionControl& c) {
+    const KeyResult r = c.world().press_key(vessel, key);
+    reply({{"type", "key_applied"}, {"ref", ref}, {"vessel", vessel}, {"key", key_label({key.key, key.shift, key.ctrl, {}})},
+           {"tick", c.tick()}, {"t", c.world().mission_time_s()}, {"accepted", r.accepted}, {"message", r.message}});
+  }});
+  json r = protocol::ok_reply(id);
+  r["tick"] = tick;
+  s.send(r);
+}
+
+void Server::on_control(Session& s, const json& m, const json& id) {
+  const std::string vessel = protocol::require_string(m, "vessel", 128);
+  const auto main = protocol::optional_number(m, "main", 0.0, 1.0);
+  const auto hover = protocol::optional_number(m, "hover", 0.0, 1.0);
+  const auto retro = protocol::optional_number(m, "retro", 0.0, 1.0);
+  const auto rot = protocol::optional_vector(m, "rcs_rot", 3, -1.0, 1.0);
+  const auto lin = protocol::optional_vector(m, "rcs_lin", 3, -1.0, 1.0);
+  std::optional<int> rcs_mode;
+  if (m.contains("rcs_mode")) rcs_mode = static_cast<int>(protocol::require_integer(m, "rcs_mode", 0, 2));
+  std::optional<NavMode> nav;
+  if (auto n = protocol::optional_string(m, "nav", 32)) {
+    nav = nav_mode_from_string(*n);
+    if (!nav)
+      throw ProtocolError(ErrorCode::BadValue, "field 'nav' must be none, killrot, prograde, retrograde, normal+, normal-, radial+, radial- or holdlevel");
+  }
+  if (!main && !hover && !retro && !rot && !lin && !rcs_mode && !nav)
+    throw ProtocolError(ErrorCode::MissingField, "control needs at least one of main, hover, retro, rcs_rot, rcs_lin, rcs_mode, nav");
+  vessel_in(*snapshot_of(s), vessel);
+  require_commander(s, vessel);
+  const std::int64_t tick = mission_of(s).submit({[=](MissionControl& c) {
+    Vessel* v = c.world().find_vessel(vessel);
+    if (!v) return;
+    if (main) v->set_group_level(ThrusterGroup::Main, *main);
+    if (hover) v->set_group_level(ThrusterGroup::Hover, *hover);
+    if (retro) v->set_group_level(ThrusterGroup::Retro, *retro);
+    if (rot) v->controls().rcs_rotation = Vec3((*rot)[0], (*rot)[1], (*rot)[2]);
+    if (lin) v->controls().rcs_translation = Vec3((*lin)[0], (*lin)[1], (*lin)[2]);
+    if (rcs_mode) v->set_rcs_mode(*rcs_mode);
+    if (nav) v->set_nav_mode(*nav);
+  }});
+  json r = protocol::ok_reply(id);
+  r["tick"] = tick;
+  s.send(r);
+}
+
+void Server::on_subscribe(Session& s, const json& m, const json& id) {
+  const auto snap = snapshot_of(s);
+  Subscription sub = read_selection(m, *snap, true);
+  const double asked = protocol::require_number(m, "rate", 0.1, 1000.0);
+  sub.rate_hz = std::min(asked, mission_of(s).options().tick_hz);
+  sub.next_due = Clock::now();
+  s.subscription = std::move(sub);
+  json r = protocol::ok_reply(id);
+  r["rate"] = s.subscription->rate_hz;
+  s.send(r);
+}
+
+void Server::on_unsubscribe(Session& s, const json&, const json& id) {
+  s.subscription.reset();
+  s.send(protocol::ok_reply(id));
+}
+
+void Server::on_snapshot(Session& s, const json& m, const json& id) {
+  const auto snap = snapshot_of(s);
+  const Subscription sel = read_selection(m, *snap, false);
+  json body = state_message(*snap, sel);
+  for (auto& v : body["vessels"])
+    if (sel.fields.empty() || std::find(sel.fields.begin(), sel.fields.end(), "owner") != sel.fields.end()) {
+      const std::string o = owner_of(s.mission, v["name"].get<std::string>());
+      v["owner"] = o.empty() ? json(nullptr) : json(o);
+    }
+  body["type"] = "ok";
+  if (!id.is_null()) body["id"] = id;
+  s.send(body);
+}
+
+void Server::on_hud(Session& s, const json& m, const json& id) {
+  const std::string vessel = protocol::require_string(m, "vessel", 128);
+  vessel_in(*snapshot_of(s), vessel);
+  auto reply = replier(s);
+  mission_of(s).submit({[vessel, reply, id](MissionControl& c) {
+    const Vessel* v = c.world().vessel_named(vessel);
+    const auto* lander = dynamic_cast<const Drm1Lander*>(v);
+    if (!lander) {
+      reply(protocol::error_reply(id, v ? ErrorCode::BadValue : ErrorCode::UnknownVessel,
+                                  v ? "a " + std::string(v->class_name()) + " has no HUD" : "vessel '" + vessel + "' is gone"));
+      return;
+    }
+    json panels = json::array();
+    std::string text;
+    for (const auto& p : lander_hud(*lander, c.world())) {
+      panels.push_back(hud_json(p));
+      text += format_hud(p);
+    }
+    json r = protocol::ok_reply(id);
+    r["vessel"] = vessel;
+    r["tick"] = c.tick();
+    r["t"] = c.world().mission_time_s();
+    r["panels"] = std::move(panels);
+    r["text"] = std::move(text);
+    reply(std::move(r));
+  }});
+}
+
+void Server::on_help(Session& s, const json& m, const json& id) {
+  json r = protocol::ok_reply(id);
+  if (auto vessel = protocol::optional_string(m, "vessel", 128)) {
+    const auto snap = snapshot_of(s);
+    const auto& report = vessel_in(*snap, *vessel);
+    r["vessel"] = *vessel;
+    r["class"] = report.class_name;
+    auto it = snap->keys_by_class->find(report.class_name);
+    r["keys"] = it == snap->keys_by_class->end() ? json::array() : keys_json(it->second);
+  } else {
+    r["messages"] = message_types();
+  }
+  s.send(r);
+}
+
+void Server::on_warp(Session& s, const json& m, const json& id) {
+  const double factor = protocol::require_number(m, "factor", 0.1, options_.mission.max_warp);
+  Mission& mission = mission_of(s);
+  json r = protocol::ok_reply(id);
+  r["requested"] = factor;
+  if (s.role == Role::Admin) {
+    mission.submit({[factor](MissionControl& c) { c.set_warp(factor); }});
+    r["effective"] = mission.snapshot()->warp;
+    s.send(r);
+    broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " set warp " + json(factor).dump()}, {"warp", factor},
+                          {"tick", mission.snapshot()->tick}, {"t", mission.snapshot()->t_s}});
+    return;
+  }
+  if (!options_.warp_vote || s.role != Role::Pilot)
+    throw ProtocolError(ErrorCode::Forbidden, options_.warp_vote ? "observers do not vote on warp"
+                                                                 : "warp is for the admin (this server has no --warp-vote)");
+  s.warp_vote = factor;
+  int pilots = 0, votes = 0;
+  for (const auto& [serial, other] : sessions_)
+    if (other->welcomed && other->mission == s.mission && other->role == Role::Pilot) {
+      ++pilots;
+      votes += other->warp_vote ? 1 : 0;
+    }
+  r["votes"] = votes;
+  r["voters"] = pilots;
+  r["effective"] = mission.snapshot()->warp;
+  s.send(r);
+  count_warp_votes(s.mission);
+}
+
+void Server::on_pause(Session& s, const json&, const json& id) {
+  require_admin(s, "pause");
+  Mission& mission = mission_of(s);
+  json r = protocol::ok_reply(id);
+  r["tick"] = mission.submit({[](MissionControl& c) { c.set_paused(true); }});
+  r["paused"] = true;
+  s.send(r);
+  broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " paused the mission"}, {"paused", true},
+                        {"tick", mission.snapshot()->tick}, {"t", mission.snapshot()->t_s}});
+}
+
+void Server::on_resume(Session& s, const json&, const json& id) {
+  require_admin(s, "resume");
+  Mission& mission = mission_of(s);
+  json r = protocol::ok_reply(id);
+  r["tick"] = mission.submit({[](MissionControl& c) { c.set_paused(false); }});
+  r["paused"] = false;
+  s.send(r);
+  broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " resumed the mission"}, {"paused", false},
+                        {"tick", mission.snapshot()->tick}, {"t", mission.snapshot()->t_s}});
+}
+
+void Server::on_save(Session& s, const json& m, const json& id) {
+  require_admin(s, "save");
+  const std::string name = protocol::require_string(m, "name", 64);
+  if (!protocol::is_safe_name(name)) throw ProtocolError(ErrorCode::BadName, "save names are 1-64 of A-Z a-z 0-9 _ -");
+  if (options_.state_dir.empty()) throw ProtocolError(ErrorCode::Forbidden, "this server runs without --state-dir");
+  auto reply = replier(s);
+  mission_of(s).submit({[name, reply, id](MissionControl& c) {
+    try {
+      const auto path = c.save(name);
+      json r = protocol::ok_reply(id);
+      r["name"] = name;
+      r["file"] = path.filename().string();
+      r["tick"] = c.tick();
+      reply(std::move(r));
+    } catch (const std::exception& e) {
+      reply(protocol::error_reply(id, ErrorCode::Internal, std::string("save failed: ") + e.what()));
+    }
+  }});
+}
+
+void Server::on_load(Session& s, const json& m, const json& id) {
+  require_admin(s, "load");
+  const std::string name = protocol::require_string(m, "name", 64);
+  if (!protocol::is_safe_name(name)) throw ProtocolError(ErrorCode::BadName, "save names are 1-64 of A-Z a-z 0-9 _ -");
+  Mission& mission = mission_of(s);
+  const auto path = mission.options().save_dir / (name + ".scn");
+  if (mission.options().save_dir.empty() || !std::filesystem::is_regular_file(path))
+    throw ProtocolError(ErrorCode::NotFound, "mission '" + s.mission + "' has no save named '" + name + "'");
+  // Parse and build here, off the tick thread; a bad file is refused before the mission sees it.
+  std::unique_ptr<World> world;
+  scenario::ScenarioDoc doc;
+  try {
+    doc = scenario::parse_scenario(read_text_file(path.string()), path.filename().string());
+    world = scenario::build_world(doc, path.filename().string());
+  } catch (const scenario::ScenarioError& e) {
+    throw ProtocolError(ErrorCode::ScenarioError, e.what());
+  }
+  auto shared_world = std::make_shared<std::unique_ptr<World>>(std::move(world));
+  auto shared_doc = std::make_shared<scenario::ScenarioDoc>(std::move(doc));
+  json r = protocol::ok_reply(id);
+  r["name"] = name;
+  r["tick"] = mission.submit({[shared_world, shared_doc](MissionControl& c) {
+    c.replace_world(std::move(*shared_world), std::move(*shared_doc));
+  }});
+  s.send(r);
+  broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " loaded save " + name}, {"tick", r["tick"]},
+                        {"t", mission.snapshot()->t_s}});
+}
+
+void Server::on_open(Session& s, const json& m, const json& id) {
+  require_admin(s, "open");
+  const std::string name = protocol::require_string(m, "mission", 64);
+  std::string scenario_name = protocol::require_string(m, "scenario", 68);
+  if (scenario_name.size() > 4 && scenario_name.ends_with(".scn")) scenario_name.resize(scenario_name.size() - 4);
+  if (!protocol::is_safe_name(name) || !protocol::is_safe_name(scenario_name))
+    throw ProtocolError(ErrorCode::BadName, "mission and scenario names are 1-64 of A-Z a-z 0-9 _ -");
+  if (find_mission(name)) throw ProtocolError(ErrorCode::BadValue, "mission '" + name + "' exists already");
+  if (options_.state_dir.empty()) throw ProtocolError(ErrorCode::Forbidden, "this server runs without --state-dir");
+  const auto path = options_.state_dir / "scenarios" / (scenario_name + ".scn");
+  if (!std::filesystem::is_regular_file(path))
+    throw ProtocolError(ErrorCode::NotFound, "no scenario '" + scenario_name + ".scn' in the state directory's scenarios/");
+  std::unique_ptr<Mission> mission;
+  try {
+    mission = make_mission(name, path, false);
+  } catch (const scenario::ScenarioError& e) {
+    throw ProtocolError(ErrorCode::ScenarioError, e.what());
+  }
+  add_mission(std::move(mission));
+  json r = protocol::ok_reply(id);
+  r["mission"] = name;
+  s.send(r);
+}
+
+void Server::on_stats(Session& s, const json&, const json& id) {
+  Mission& mission = mission_of(s);
+  const TickStats st = mission.tick_stats();
+  std::uint64_t bytes = 0;
+  for (const auto& [serial, other] : sessions_) bytes += other->bytes_sent();
+  json r = protocol::ok_reply(id);
+  r.update(snapshot_header(*mission.snapshot()));
+  r["tick_hz"] = mission.options().tick_hz;
+  r["ticks"] = st.ticks;
+  r["overruns"] = st.overruns;
+  r["dropped_sim_s"] = st.dropped_sim_s;
+  r["tick_ms"] = {{"p50", st.p50_ms}, {"p99", st.p99_ms}, {"max", st.max_ms}, {"window", st.window}};
+  r["clients"] = sessions_.size();
+  r["bytes_sent"] = bytes;
+  s.send(r);
+}
+
+void Server::on_render(Session&, const json&, const json&) {
+  throw ProtocolError(ErrorCode::Busy, "the renderer is not running on this server");
+}
+
+}  // namespace drm1::server

@@ -1,0 +1,199 @@
+// Session I/O: lines in, lines out, never blocking the io thread and never trusting the peer.
+#include "server/session.hpp"
+
+#include <algorithm>
+
+#include "protocol/wire.hpp"
+#include "server/log.hpp"
+#include "server/server.hpp"
+
+namespace drm1::server {
+
+using Clock = std::chrono::steady_clock;
+
+std::string_view to_string(Role r) {
+  switch (r) {
+    case Role::Observer: return "observer";
+    case Role::Pilot: return "pilot";
+    case Role::Admin: return "admin";
+  }
+  return "observer";
+}
+
+Session::Session(tcp::socket socket, Server& server, std::uint64_t serial, SessionLimits limits)
+    : socket_(std::move(socket)),
+      server_(server),
+      serial_(serial),
+      limits_(limits),
+      wake_(socket_.get_executor()),
+      linger_(socket_.get_executor()),
+      last_progress_(Clock::now()),
+      tokens_(limits.burst),
+      tokens_at_(Clock::now()) {
+  boost::system::error_code ec;
+  const auto ep = socket_.remote_endpoint(ec);
+  remote_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
+  socket_.set_option(tcp::no_delay(true), ec);
+  wake_.expires_at(Clock::time_point::max());
+}
+
+void Session::start() {
+  auto self = shared_from_this();
+  asio::co_spawn(socket_.get_executor(), [self] { return self->reader(); }, asio::detached);
+  asio::co_spawn(socket_.get_executor(), [self] { return self->writer(); }, asio::detached);
+}
+
+void Session::send(const nlohmann::json& message) { send_line(protocol::to_line(message)); }
+
+void Session::send_line(std::string line) {
+  if (!open_ || closing_) return;
+  queued_bytes_ += line.size();
+  queue_.push_back(std::move(line));
+  if (queued_bytes_ > limits_.max_queue_bytes) {
+    log(LogLevel::Warn, "client ", remote_, " (", name, "): write queue over ",
+        limits_.max_queue_bytes, " bytes, disconnecting");
+    close_now();
+    return;
+  }
+  wake_writer();
+}
+
+void Session::send_state(std::shared_ptr<const std::string> line) {
+  if (!open_ || closing_) return;
+  pending_state_ = std::move(line);
+  wake_writer();
+}
+
+void Session::disconnect(std::string_view reason, std::string_view message) {
+  if (!open_ || closing_) return;
+  send({{"type", "disconnect"}, {"reason", reason}, {"message", message}});
+  pending_state_.reset();
+  finish();
+}
+
+void Session::finish() {
+  if (!open_ || closing_) return;
+  closing_ = true;
+  wake_writer();
+  // A peer that will not read what is left must not hold the connection open.
+  auto self = shared_from_this();
+  linger_.expires_after(std::chrono::seconds(2));
+  linger_.async_wait([self](const boost::system::error_code& ec) {
+    if (!ec) self->close_now();
+  });
+}
+
+bool Session::stalled(Clock::time_point now) const {
+  const bool waiting = !queue_.empty() || pending_state_ || writing_;
+  return open_ && waiting &&
+         std::chrono::duration<double>(now - last_progress_).count() > limits_.stall_timeout_s;
+}
+
+void Session::close_now() {
+  if (!open_) return;
+  open_ = false;
+  boost::system::error_code ec;
+  socket_.shutdown(tcp::socket::shutdown_both, ec);
+  socket_.close(ec);
+  wake_.cancel();
+  linger_.cancel();
+  queue_.clear();
+  queued_bytes_ = 0;
+  pending_state_.reset();
+}
+
+void Session::wake_writer() { wake_.cancel_one(); }
+
+bool Session::admit_message() {
+  const auto now = Clock::now();
+  tokens_ = std::min(limits_.burst,
+                     tokens_ + limits_.rate_per_s * std::chrono::duration<double>(now - tokens_at_).count());
+  tokens_at_ = now;
+  if (tokens_ >= 1.0) {
+    tokens_ -= 1.0;
+    strikes_ = std::max(0, strikes_ - 1);
+    return true;
+  }
+  ++strikes_;
+  return false;
+}
+
+asio::awaitable<void> Session::reader() {
+  auto self = shared_from_this();
+  std::string buffer;
+  for (;;) {
+    boost::system::error_code ec;
+    const std::size_t n = co_await asio::async_read_until(
+        socket_, asio::dynamic_buffer(buffer, protocol::kMaxLineBytes), '\n',
+        asio::redirect_error(asio::use_awaitable, ec));
+    if (!open_) break;
+    if (ec == asio::error::not_found) {
+      send(protocol::error_reply(nullptr, protocol::ErrorCode::LineTooLong,
+                                 "a line may hold at most 65536 bytes; closing the connection"));
+      disconnect("line_too_long", "a line was longer than 65536 bytes");
+      break;
+    }
+    if (ec == asio::error::eof) {
+      // The peer has finished sending (`printf ... | nc`): answer what it sent, then close.
+      finish();
+      break;
+    }
+    if (ec) break;
+    std::string_view line(buffer.data(), n - 1);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    ++messages_received_;
+    if (!admit_message()) {
+      if (strikes_ > limits_.flood_strikes) {
+        send(protocol::error_reply(nullptr, protocol::ErrorCode::RateLimited,
+                                   "flooding: closing the connection"));
+        disconnect("flood", "more messages than the rate limit allows, for too long");
+        break;
+      }
+      // One error per refused message would feed the flood; say it once per strike burst.
+      if (strikes_ == 1 || strikes_ % 50 == 0)
+        send(protocol::error_reply(nullptr, protocol::ErrorCode::RateLimited,
+                                   "more than " + std::to_string(static_cast<int>(limits_.rate_per_s)) +
+                                       " messages a second: messages are being dropped"));
+    } else if (!line.empty()) {
+      server_.on_line(*this, line);
+    }
+    buffer.erase(0, n);
+    if (closing_ || !open_) break;
+  }
+  if (!closing_) close_now();
+  server_.on_closed(*this);
+}
+
+asio::awaitable<void> Session::writer() {
+  auto self = shared_from_this();
+  std::string batch;
+  while (open_) {
+    if (queue_.empty() && !pending_state_) {
+      if (closing_) break;
+      boost::system::error_code ec;
+      co_await wake_.async_wait(asio::redirect_error(asio::use_awaitable, ec));
+      continue;
+    }
+    batch.clear();
+    // Everything queued goes in one write: fewer syscalls when a client has fallen behind.
+    while (!queue_.empty() && batch.size() < (256u << 10)) {
+      batch += queue_.front();
+      queued_bytes_ -= queue_.front().size();
+      queue_.pop_front();
+    }
+    if (pending_state_) {
+      batch += *pending_state_;
+      pending_state_.reset();
+    }
+    writing_ = true;
+    boost::system::error_code ec;
+    co_await asio::async_write(socket_, asio::buffer(batch), asio::redirect_error(asio::use_awaitable, ec));
+    writing_ = false;
+    if (ec) break;
+    bytes_sent_ += batch.size();
+    last_progress_ = Clock::now();
+  }
+  close_now();
+}
+
+}  // namespace drm1::server
