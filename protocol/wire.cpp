@@ -83,10 +83,34 @@ std::string_view to_string(ErrorCode c) {
 
 std::span<const ErrorCode> all_error_codes() { return kCodeList; }
 
+// Python's json.dumps writes NaN and Infinity, JSON has neither: name that mistake exactly.
+static bool has_non_finite_literal(std::string_view line) {
+  bool in_string = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') in_string = true;
+    else if (line.substr(i, 3) == "NaN" || line.substr(i, 8) == "Infinity") return true;
+  }
+  return false;
+}
+
 nlohmann::json parse_line(std::string_view line) {
-  nlohmann::json j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded())
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::out_of_range&) {
+    // 1e999: a number no double holds.
+    throw ProtocolError(ErrorCode::BadNumber, "numbers must be finite (that one overflows a double)");
+  } catch (const nlohmann::json::exception&) {
+    if (has_non_finite_literal(line))
+      throw ProtocolError(ErrorCode::BadNumber, "numbers must be finite (JSON has no NaN or Infinity)");
     throw ProtocolError(ErrorCode::BadJson, "the line is not valid JSON (one UTF-8 JSON object per line)");
+  }
   if (!j.is_object()) throw ProtocolError(ErrorCode::NotObject, std::string("expected a JSON object, got ") + j.type_name());
   if (!all_finite(j)) throw ProtocolError(ErrorCode::BadNumber, "numbers must be finite");
   return j;

@@ -136,7 +136,7 @@ void Server::housekeeping() {
   }
   // Stalled readers are also caught at each fan-out; this catches those of idle missions.
   for (auto& [serial, s] : sessions_)
-    if (s->stalled(now)) s->disconnect("stalled", "the client stopped reading");
+    if (s->stalled(now)) s->drop("stalled: it stopped reading");
   housekeeping_timer_.expires_after(std::chrono::seconds(1));
   housekeeping_timer_.async_wait([this](const boost::system::error_code& ec) {
     if (!ec && !shutting_down_) housekeeping();
@@ -231,7 +231,7 @@ void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
         if (sub.next_due < now - period) sub.next_due = now + period;  // fell far behind: no burst
       }
     }
-    if (s->stalled(now)) s->disconnect("stalled", "the client stopped reading");
+    if (s->stalled(now)) s->drop("stalled: it stopped reading");
   }
 }
 

@@ -34,6 +34,7 @@ Session::Session(tcp::socket socket, Server& server, std::uint64_t serial, Sessi
   const auto ep = socket_.remote_endpoint(ec);
   remote_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
   socket_.set_option(tcp::no_delay(true), ec);
+  if (limits_.send_buffer_bytes > 0) socket_.set_option(asio::socket_base::send_buffer_size(limits_.send_buffer_bytes), ec);
   wake_.expires_at(Clock::time_point::max());
 }
 
@@ -69,6 +70,11 @@ void Session::disconnect(std::string_view reason, std::string_view message) {
   send({{"type", "disconnect"}, {"reason", reason}, {"message", message}});
   pending_state_.reset();
   finish();
+}
+
+void Session::drop(std::string_view reason) {
+  log(LogLevel::Warn, "client ", remote_, " (", name, ") dropped: ", reason);
+  close_now();
 }
 
 void Session::finish() {
@@ -121,7 +127,7 @@ bool Session::admit_message() {
 asio::awaitable<void> Session::reader() {
   auto self = shared_from_this();
   std::string buffer;
-  for (;;) {
+  while (open_ && !closing_) {
     boost::system::error_code ec;
     const std::size_t n = co_await asio::async_read_until(
         socket_, asio::dynamic_buffer(buffer, protocol::kMaxLineBytes), '\n',
@@ -135,21 +141,24 @@ asio::awaitable<void> Session::reader() {
     }
     if (ec == asio::error::eof) {
       // The peer has finished sending (`printf ... | nc`): answer what it sent, then close.
+      peer_done_ = true;
       finish();
       break;
     }
-    if (ec) break;
+    if (ec) {
+      close_now();
+      break;
+    }
     std::string_view line(buffer.data(), n - 1);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     ++messages_received_;
     if (!admit_message()) {
       if (strikes_ > limits_.flood_strikes) {
-        send(protocol::error_reply(nullptr, protocol::ErrorCode::RateLimited,
-                                   "flooding: closing the connection"));
+        send(protocol::error_reply(nullptr, protocol::ErrorCode::RateLimited, "flooding: closing the connection"));
         disconnect("flood", "more messages than the rate limit allows, for too long");
         break;
       }
-      // One error per refused message would feed the flood; say it once per strike burst.
+      // One error per refused message would feed the flood; say it now and then.
       if (strikes_ == 1 || strikes_ % 50 == 0)
         send(protocol::error_reply(nullptr, protocol::ErrorCode::RateLimited,
                                    "more than " + std::to_string(static_cast<int>(limits_.rate_per_s)) +
@@ -158,10 +167,17 @@ asio::awaitable<void> Session::reader() {
       server_.on_line(*this, line);
     }
     buffer.erase(0, n);
-    if (closing_ || !open_) break;
   }
-  if (!closing_) close_now();
   server_.on_closed(*this);
+  // Closing with unread input would reset the connection and lose the goodbye on its way:
+  // read and drop what the peer still sends until it closes or the linger timer fires.
+  char scratch[4096];
+  while (open_ && !peer_done_) {
+    boost::system::error_code ec;
+    co_await socket_.async_read_some(asio::buffer(scratch), asio::redirect_error(asio::use_awaitable, ec));
+    if (ec) peer_done_ = true;
+  }
+  if (write_done_) close_now();
 }
 
 asio::awaitable<void> Session::writer() {
@@ -169,7 +185,13 @@ asio::awaitable<void> Session::writer() {
   std::string batch;
   while (open_) {
     if (queue_.empty() && !pending_state_) {
-      if (closing_) break;
+      if (closing_) {
+        boost::system::error_code ec;
+        socket_.shutdown(tcp::socket::shutdown_send, ec);
+        write_done_ = true;
+        if (peer_done_) close_now();
+        co_return;
+      }
       boost::system::error_code ec;
       co_await wake_.async_wait(asio::redirect_error(asio::use_awaitable, ec));
       continue;

@@ -38,6 +38,7 @@ struct SessionLimits {
   int flood_strikes = 200;       // refused messages before the connection is closed
   std::size_t max_queue_bytes = 4u << 20;
   double stall_timeout_s = 10.0;
+  int send_buffer_bytes = 0;  // the socket's kernel send buffer; 0: the system's default
 };
 
 class Session : public std::enable_shared_from_this<Session> {
@@ -52,6 +53,8 @@ class Session : public std::enable_shared_from_this<Session> {
   void send_state(std::shared_ptr<const std::string> line);
   /// Sends a `disconnect` with `reason`, then closes once it is written (or at once if stalled).
   void disconnect(std::string_view reason, std::string_view message);
+  /// Closes at once: for a peer that cannot be told anything any more (it stopped reading).
+  void drop(std::string_view reason);
   /// True when data has waited longer than the stall limit or the queue is over its limit.
   bool stalled(std::chrono::steady_clock::time_point now) const;
   bool open() const { return open_; }
@@ -94,6 +97,8 @@ class Session : public std::enable_shared_from_this<Session> {
   bool open_ = true;
   bool closing_ = false;  // flush, then close
   bool writing_ = false;
+  bool peer_done_ = false;   // the peer closed its side (or the connection failed)
+  bool write_done_ = false;  // everything was written and our side shut down
   std::chrono::steady_clock::time_point last_progress_;
   double tokens_;
   std::chrono::steady_clock::time_point tokens_at_;

@@ -1,0 +1,75 @@
+// A mission server in the test process, listening on 127.0.0.1, and a blocking line client
+// that talks to it over a real socket.
+#pragma once
+
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "server/server.hpp"
+
+namespace drm1::test {
+
+inline std::string source_path(const std::string& rel) { return std::string(DRM1_SOURCE_DIR) + "/" + rel; }
+
+/// Runs a Server on its own io thread; the destructor shuts it down and joins.
+class TestServer {
+ public:
+  explicit TestServer(server::ServerOptions options,
+                      const std::string& scenario = source_path("scenarios/deorbit-autopilot.scn"));
+  ~TestServer();
+  unsigned short port() const { return port_; }
+  server::Mission& mission();
+  /// Runs `f` on the io thread and waits for it.
+  void on_io(const std::function<void()>& f);
+
+ private:
+  server::asio::io_context io_;
+  std::unique_ptr<server::Server> server_;
+  std::thread thread_;
+  unsigned short port_ = 0;
+};
+
+/// Default options for tests: loopback, any port, an admin token, no state directory.
+server::ServerOptions test_options();
+inline constexpr const char* kAdminToken = "test-admin-token";
+
+/// A blocking client: one JSON object per line.
+class LineClient {
+ public:
+  explicit LineClient(unsigned short port, int receive_buffer_bytes = 0);
+  ~LineClient();
+  LineClient(const LineClient&) = delete;
+  LineClient& operator=(const LineClient&) = delete;
+
+  void send_raw(const std::string& bytes);
+  void send(const nlohmann::json& m) { send_raw(m.dump() + "\n"); }
+  /// The next message (from what was read ahead first); nullopt on timeout or close.
+  std::optional<nlohmann::json> next(std::chrono::milliseconds timeout = std::chrono::seconds(5));
+  /// Sends `m` with a fresh id and returns the reply carrying it; other messages are kept for
+  /// next()/wait_for(). Fails the test (throws) on timeout.
+  nlohmann::json request(nlohmann::json m, std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  /// The first message (kept or new) for which `pred` holds, skipping (and dropping) others.
+  std::optional<nlohmann::json> wait_for(const std::function<bool(const nlohmann::json&)>& pred,
+                                         std::chrono::milliseconds timeout);
+  nlohmann::json hello(const std::string& name, const nlohmann::json& extra = nlohmann::json::object());
+  /// True once the server has closed the connection (reads EOF within the timeout).
+  bool closed_by_server(std::chrono::milliseconds timeout);
+  void close();
+
+ private:
+  std::optional<std::string> read_line(std::chrono::milliseconds timeout);
+  int fd_ = -1;
+  std::string buffer_;
+  std::deque<nlohmann::json> kept_;
+  int next_id_ = 1000;
+  bool eof_ = false;
+};
+
+}  // namespace drm1::test
