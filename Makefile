@@ -6,9 +6,10 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libboost-dev libboost-progra
   libgmock-dev libbenchmark-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SCENARIO ?= scenarios/deorbit-autopilot.scn
+SERVE_ARGS ?= --state-dir build/state
 RUN_ARGS ?= --key cargo_lander1:q --key cargo_lander1:u --until landed
 
-.PHONY: deps build run test test-sanitize bench format clean
+.PHONY: deps build run land test test-sanitize bench format clean
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
@@ -22,7 +23,12 @@ build: deps
 	cmake --preset release >/dev/null
 	cmake --build --preset release
 
+# The mission server on the default scenario, on 127.0.0.1:7777; it prints how to connect.
 run: build
+	./build/release/server/drm1-server serve --scenario $(SCENARIO) $(SERVE_ARGS)
+
+# The tutorial landing headless, as fast as the machine allows, with its JSON report.
+land: build
 	./build/release/server/drm1-server run --scenario $(SCENARIO) $(RUN_ARGS)
 
 test: build

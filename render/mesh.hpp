@@ -1,0 +1,146 @@
+// Triangle meshes for vessels and structures, the shapes they are made of, and the registry that
+// maps a vessel class name to the function drawing it (a class added later registers its own).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "render/scene_snapshot.hpp"
+
+namespace drm1::render {
+
+struct Rgb {
+  double r = 1.0, g = 1.0, b = 1.0;
+};
+
+/// Position and normal in the owner's frame (a vessel's body axes: x forward, y right, z down),
+/// colour, and how self-lit the surface is (0 sunlit paint .. 1 glowing).
+struct MeshVertex {
+  float p[3];
+  float n[3];
+  float c[3];
+  float emissive;
+};
+
+struct Mesh {
+  std::vector<MeshVertex> vertices;
+  std::vector<std::uint32_t> indices;  // triangles (or line pairs in VesselMesh::lines)
+  bool empty() const { return indices.empty(); }
+  void clear() {
+    vertices.clear();
+    indices.clear();
+  }
+  std::uint32_t add_vertex(const Vec3& p, const Vec3& n, const Rgb& c, double emissive = 0.0);
+  void add_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c);
+  /// Appends another mesh's triangles (or lines).
+  void append(const Mesh& other);
+};
+
+/// What one vessel looks like this frame: lit surfaces, additive glow (plumes, shock layer), and
+/// thin lines (parachute risers).
+struct VesselMesh {
+  Mesh solid;
+  Mesh glow;
+  Mesh lines;
+  void clear() {
+    solid.clear();
+    glow.clear();
+    lines.clear();
+  }
+};
+
+/// Shapes, written into a mesh under a rigid placement (rotation R, then offset).
+class Shapes {
+ public:
+  explicit Shapes(Mesh& mesh) : mesh_(mesh) {}
+  Shapes(Mesh& mesh, const Mat3& R, const Vec3& offset) : mesh_(mesh), R_(R), t_(offset) {}
+
+  /// Truncated cone between centres a and b with radii ra and rb, closed with discs if `caps`.
+  void frustum(const Vec3& a, const Vec3& b, double ra, double rb, const Rgb& c, int segments = 24,
+               bool caps = true, double emissive = 0.0);
+  void cylinder(const Vec3& a, const Vec3& b, double r, const Rgb& c, int segments = 16) {
+    frustum(a, b, r, r, c, segments, true);
+  }
+  void sphere(const Vec3& centre, double r, const Rgb& c, int segments = 16, double emissive = 0.0) {
+    ellipsoid(centre, Vec3(r, r, r), c, segments, emissive);
+  }
+  /// Axis-aligned (in the placement's frame) ellipsoid.
+  void ellipsoid(const Vec3& centre, const Vec3& radii, const Rgb& c, int segments = 16,
+                 double emissive = 0.0);
+  /// Box with half extents, axes along the placement's.
+  void box(const Vec3& centre, const Vec3& half, const Rgb& c);
+  /// Oriented box: columns of `axes` are its edge directions.
+  void box(const Vec3& centre, const Mat3& axes, const Vec3& half, const Rgb& c);
+  /// Beam of square section between two points.
+  void strut(const Vec3& a, const Vec3& b, double half_width, const Rgb& c);
+  /// Parachute canopy: skirt circle of `radius` centred at `skirt`, dome of `depth` toward
+  /// `axis` (unit), gores alternating between the two colours.
+  void canopy(const Vec3& skirt, const Vec3& axis, double radius, double depth, const Rgb& a,
+              const Rgb& b, int gores = 16);
+  /// Glowing cone from `base` along `dir` (unit): bright at the base, fading to black at the tip
+  /// (drawn additively, black adds nothing).
+  void plume(const Vec3& base, const Vec3& dir, double length, double r0, double r1,
+             const Rgb& colour, double intensity, int segments = 12);
+  /// Additive glowing dome (bow shock): apex at `apex`, opening along `dir` to radius r at
+  /// distance `length`, colour fading toward the rim.
+  void shock(const Vec3& apex, const Vec3& dir, double length, double r, const Rgb& colour,
+             double intensity, int segments = 20);
+  void line(const Vec3& a, const Vec3& b, const Rgb& c);
+
+  Vec3 to_owner(const Vec3& p) const { return R_ * p + t_; }
+  Vec3 dir_to_owner(const Vec3& d) const { return R_ * d; }
+
+ private:
+  Mesh& mesh_;
+  Mat3 R_ = Mat3::Identity();
+  Vec3 t_ = Vec3::Zero();
+};
+
+/// Draws a vessel class from its snapshot, in body axes.
+using VesselMeshFunction = std::function<void(const VesselSnapshot&, VesselMesh&)>;
+/// Radius of a sphere around the body origin that holds everything the function draws now
+/// (cameras frame the vessel with it).
+using VesselRadiusFunction = std::function<double(const VesselSnapshot&)>;
+
+class MeshRegistry {
+ public:
+  struct Entry {
+    VesselMeshFunction build;
+    VesselRadiusFunction radius;
+  };
+
+  /// The process-wide registry, with the DRM1 classes already in it.
+  static MeshRegistry& instance();
+
+  /// Registers (or replaces) the mesh of a vessel class.
+  void add(std::string class_name, VesselMeshFunction build, VesselRadiusFunction radius);
+  bool has(std::string_view class_name) const;
+  /// The class's entry, or the generic one (a grey box) for a class nobody registered.
+  Entry find(std::string_view class_name) const;
+  std::vector<std::string> classes() const;
+
+ private:
+  MeshRegistry();
+  mutable std::mutex mutex_;
+  std::map<std::string, Entry, std::less<>> entries_;
+  Entry fallback_;
+};
+
+/// Registers the built-in classes: DRM1_cargo, DRM1_habitat, DRM1_connector, DRM1_backplate,
+/// DRM1_aeroshell, DRM1_parachute, and the classes still to come (DRM1_rover, DRM1_telerover,
+/// DRM1_MAV, DRM1_solar_balloon, DRM1_gas_balloon, DRM1_ERV). Called by instance().
+void register_builtin_meshes(MeshRegistry& registry);
+
+/// A base's structures (habitat drums, inflatable, solar field, mast, landing pad) in the
+/// site's local frame: x north, y east, z down, origin on the ground at the site.
+void build_base_mesh(const BaseSnapshot& base, Mesh& out);
+
+/// Velocity through the air in body axes (unit vector), or zero when the vessel barely moves.
+Vec3 flow_direction_B(const VesselSnapshot& v);
+
+}  // namespace drm1::render

@@ -1,0 +1,116 @@
+// RenderService: one worker thread, a bounded deque, callbacks on the worker.
+#include "render/render_service.hpp"
+
+#include <exception>
+#include <optional>
+
+#include "render/png.hpp"
+#include "render/renderer.hpp"
+
+namespace drm1::render {
+
+RenderService::RenderService(RenderServiceOptions options) : options_(options) {
+  if (options_.capacity == 0) options_.capacity = 1;
+  thread_ = std::thread([this] { run(); });
+}
+
+RenderService::~RenderService() {
+  std::deque<Item> abandoned;
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+    abandoned.swap(queue_);
+  }
+  wake_.notify_all();
+  thread_.join();
+  for (Item& it : abandoned) {
+    RenderResult r;
+    r.error = "render service stopped";
+    if (it.scene) {
+      r.t_s = it.scene->t_s;
+      r.tick = it.scene->tick;
+    }
+    if (it.done) it.done(std::move(r));
+  }
+}
+
+bool RenderService::submit(std::shared_ptr<const SceneSnapshot> scene, RenderJob job,
+                           std::function<void(RenderResult)> done) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_ || queue_.size() + in_flight_ >= options_.capacity) return false;
+    queue_.push_back({std::move(scene), std::move(job), std::move(done)});
+  }
+  wake_.notify_one();
+  return true;
+}
+
+std::size_t RenderService::pending() const {
+  std::lock_guard lock(mutex_);
+  return queue_.size() + in_flight_;
+}
+
+std::string RenderService::profile() const {
+  std::unique_lock lock(mutex_);
+  ready_cv_.wait(lock, [this] { return ready_; });
+  return profile_;
+}
+
+void RenderService::run() {
+  std::optional<Renderer> renderer;
+  std::string start_error;
+  try {
+    renderer.emplace();
+  } catch (const std::exception& e) {
+    start_error = e.what();
+  }
+  {
+    std::lock_guard lock(mutex_);
+    ready_ = true;
+    profile_ = renderer ? renderer->profile() : std::string();
+    start_error_ = start_error;
+  }
+  ready_cv_.notify_all();
+
+  for (;;) {
+    Item item;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      item = std::move(queue_.front());
+      queue_.pop_front();
+      ++in_flight_;
+    }
+    RenderResult r;
+    r.width = item.job.width;
+    r.height = item.job.height;
+    if (item.scene) {
+      r.t_s = item.scene->t_s;
+      r.tick = item.scene->tick;
+    }
+    try {
+      if (!renderer) throw RenderError("renderer unavailable: " + start_error);
+      if (!item.scene) throw RenderError("no scene to draw");
+      const Image img = renderer->render(*item.scene, item.job.camera, item.job.width, item.job.height, item.job.hud);
+      r.png = encode_png(img);
+      r.ok = true;
+    } catch (const std::exception& e) {
+      r.error = e.what();
+    }
+    // The slot frees before the callback runs, so a callback may submit the next frame.
+    {
+      std::lock_guard lock(mutex_);
+      --in_flight_;
+    }
+    if (item.done) {
+      try {
+        item.done(std::move(r));
+      } catch (...) {
+        // A failing callback must not take the render thread down with it.
+      }
+    }
+  }
+}
+
+}  // namespace drm1::render

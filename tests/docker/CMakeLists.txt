@@ -1,0 +1,10 @@
+# The Docker integration test: the image, then a whole mission in compose (server, autoland bot,
+# capture client). It skips (exit 77) and says so when no Docker engine answers; with
+# DRM1_DOCKER_REQUIRED=1 in the environment (CI) it fails instead.
+add_test(NAME docker_mission
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mission_test.sh
+                 --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/mission)
+# RUN_SERIAL: the image build wants both cores to itself. The timeout covers a cold build
+# (debootstrap, compile, the unit tests inside) and the mission.
+set_tests_properties(docker_mission PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
+                     TIMEOUT 1500)

@@ -1,0 +1,57 @@
+// capture_scene: the lander's visible configuration through the tutorial, and the HUD text
+// only when asked.
+#include <gtest/gtest.h>
+
+#include "render_fixtures.hpp"
+
+using namespace drm1;
+using namespace drm1::render;
+using namespace drm1::render::testing;
+
+TEST(CaptureScene, LanderConfigurationThroughTheTutorial) {
+  auto w = tutorial_until([](const World& world) { return world.mission_time_s() >= 1.0; });
+  SceneSnapshot s = capture_scene(*w);
+  const VesselSnapshot* v = s.find(kLander);
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->class_name, "DRM1_cargo");
+  EXPECT_EQ(v->status, VesselStatus::Orbiting);
+  ASSERT_TRUE(v->lander);
+  EXPECT_EQ(v->lander->aeroshell, 1);
+  EXPECT_TRUE(v->lander->backplate_attached);
+  EXPECT_FALSE(v->chutes.deployed);
+  ASSERT_TRUE(v->target);
+  EXPECT_EQ(v->target->name, "Isidis Highlands DRM1 base");
+  EXPECT_TRUE(v->hud_text.empty());
+  EXPECT_NEAR((s.R_NP * v->r_P - v->r_N).norm(), 0.0, 1e-3);
+  EXPECT_NEAR(s.sun_P.norm(), 1.0, 1e-12);
+  EXPECT_EQ(s.bases.size(), 3u);
+
+  s = capture_scene(*w, CaptureOptions{.hud_for = kLander});
+  EXPECT_NE(s.find(kLander)->hud_text.find("Deorbit program"), std::string::npos);
+
+  w = tutorial_until([](const World& world) { return has_event(world, "backplate_jettison"); });
+  s = capture_scene(*w);
+  v = s.find(kLander);
+  EXPECT_TRUE(v->lander->flipped);
+  EXPECT_DOUBLE_EQ(v->lander->flip_fraction, 1.0);
+  EXPECT_TRUE(v->chutes.deployed);
+  EXPECT_FALSE(v->lander->backplate_attached);
+  EXPECT_NE(s.find("cargo_lander1_backplate"), nullptr);
+
+  w = tutorial_until([](const World& world) { return has_event(world, "engines_ignite"); });
+  s = capture_scene(*w);
+  v = s.find(kLander);
+  EXPECT_EQ(v->lander->aeroshell, 0);
+  EXPECT_TRUE(v->lander->legs_deployed);
+  EXPECT_FALSE(v->chutes.deployed);  // they went with the aeroshell
+  const VesselSnapshot* shell = s.find("cargo_lander1_aeroshell");
+  ASSERT_NE(shell, nullptr);
+  EXPECT_TRUE(shell->chutes.deployed);
+}
+
+TEST(CaptureScene, EntryHeatingMakesTheGlow) {
+  EXPECT_EQ(entry_glow(0.0), 0.0);
+  EXPECT_EQ(entry_glow(stagnation_heat_flux_wm2(10.0, 100.0)), 0.0);
+  // Near the tutorial's peak: q ~ 10 kPa at 3.5 km/s.
+  EXPECT_GT(entry_glow(stagnation_heat_flux_wm2(1e4, 3500.0)), 0.9);
+}
