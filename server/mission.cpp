@@ -124,10 +124,17 @@ std::shared_ptr<const MissionSnapshot> Mission::snapshot() const {
   return snapshot_;
 }
 
-TickStats Mission::tick_stats() const {
+TickStats Mission::tick_stats(std::size_t window) const {
   std::lock_guard lock(stats_mutex_);
   TickStats s = stats_;
-  std::vector<float> d = durations_ms_;
+  // The ring's newest entries: just before durations_next_ once it has wrapped.
+  std::vector<float> d;
+  const std::size_t n = std::min(window, durations_ms_.size());
+  d.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t newest = durations_ms_.size() < kStatsWindow ? durations_ms_.size() : durations_next_ + kStatsWindow;
+    d.push_back(durations_ms_[(newest - 1 - i) % kStatsWindow]);
+  }
   s.window = static_cast<std::int64_t>(d.size());
   if (!d.empty()) {
     auto pct = [&](double p) {

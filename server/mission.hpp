@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -131,7 +132,8 @@ class Mission {
   std::int64_t submit(Command c);
   /// The newest snapshot. Any thread.
   std::shared_ptr<const MissionSnapshot> snapshot() const;
-  TickStats tick_stats() const;
+  /// Tick durations over the last `window` ticks (at most the kept window, one minute at 50 Hz).
+  TickStats tick_stats(std::size_t window = SIZE_MAX) const;
 
   /// Runs one tick now without the real-time loop (tests and benchmarks drive it this way).
   void tick_once(double wall_dt_s);

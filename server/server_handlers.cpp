@@ -509,9 +509,11 @@ void Server::on_open(Session& s, const json& m, const json& id) {
   s.send(r);
 }
 
-void Server::on_stats(Session& s, const json&, const json& id) {
+void Server::on_stats(Session& s, const json& m, const json& id) {
   Mission& mission = mission_of(s);
-  const TickStats st = mission.tick_stats();
+  std::size_t window = SIZE_MAX;
+  if (m.contains("window")) window = static_cast<std::size_t>(protocol::require_integer(m, "window", 1, 1000000));
+  const TickStats st = mission.tick_stats(window);
   std::uint64_t bytes = 0;
   for (const auto& [serial, other] : sessions_) bytes += other->bytes_sent();
   json r = protocol::ok_reply(id);
