@@ -25,15 +25,22 @@ RUN set -eu; \
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $pkgs >/dev/null; \
     rm -rf /var/lib/apt/lists/*
 
+# The tests run as an ordinary user, as they do on a developer's machine (a test of a file it
+# may not write means nothing as root).
+RUN useradd --uid 10001 --user-group --create-home builder && install -d -o builder -g builder /src
 WORKDIR /src
-COPY . .
-# -j2: the project's reference machine has two cores. The Docker test itself is left out
-# (.dockerignore keeps tests/docker out of the context, and -LE docker would skip it anyway).
+USER builder
+COPY --chown=builder:builder . .
+# What the runtime needs and the unit suites; TEST_SUITES=all builds and runs everything
+# (server_tests, the slowest to compile, is the socket and whole-flight suite `make test` runs).
+# -j2: the project's reference machine has two cores. The Docker test itself is not in the
+# context (.dockerignore), and -LE docker would leave it out anyway.
+ARG TEST_SUITES="world_tests client_tests render_tests"
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DDRM1_BUILD_BENCH=OFF >/dev/null && \
-    cmake --build build -j2 && \
-    ctest --test-dir build -LE docker -j2 --timeout 600 --output-on-failure && \
-    mkdir -p /out/bin && \
-    install -s build/server/drm1-server build/client_cli/drm1-cli /out/bin/
+    cmake --build build -j2 --target drm1-server drm1-cli ${TEST_SUITES} && \
+    ctest --test-dir build -LE docker -E '_NOT_BUILT$' -j2 --timeout 600 --output-on-failure && \
+    mkdir -p build/out && \
+    install -s build/server/drm1-server build/client_cli/drm1-cli build/out/
 
 FROM ${BASE_IMAGE} AS runtime
 LABEL org.drm1.stage=runtime
@@ -46,7 +53,7 @@ RUN apt-get update -qq && \
     useradd --uid 10001 --user-group --home-dir /var/lib/drm1 --create-home \
       --shell /usr/sbin/nologin drm1
 
-COPY --from=build /out/bin/ /usr/local/bin/
+COPY --from=build /src/build/out/ /usr/local/bin/
 COPY --from=build /src/scenarios/ /opt/drm1/scenarios/
 COPY --from=build /src/bots/ /opt/drm1/bots/
 # A library missing from the list above fails the build here, not the first run.

@@ -9,7 +9,7 @@ SCENARIO ?= scenarios/deorbit-autopilot.scn
 SERVE_ARGS ?= --state-dir build/state
 RUN_ARGS ?= --key cargo_lander1:q --key cargo_lander1:u --until landed
 
-.PHONY: deps build run land test test-sanitize bench format clean
+.PHONY: deps build run land test test-sanitize test-docker bench format clean
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
@@ -33,6 +33,12 @@ land: build
 
 test: build
 	ctest --preset release
+
+# The Docker integration test alone (tests/docker): starts an engine first if none answers
+# (docker/ensure-engine.sh installs docker.io and docker-compose when missing) and leaves it running.
+test-docker: build
+	docker/ensure-engine.sh
+	DRM1_DOCKER_REQUIRED=1 ctest --preset release -L docker
 
 test-sanitize: deps
 	cmake --preset asan >/dev/null

@@ -37,7 +37,6 @@ std::optional<json> Client::read_message(Clock::time_point deadline) {
     if (message.value("type", std::string{}) == "disconnect")
       disconnect_reason_ = "server said disconnect " + message.value("reason", std::string{"?"}) + ": " +
                            message.value("message", std::string{});
-    if (on_message) on_message(message);
     return message;
   }
 }

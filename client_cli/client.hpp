@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <optional>
 #include <string>
 
@@ -64,10 +63,6 @@ class Client : public MessageLink {
 
   /// The reason of the `disconnect` message the server sent before closing, if it sent one.
   const std::string& disconnect_reason() const { return disconnect_reason_; }
-
-  /// Called for every message as it is read (the shell prints them; the bot runner records
-  /// telemetry), before it is returned or queued.
-  std::function<void(const json&)> on_message;
 
  private:
   std::optional<json> read_message(Clock::time_point deadline);

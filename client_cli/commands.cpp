@@ -306,6 +306,7 @@ constexpr const char* kShellHelp =
     "  keys VESSEL                   the vessel's keys (server help)\n"
     "  ping                          round trip to the server\n"
     "  send JSON                     send a raw protocol message (an id is added)\n"
+    "  sleep SECONDS                 show what arrives for SECONDS (wall clock) before reading on\n"
     "  help                          this list\n"
     "  quit | exit                   say bye and leave (end of input does too)\n";
 
@@ -461,6 +462,12 @@ class Shell {
         const json r = client_.request({{"type", "ping"}});
         out_ << "pong at tick " << r.value("tick", json()).dump() << " after "
              << std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0).count() << " ms\n";
+      } else if (c == "sleep" && w.size() == 2) {
+        const double seconds = std::stod(w[1]);
+        if (!(seconds >= 0 && seconds <= 3600)) throw UsageError("sleep: SECONDS must be from 0 to 3600");
+        const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long>(seconds * 1000));
+        while (Clock::now() < end && !stop_flag().load())
+          if (auto m = client_.next_message(std::min(end, Clock::now() + std::chrono::milliseconds(200)))) show(*m);
       } else if (c == "send") {
         json m = json::parse(line.substr(line.find("send") + 4), nullptr, false);
         if (m.is_discarded() || !m.is_object()) throw UsageError("send: expected a JSON object");

@@ -48,6 +48,7 @@ std::string format_vessel_line(const json& v) {
   field(out, "v_horiz", num(v, "v_horizontal_mps", 1), " m/s");
   field(out, "mass", num(v, "mass_kg", 0), " kg");
   field(out, "propellant", num(v, "propellant_kg", 0), " kg");
+  if (auto o = v.find("owner"); o != v.end() && o->is_string()) field(out, "owner", o->get<std::string>());
   return out;
 }
 

@@ -307,7 +307,7 @@ void register_builtin_meshes(MeshRegistry& r) {
 }
 
 void build_base_mesh(const BaseSnapshot&, Mesh& out) {
-  // Local frame x north, y east, z down; the landing pad is at the origin, the outpost ~120 m
+  // Local frame x north, y east, z down; the landing pad is at the origin, the outpost ~60 m
   // north-east of it so a lander on the pad stands clear of it.
   Shapes s(out);
   const Rgb pad{0.62, 0.55, 0.47};
@@ -319,15 +319,15 @@ void build_base_mesh(const BaseSnapshot&, Mesh& out) {
     for (auto i = first; i < out.vertices.size(); ++i) out.vertices[i].emissive = 0.8f;
   }
   // Two habitat drums joined by a passageway, an inflatable module beside them.
-  for (double y : {95.0, 115.0}) {
-    s.cylinder(Vec3(110, y, 0), Vec3(110, y, -5.5), 3.75, kWhite, 32);
-    s.frustum(Vec3(110, y, -5.5), Vec3(110, y, -6.5), 3.75, 1.8, kWhite, 32, true);
-    s.frustum(Vec3(110, y, -3.0), Vec3(110, y, -3.6), 3.77, 3.77, kDark, 32, false);
+  for (double y : {45.0, 62.0}) {
+    s.cylinder(Vec3(55, y, 0), Vec3(55, y, -5.5), 3.75, kWhite, 32);
+    s.frustum(Vec3(55, y, -5.5), Vec3(55, y, -6.5), 3.75, 1.8, kWhite, 32, true);
+    s.frustum(Vec3(55, y, -3.0), Vec3(55, y, -3.6), 3.77, 3.77, kDark, 32, false);
     for (double x : {-2.6, 2.6})
-      for (double dy : {-2.6, 2.6}) s.strut(Vec3(110 + x, y + dy, 0), Vec3(110 + x * 0.7, y + dy * 0.7, -1.0), 0.12, kGrey);
+      for (double dy : {-2.6, 2.6}) s.strut(Vec3(55 + x, y + dy, 0), Vec3(55 + x * 0.7, y + dy * 0.7, -1.0), 0.12, kGrey);
   }
-  s.cylinder(Vec3(110, 98.5, -2.2), Vec3(110, 111.5, -2.2), 1.0, kGrey, 16);
-  s.ellipsoid(Vec3(128, 105, 0), Vec3(7.0, 7.0, 4.5), {0.92, 0.9, 0.84}, 32);
+  s.cylinder(Vec3(55, 48.5, -2.2), Vec3(55, 58.5, -2.2), 1.0, kGrey, 16);
+  s.ellipsoid(Vec3(70, 55, 0), Vec3(7.0, 7.0, 4.5), {0.92, 0.9, 0.84}, 32);
   // Solar array field and a communications mast with its dish.
   Mat3 tilt;
   tilt.col(0) = Vec3(std::cos(0.5), 0, std::sin(0.5));
@@ -335,12 +335,12 @@ void build_base_mesh(const BaseSnapshot&, Mesh& out) {
   tilt.col(2) = tilt.col(0).cross(tilt.col(1));
   for (int row = 0; row < 3; ++row)
     for (int col = 0; col < 6; ++col) {
-      const Vec3 c(70.0 - 6.0 * row, 140.0 + 5.0 * col, -1.2);
+      const Vec3 c(30.0 - 6.0 * row, 80.0 + 5.0 * col, -1.2);
       s.box(c, tilt, Vec3(1.6, 2.2, 0.05), kPanel);
       s.strut(c, Vec3(c.x(), c.y(), 0.0), 0.06, kGrey);
     }
-  s.strut(Vec3(135, 80, 0), Vec3(135, 80, -14), 0.2, kGrey);
-  s.canopy(Vec3(135, 80, -14.5), Vec3(-0.5, 0.3, -0.8), 1.6, 0.5, kWhite, kWhite, 8);
+  s.strut(Vec3(75, 30, 0), Vec3(75, 30, -14), 0.2, kGrey);
+  s.canopy(Vec3(75, 30, -14.5), Vec3(-0.5, 0.3, -0.8), 1.6, 0.5, kWhite, kWhite, 8);
 }
 
 }  // namespace drm1::render

@@ -150,12 +150,12 @@ TEST(BotParser, VariablesFromTheCommandLineOverrideDefaults) {
 }
 
 TEST(BotParser, TheShippedBotsParse) {
-  for (const char* f : {"autoland.bot"}) {
+  for (const char* f : {"autoland.bot", "watch-landing.bot"}) {
     const std::string path = std::string(DRM1_SOURCE_DIR) + "/bots/" + f;
     Bot b;
     ASSERT_NO_THROW(b = parse_file(path, {})) << f;
     EXPECT_FALSE(b.statements.empty());
-    EXPECT_TRUE(b.fields.count("touchdown"));
+    EXPECT_TRUE(b.fields.count("touchdown")) << f;
   }
   const Bot b = parse_file(std::string(DRM1_SOURCE_DIR) + "/bots/autoland.bot", {{"warp", "1000"}});
   bool warp_seen = false;

@@ -185,9 +185,13 @@ TEST_F(CliAgainstServer, TheShellReadsCommandsFromStdin) {
 }
 
 TEST_F(CliAgainstServer, TheShellWatchesAVessel) {
-  const auto r = cli({"shell"}, 30s, "watch cargo_lander1 5\n");
-  // stdin closes at once: the shell prints what arrived while it handled the command, then leaves.
+  const auto r = cli({"shell"}, 30s, "watch cargo_lander1 5\nsleep 1.5\nunwatch\nsleep 0.5\nquit\n");
   EXPECT_EQ(r.exit_code, 0) << r.output;
+  // About 7 lines at 5 Hz; then nothing after unwatch.
+  std::size_t lines = 0;
+  for (std::size_t p = 0; (p = r.output.find("] cargo_lander1  DRM1_cargo  orbiting  lat", p)) != std::string::npos; ++p) ++lines;
+  EXPECT_GE(lines, 4u) << r.output;
+  EXPECT_LE(lines, 12u) << r.output;
 }
 
 TEST_F(CliAgainstServer, TheAutolandBotLandsTheTutorialLanderUnderTimeWarp) {

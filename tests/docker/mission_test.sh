@@ -63,14 +63,14 @@ say "engine $(docker version -f '{{.Server.Version}}' 2>/dev/null), compose: ${c
 
 # ---- the image ----
 phase "base image"
-timeout 600 "$src/docker/bootstrap-base-image.sh" || fail "no debian:bookworm-slim base image"
+timeout 300 "$src/docker/bootstrap-base-image.sh" || fail "no debian:bookworm-slim base image"
 
 phase "image build"
 old_image=$(docker image inspect -f '{{.Id}}' "$image" 2>/dev/null || true)
 # The build stage is tagged too, so that its cache survives and the stale one can be pruned.
 # A failing unit test inside fails this step.
 build_log=$work/build.log
-if ! timeout 1200 docker build --network host --target build -t "${image%%:*}:build" "$src" >"$build_log" 2>&1 ||
+if ! timeout 900 docker build --network host --target build -t "${image%%:*}:build" "$src" >"$build_log" 2>&1 ||
    ! timeout 300 docker build --network host -t "$image" "$src" >>"$build_log" 2>&1; then
   tail -60 "$build_log"
   fail "docker build failed (whole log: $build_log)"
@@ -124,7 +124,7 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-timeout 180 compose up -d --no-build || fail "compose up failed"
+timeout 120 compose up -d --no-build || fail "compose up failed"
 
 phase "mission"
 autoland=$(compose ps -q autoland)
