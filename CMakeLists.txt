@@ -23,8 +23,11 @@ find_package(Threads REQUIRED)
 
 add_library(drm1_warnings INTERFACE)
 # -Wno-restrict: GCC 12 reports false overlaps in inlined std::string concatenation (GCC PR 105329).
+# -Wno-mismatched-new-delete: with sanitizers on, GCC 12 pairs a C++20 coroutine frame's
+# allocation with Asio's awaitable frame operator delete and calls them mismatched; they match.
 target_compile_options(drm1_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                       -Wno-sign-conversion -Wno-restrict $<$<BOOL:${DRM1_WERROR}>:-Werror>)
+                       -Wno-sign-conversion -Wno-restrict -Wno-mismatched-new-delete
+                       $<$<BOOL:${DRM1_WERROR}>:-Werror>)
 
 add_subdirectory(protocol)
 add_subdirectory(world)

@@ -155,3 +155,39 @@ TEST(ServerFlight, AClientThatNeverReadsDoesNotSlowTheTick) {
 
 }  // namespace
 }  // namespace drm1::test
+
+namespace drm1::test {
+namespace {
+
+TEST(ServerMissions, AnAdminOpensASecondMissionThatKeepsToItself) {
+  const auto dir = std::filesystem::temp_directory_path() / ("drm1-open-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "scenarios");
+  std::filesystem::copy_file(source_path("scenarios/lander-configurations.scn"), dir / "scenarios" / "configs.scn");
+  auto options = test_options();
+  options.state_dir = dir;
+  {
+    TestServer server(options);
+    LineClient admin(server.port());
+    admin.hello("root", {{"token", kAdminToken}});
+    EXPECT_EQ(admin.request({{"type", "open"}, {"mission", "second"}, {"scenario", "missing"}})["code"], "not_found");
+    const json opened = admin.request({{"type", "open"}, {"mission", "second"}, {"scenario", "configs.scn"}});
+    ASSERT_EQ(opened["type"], "ok") << opened;
+    EXPECT_EQ(admin.request({{"type", "open"}, {"mission", "second"}, {"scenario", "configs"}})["code"], "bad_value");
+
+    LineClient b(server.port());
+    const json w = b.hello("bob", {{"mission", "second"}});
+    ASSERT_EQ(w["type"], "welcome") << w;
+    EXPECT_EQ(w["mission"], "second");
+    EXPECT_NE(std::find(w["vessels"].begin(), w["vessels"].end(), "cargo_lander3"), w["vessels"].end()) << w;
+    // A claim in the default mission is not heard in the second one.
+    ASSERT_EQ(admin.request({{"type", "claim"}, {"vessel", "cargo_lander1"}})["type"], "ok");
+    EXPECT_FALSE(b.wait_for([](const json& j) { return j["type"] == "event"; }, std::chrono::milliseconds(300)));
+    const json list = b.request({{"type", "list"}});
+    EXPECT_EQ(list["missions"], json::array({"main", "second"}));
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace drm1::test
