@@ -695,3 +695,14 @@ void Renderer::clear_caches() {
 }
 
 }  // namespace drm1::render
+
+// LeakSanitizer (sanitizer builds): Mesa (OSMesa, gallium, llvmpipe) and LLVM keep allocations
+// until exit. Every program that draws links this file, so each gets these suppressions; only
+// those libraries are named, so leaks in our code still fail.
+extern "C" const char* __lsan_default_suppressions();
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n"
+         "leak:libgallium\n"
+         "leak:libLLVM\n"
+         "leak:libglapi.so\n";
+}

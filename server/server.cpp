@@ -7,6 +7,7 @@
 
 #include "protocol/wire.hpp"
 #include "server/log.hpp"
+#include "server/render_gateway.hpp"
 #include "server/runner.hpp"
 #include "world/scenario/scenario_world.hpp"
 #include "world/world.hpp"
@@ -17,9 +18,6 @@ using protocol::ErrorCode;
 using protocol::ProtocolError;
 using Clock = std::chrono::steady_clock;
 using json = nlohmann::json;
-
-/// Placeholder until the renderer is wired (issue 5).
-class RenderGateway {};
 
 namespace {
 
@@ -32,10 +30,15 @@ std::string joined(const std::vector<std::string>& v) {
 }  // namespace
 
 Server::Server(asio::io_context& io, ServerOptions options)
-    : io_(io), options_(std::move(options)), acceptor_(io), housekeeping_timer_(io) {}
+    : io_(io),
+      options_(std::move(options)),
+      acceptor_(io),
+      housekeeping_timer_(io),
+      render_(std::make_unique<RenderGateway>(options_.render_queue)) {}
 
 Server::~Server() {
   for (auto& h : hubs_) h->mission->stop();
+  render_.reset();  // joins the render thread; its replies post to an io context that is done
 }
 
 std::unique_ptr<Mission> Server::make_mission(const std::string& name, const std::filesystem::path& scenario_path,

@@ -34,6 +34,7 @@ struct ServerOptions {
   bool warp_vote = false;
   double claim_grace_s = 60.0;
   SessionLimits limits;
+  std::size_t render_queue = 4;  // pictures waiting or being drawn before `busy`
   MissionOptions mission;  // template for every mission (save_dir is set per mission)
 };
 

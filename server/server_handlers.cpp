@@ -6,7 +6,11 @@
 
 #include "protocol/wire.hpp"
 #include "server/log.hpp"
+#include "server/render_gateway.hpp"
 #include "server/runner.hpp"
+#include "render/camera.hpp"
+#include "render/image.hpp"
+#include "render/render_service.hpp"
 #include "server/server.hpp"
 #include "world/gnc/hud.hpp"
 #include "world/mars/sites.hpp"
@@ -528,8 +532,46 @@ void Server::on_stats(Session& s, const json& m, const json& id) {
   s.send(r);
 }
 
-void Server::on_render(Session&, const json&, const json&) {
-  throw ProtocolError(ErrorCode::Busy, "the renderer is not running on this server");
+void Server::on_render(Session& s, const json& m, const json& id) {
+  const auto snap = snapshot_of(s);
+  render::RenderJob job;
+  job.width = m.contains("width") ? static_cast<int>(protocol::require_integer(m, "width", 16, render::kMaxImageWidth)) : 640;
+  job.height = m.contains("height") ? static_cast<int>(protocol::require_integer(m, "height", 16, render::kMaxImageHeight)) : 480;
+  job.hud = protocol::optional_bool(m, "hud", false);
+  render::CameraRequest& cam = job.camera;
+  if (auto it = m.find("camera"); it != m.end()) {
+    if (!it->is_object()) throw ProtocolError(ErrorCode::BadType, "field 'camera' must be an object {mode, vessel?, ...}");
+    const std::string mode = protocol::require_string(*it, "mode", 16);
+    const auto parsed = render::parse_camera_mode(mode);
+    if (!parsed) throw ProtocolError(ErrorCode::BadValue, "camera mode must be chase, target, ground, orbit or free");
+    cam.mode = *parsed;
+    cam.vessel = protocol::optional_string(*it, "vessel", 128).value_or(protocol::optional_string(m, "vessel", 128).value_or(""));
+    cam.base = protocol::optional_string(*it, "base", 128).value_or("");
+    cam.fov_deg = protocol::optional_number(*it, "fov_deg", 0.0, 170.0).value_or(0.0);
+    cam.distance_m = protocol::optional_number(*it, "distance_m", 0.0, 1e7).value_or(0.0);
+    if (cam.mode == render::CameraRequest::Mode::Free) {
+      const auto pos = protocol::optional_vector(*it, "position_N", 3, -1e9, 1e9);
+      const auto look = protocol::optional_vector(*it, "look_at_N", 3, -1e9, 1e9);
+      if (!pos || !look) throw ProtocolError(ErrorCode::MissingField, "a free camera needs position_N and look_at_N [x,y,z] in metres");
+      cam.position_N = Vec3((*pos)[0], (*pos)[1], (*pos)[2]);
+      cam.look_at_N = Vec3((*look)[0], (*look)[1], (*look)[2]);
+    }
+  } else {
+    cam.mode = render::CameraRequest::Mode::Chase;
+    cam.vessel = protocol::require_string(m, "vessel", 128);
+  }
+  if (!cam.vessel.empty()) vessel_in(*snap, cam.vessel);
+  else if (cam.mode != render::CameraRequest::Mode::Free)
+    throw ProtocolError(ErrorCode::MissingField, "this camera follows a vessel: give 'vessel'");
+  if (render_->full())
+    throw ProtocolError(ErrorCode::Busy, "the renderer has " + std::to_string(options_.render_queue) +
+                                             " pictures to draw: ask again shortly");
+  auto reply = replier(s);
+  RenderGateway* gateway = render_.get();
+  const std::string hud_for = job.hud ? cam.vessel : std::string();
+  mission_of(s).submit({[gateway, job, hud_for, id, reply](MissionControl& c) {
+    gateway->request(c.world(), c.tick(), job, hud_for, id, reply);
+  }});
 }
 
 }  // namespace drm1::server

@@ -29,7 +29,8 @@ TEST(CaptureScene, LanderConfigurationThroughTheTutorial) {
   s = capture_scene(*w, CaptureOptions{.hud_for = kLander});
   EXPECT_NE(s.find(kLander)->hud_text.find("Deorbit program"), std::string::npos);
 
-  w = tutorial_until([](const World& world) { return has_event(world, "backplate_jettison"); });
+  // On through the entry (one flight: the steps below stop at successive events).
+  while (!has_event(*w, "backplate_jettison")) w->advance(1.0);
   s = capture_scene(*w);
   v = s.find(kLander);
   EXPECT_TRUE(v->lander->flipped);
@@ -38,7 +39,7 @@ TEST(CaptureScene, LanderConfigurationThroughTheTutorial) {
   EXPECT_FALSE(v->lander->backplate_attached);
   EXPECT_NE(s.find("cargo_lander1_backplate"), nullptr);
 
-  w = tutorial_until([](const World& world) { return has_event(world, "engines_ignite"); });
+  while (!has_event(*w, "engines_ignite")) w->advance(1.0);
   s = capture_scene(*w);
   v = s.find(kLander);
   EXPECT_EQ(v->lander->aeroshell, 0);

@@ -166,7 +166,7 @@ TEST(Pictures, EntryGlowAtPeakHeating) {
 }
 
 TEST(Pictures, SameSnapshotTwiceGivesTheSameImage) {
-  auto w = tutorial_until([](const World& world) { return has_event(world, "legs_deploy"); });
+  auto w = tutorial_until([](const World& world) { return world.mission_time_s() >= 30.0; });
   const SceneSnapshot scene = capture_scene(*w, CaptureOptions{.hud_for = kLander});
   CameraRequest chase;
   chase.vessel = kLander;
@@ -180,7 +180,7 @@ TEST(Pictures, SameSnapshotTwiceGivesTheSameImage) {
 }
 
 TEST(Pictures, EveryCameraModeDraws) {
-  auto w = tutorial_until([](const World& world) { return has_event(world, "lander_release"); });
+  auto w = tutorial_until([](const World& world) { return world.mission_time_s() >= 30.0; });
   const SceneSnapshot scene = capture_scene(*w);
   Renderer r;
   for (const char* name : {"chase", "target", "ground", "orbit"}) {

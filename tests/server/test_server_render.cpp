@@ -1,0 +1,104 @@
+// Pictures over the protocol: a PNG of the vessel in base64, errors for what cannot be drawn,
+// `busy` beyond the renderer's queue, and a burst that leaves the tick alone.
+#include <gtest/gtest.h>
+
+#include "render/png.hpp"
+#include "server_fixture.hpp"
+
+namespace drm1::test {
+namespace {
+
+using json = nlohmann::json;
+using namespace std::chrono_literals;
+
+std::vector<std::uint8_t> base64_decode(const std::string& text) {
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    return c == '+' ? 62 : (c == '/' ? 63 : -1);
+  };
+  std::vector<std::uint8_t> out;
+  int bits = 0, acc = 0;
+  for (char c : text) {
+    const int v = value(c);
+    if (v < 0) continue;
+    acc = (acc << 6) | v;
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<std::uint8_t>((acc >> bits) & 0xff));
+    }
+  }
+  return out;
+}
+
+TEST(ServerRender, AVesselPictureComesBackAsAPng) {
+  TestServer server(test_options());
+  LineClient c(server.port());
+  c.hello("painter", {{"role", "observer"}});
+  const json r = c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 320}, {"height", 240}, {"hud", true}}, 60s);
+  ASSERT_EQ(r["type"], "ok") << r.dump().substr(0, 300);
+  EXPECT_EQ(r["width"], 320);
+  EXPECT_EQ(r["height"], 240);
+  EXPECT_GT(r["tick"].get<std::int64_t>(), 0);
+  const auto png = base64_decode(r["png_base64"]);
+  const render::Image img = render::decode_png(png);
+  EXPECT_EQ(img.width, 320);
+  EXPECT_EQ(img.height, 240);
+  // Not a blank frame: the centre (the lander) differs from the corner (space).
+  auto px = [&](int x, int y) { return &img.rgba[(static_cast<std::size_t>(y) * 320 + x) * 4]; };
+  int differing = 0;
+  for (int y = 100; y < 140; ++y)
+    for (int x = 140; x < 180; ++x) differing += std::abs(px(x, y)[0] - px(2, 2)[0]) > 20 ? 1 : 0;
+  EXPECT_GT(differing, 50);
+}
+
+TEST(ServerRender, WhatCannotBeDrawnIsRefused) {
+  TestServer server(test_options());
+  LineClient c(server.port());
+  c.hello("painter");
+  EXPECT_EQ(c.request({{"type", "render"}, {"vessel", "ghost"}})["code"], "unknown_vessel");
+  EXPECT_EQ(c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 4000}})["code"], "bad_value");
+  EXPECT_EQ(c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"height", "tall"}})["code"], "bad_type");
+  EXPECT_EQ(c.request({{"type", "render"}, {"camera", {{"mode", "sideways"}}}, {"vessel", "cargo_lander1"}})["code"], "bad_value");
+  EXPECT_EQ(c.request({{"type", "render"}, {"camera", {{"mode", "free"}}}})["code"], "missing_field");
+  EXPECT_EQ(c.request({{"type", "render"}})["code"], "missing_field");
+}
+
+TEST(ServerRender, ABurstIsRefusedBeyondTheQueueAndLeavesTheTickAlone) {
+  TestServer server(test_options());
+  LineClient c(server.port());
+  c.hello("painter");
+  // Warm the renderer (its context and terrain) so the burst measures steady work.
+  ASSERT_EQ(c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 64}, {"height", 48}}, 60s)["type"], "ok");
+  std::this_thread::sleep_for(3s);
+  const json before = c.request({{"type", "stats"}, {"window", 150}});
+  // Three seconds of bursts: ten requests at once, every 300 ms, far more than the queue holds.
+  int ok = 0, busy = 0, sent = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 3s) {
+    std::string burst;
+    for (int i = 0; i < 10; ++i, ++sent)
+      burst += json({{"type", "render"}, {"id", sent}, {"vessel", "cargo_lander1"}, {"width", 640}, {"height", 480}}).dump() + "\n";
+    c.send_raw(burst);
+    std::this_thread::sleep_for(300ms);
+  }
+  const double burst_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const json during = c.request({{"type", "stats"}, {"window", static_cast<int>(burst_s * 50)}});
+  while (ok + busy < sent) {
+    auto m = c.wait_for([](const json& j) { return j.contains("id") && j["id"].is_number_integer() && j["id"] < 1000; }, 60s);
+    ASSERT_TRUE(m) << ok << " ok, " << busy << " busy of " << sent;
+    if ((*m)["type"] == "ok") ++ok;
+    else if ((*m)["code"] == "busy") ++busy;
+    else FAIL() << *m;
+  }
+  EXPECT_GE(ok, 4);
+  EXPECT_GE(busy, 10) << "bursts of ten must overflow a queue of four";
+  // The tick only captures a snapshot (microseconds); the drawing is on the render thread.
+  EXPECT_LT(during["tick_ms"]["p99"].get<double>(), before["tick_ms"]["p99"].get<double>() + 2.0)
+      << "before " << before["tick_ms"] << " during " << during["tick_ms"];
+}
+
+}  // namespace
+}  // namespace drm1::test
