@@ -1,6 +1,11 @@
 // RenderService: one worker thread, a bounded deque, callbacks on the worker.
 #include "render/render_service.hpp"
 
+#include <malloc.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <exception>
 #include <optional>
 
@@ -11,6 +16,12 @@ namespace drm1::render {
 
 RenderService::RenderService(RenderServiceOptions options) : options_(options) {
   if (options_.capacity == 0) options_.capacity = 1;
+  // Frames, PNGs and llvmpipe's tiles are megabytes: by default glibc maps and unmaps each one,
+  // and every unmap takes the process's address-space lock that the simulation thread's page
+  // faults wait on, behind a low-priority render thread (tick stalls of 2-8 ms, measured).
+  // Keeping them in the heap lets the memory be reused instead.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -57,6 +68,10 @@ std::string RenderService::profile() const {
 }
 
 void RenderService::run() {
+  // Pictures yield the CPU to the simulation: on Linux a thread's nice value is its own and the
+  // threads it starts inherit it, so llvmpipe's rasteriser threads (made with the context
+  // below) run at this priority too. Failing to lower it only costs smoothness.
+  setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 10);
   std::optional<Renderer> renderer;
   std::string start_error;
   try {

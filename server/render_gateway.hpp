@@ -5,12 +5,15 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <string>
+#include <cstdint>
 
 #include <nlohmann/json_fwd.hpp>
 
 namespace drm1::render {
 class RenderService;
 struct RenderJob;
+struct SceneSnapshot;
 }
 
 namespace drm1 {
@@ -36,6 +39,11 @@ class RenderGateway {
   std::size_t capacity_;
   mutable std::mutex mutex_;
   std::unique_ptr<render::RenderService> service_;
+  // The last capture, for the other requests of the same tick of the same world.
+  std::shared_ptr<const render::SceneSnapshot> cached_;
+  const World* cached_world_ = nullptr;
+  std::int64_t cached_tick_ = -1;
+  std::string cached_hud_for_;
 };
 
 }  // namespace drm1::server
