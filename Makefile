@@ -6,7 +6,7 @@ DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libboost-dev libboost-progra
   libgmock-dev libbenchmark-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SCENARIO ?= scenarios/deorbit-autopilot.scn
-SERVE_ARGS ?= --state-dir build/state
+SERVE_ARGS ?= --state-dir build/state --warp-vote
 RUN_ARGS ?= --key cargo_lander1:q --key cargo_lander1:u --until landed
 
 .PHONY: deps build run land test test-sanitize test-docker bench format clean

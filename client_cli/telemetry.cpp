@@ -56,8 +56,10 @@ void Telemetry::update(const json& message) {
     auto it = message.find(key);
     if (it != message.end() && it->is_number()) globals_[key] = *it;
   }
-  if (type == "state" || type == "welcome" || (type == "ok" && message.contains("vessels") &&
-                                               message.contains("mjd"))) {
+  // A `snapshot` reply is one state body; a `list` reply (with `bases`) carries only names.
+  const bool snapshot = type == "ok" && message.contains("mjd") && message.contains("vessels") &&
+                        !message.contains("bases");
+  if (type == "state" || type == "welcome" || snapshot) {
     for (const char* key : {"mjd", "warp", "warp_requested", "paused"}) {
       auto it = message.find(key);
       if (it != message.end() && !it->is_null()) globals_[key] = *it;
@@ -70,7 +72,7 @@ void Telemetry::update(const json& message) {
     }
   }
   // A `state` message, or a `snapshot` reply (one state body), carries vessel records.
-  if (type == "state" || (type == "ok" && message.contains("mjd"))) {
+  if (type == "state" || snapshot) {
     auto vs = message.find("vessels");
     if (vs != message.end() && vs->is_array()) {
       for (const auto& v : *vs) {

@@ -7,10 +7,16 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
 #include <thread>
 
+#include "client_cli/cli.hpp"
 #include "client_cli/client.hpp"
+#include "client_cli/commands.hpp"
 #include "client_cli/errors.hpp"
 
 using namespace drm1::client;
@@ -200,4 +206,98 @@ TEST(ClientSocket, ConnectingWhereNobodyListensIsAConnectionError) {
   }
   Client c(options(port));
   EXPECT_THROW(c.connect(), ConnectionError);
+}
+
+namespace {
+
+// A PNG signature and 40 more bytes (0, 1, ... 39), in base64.
+const char* kPngBase64 = "iVBORw0KGgoAAQIDBAUGBwgJCgsMDQ4PEBESExQVFhcYGRobHB0eHyAhIiMkJSYn";
+
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+TEST(ClientSocket, RenderAsksAgainWhileBusyAndWritesTheDecodedPng) {
+  int renders = 0;
+  json asked;
+  ScriptedPeer peer([&](const json& m) -> Reply {
+    const std::string type = m["type"];
+    if (type == "hello") return {line({{"type", "welcome"}, {"id", m["id"]}, {"role", "pilot"}, {"tick", 1}, {"t", 0.0}})};
+    if (type == "render") {
+      asked = m;
+      if (++renders < 3) return {line({{"type", "error"}, {"id", m["id"]}, {"code", "busy"}, {"message", "later"}})};
+      return {line({{"type", "ok"}, {"id", m["id"]}, {"png_base64", kPngBase64}, {"width", 320}, {"height", 200},
+                    {"tick", 7}, {"t", 0.14}})};
+    }
+    return {line({{"type", "ok"}, {"id", m["id"]}}), type == "bye"};
+  });
+  const auto png = std::filesystem::temp_directory_path() / ("drm1_client_render_" + std::to_string(getpid()) + ".png");
+  const Invocation inv = parse_command_line({"--port", std::to_string(peer.port()), "render", "cargo_lander1",
+                                             "--camera", "chase", "--size", "320x200", "--hud", "-o", png.string()});
+  std::ostringstream out, err;
+  EXPECT_EQ(execute(inv, out, err), 0) << err.str();
+  EXPECT_EQ(renders, 3);
+  EXPECT_EQ(asked["width"], 320);
+  EXPECT_EQ(asked["height"], 200);
+  EXPECT_EQ(asked["hud"], true);
+  EXPECT_EQ(asked["camera"], (json{{"mode", "chase"}, {"vessel", "cargo_lander1"}}));
+  std::string expected("\x89PNG\r\n\x1a\n", 8);
+  for (char c = 0; c < 40; ++c) expected += c;
+  EXPECT_EQ(read_all(png), expected);
+  std::filesystem::remove(png);
+}
+
+TEST(ClientSocket, RenderRefusesAReplyThatIsNotAPng) {
+  ScriptedPeer peer([&](const json& m) -> Reply {
+    const std::string type = m["type"];
+    if (type == "hello") return {line({{"type", "welcome"}, {"id", m["id"]}, {"role", "pilot"}})};
+    if (type == "render") return {line({{"type", "ok"}, {"id", m["id"]}, {"png_base64", "aGVsbG8="}})};
+    return {line({{"type", "ok"}, {"id", m["id"]}}), type == "bye"};
+  });
+  const auto png = std::filesystem::temp_directory_path() / ("drm1_client_notpng_" + std::to_string(getpid()) + ".png");
+  const Invocation inv = parse_command_line({"--port", std::to_string(peer.port()), "render", "v", "-o", png.string()});
+  std::ostringstream out, err;
+  EXPECT_EQ(execute(inv, out, err), 1);
+  EXPECT_NE(err.str().find("holds no PNG"), std::string::npos) << err.str();
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
+TEST(ClientSocket, CaptureWritesAFrameEachIntervalAndStopsOnceLanded) {
+  double render_t = 0;
+  ScriptedPeer peer([&](const json& m) -> Reply {
+    const std::string type = m["type"];
+    if (type == "hello") return {line({{"type", "welcome"}, {"id", m["id"]}, {"role", "pilot"}, {"tick", 0}, {"t", 0.0}})};
+    if (type == "subscribe") {
+      EXPECT_EQ(m["vessels"], json::array({"cargo_lander1"}));
+      // Mission seconds 0..4, one state each; the lander is down at 4.
+      std::string text = line({{"type", "ok"}, {"id", m["id"]}, {"rate", m["rate"]}});
+      for (int t = 0; t <= 4; ++t)
+        text += line({{"type", "state"}, {"tick", t * 50}, {"t", double(t)},
+                      {"vessels", {{{"name", "cargo_lander1"}, {"status", t < 4 ? "flying" : "landed"}}}}});
+      return {text};
+    }
+    if (type == "render") {
+      const double t = render_t;
+      render_t += 2;
+      return {line({{"type", "ok"}, {"id", m["id"]}, {"png_base64", kPngBase64}, {"t", t}, {"tick", 0}})};
+    }
+    return {line({{"type", "ok"}, {"id", m["id"]}}), type == "bye"};
+  });
+  const auto dir = std::filesystem::temp_directory_path() / ("drm1_client_capture_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  const Invocation inv = parse_command_line({"--port", std::to_string(peer.port()), "capture", "cargo_lander1",
+                                             "--every", "2", "--out", dir.string()});
+  std::ostringstream out, err;
+  EXPECT_EQ(execute(inv, out, err), 0) << err.str();
+  std::vector<std::string> frames;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) frames.push_back(e.path().filename().string());
+  std::sort(frames.begin(), frames.end());
+  EXPECT_EQ(frames, (std::vector<std::string>{"frame_00000.png", "frame_00001.png", "frame_00002.png"})) << out.str();
+  EXPECT_EQ(read_all(dir / "frame_00002.png").substr(1, 3), "PNG");
+  std::filesystem::remove_all(dir);
 }
