@@ -26,7 +26,9 @@ namespace drm1::client {
 
 namespace {
 
-extern "C" void on_stop_signal(int) { stop_flag().store(true); }
+extern "C" void on_stop_signal(int) {
+  stop_flag().store(true);
+}
 
 std::string read_token(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -41,7 +43,9 @@ std::string read_token(const std::string& path) {
   return t.substr(b, e - b + 1);
 }
 
-bool is_down(const std::string& status) { return status == "landed" || status == "crashed"; }
+bool is_down(const std::string& status) {
+  return status == "landed" || status == "crashed";
+}
 
 const json* find_vessel(const json& state, const std::string& name) {
   if (auto vs = state.find("vessels"); vs != state.end() && vs->is_array())
@@ -96,8 +100,8 @@ int cmd_ping(Client& client, std::ostream& out) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.1f", ms);
   out << "pong from " << client.options().host << ":" << client.options().port << ": tick "
-      << pong.value("tick", json()).dump() << ", t " << pong.value("t", json()).dump() << " s, round trip "
-      << buf << " ms\n";
+      << pong.value("tick", json()).dump() << ", t " << pong.value("t", json()).dump()
+      << " s, round trip " << buf << " ms\n";
   client.bye();
   return kExitOk;
 }
@@ -113,83 +117,81 @@ int cmd_key(Client& client, const Invocation& inv, std::ostream& out) {
   const auto deadline = Clock::now() + client.options().timeout;
   for (;;) {
     auto msg = client.next_message(deadline);
-    if (!msg) throw TimeoutError("no key_applied for " + inv.vessel + " " + inv.key + " (it was to apply at tick " +
-                                 ok.value("tick", json()).dump() + ")");
+    if (!msg)
+      throw TimeoutError("no key_applied for " + inv.vessel + " " + inv.key +
+                         " (it was to apply at tick " + ok.value("tick", json()).dump() + ")");
     if (msg->value("type", std::string{}) != "key_applied") continue;
     if (msg->value("ref", json()) != id) continue;
     out << format_message(*msg);
     client.bye();
-    if (!msg->value("accepted", false)) throw Refused("key " + inv.key + " refused by " + inv.vessel);
+    if (!msg->value("accepted", false))
+      throw Refused("key " + inv.key + " refused by " + inv.vessel);
     return kExitOk;
   }
+}
+
+/// Says bye, then prints a one-shot reply: its results as JSON with --json, else readable.
+template <typename Format>
+int print_reply(json reply, Client& client, const Invocation& inv, std::ostream& out,
+                Format format) {
+  client.bye();
+  if (inv.json_output) {
+    reply.erase("id");
+    reply.erase("type");
+    out << reply.dump(2) << "\n";
+  } else {
+    out << format(reply);
+  }
+  return kExitOk;
 }
 
 int cmd_state(Client& client, const Invocation& inv, std::ostream& out) {
   client.connect_and_hello();
   json m = {{"type", "snapshot"}};
   if (!inv.vessel.empty()) m["vessels"] = json::array({inv.vessel});
-  json reply = client.request(m);
-  client.bye();
-  if (inv.json_output) {
-    reply.erase("id");
-    reply.erase("type");
-    out << reply.dump(2) << "\n";
-  } else {
-    out << format_state(reply);
-  }
-  return kExitOk;
+  return print_reply(client.request(m), client, inv, out,
+                     [](const json& r) { return format_state(r); });
 }
 
 int cmd_hud(Client& client, const Invocation& inv, std::ostream& out) {
   client.connect_and_hello();
-  json reply = client.request({{"type", "hud"}, {"vessel", inv.vessel}});
-  client.bye();
-  if (inv.json_output) {
-    reply.erase("id");
-    reply.erase("type");
-    out << reply.dump(2) << "\n";
-  } else {
-    out << reply.value("text", std::string{}) << "\n";
-  }
-  return kExitOk;
+  return print_reply(client.request({{"type", "hud"}, {"vessel", inv.vessel}}), client, inv, out,
+                     [](const json& r) { return r.value("text", std::string{}) + "\n"; });
 }
 
 int cmd_list(Client& client, const Invocation& inv, std::ostream& out) {
   client.connect_and_hello();
-  json reply = client.request({{"type", "list"}});
-  client.bye();
-  if (inv.json_output) {
-    reply.erase("id");
-    reply.erase("type");
-    out << reply.dump(2) << "\n";
-  } else {
-    out << format_list(reply);
-  }
-  return kExitOk;
+  return print_reply(client.request({{"type", "list"}}), client, inv, out,
+                     [](const json& r) { return format_list(r); });
 }
 
 int cmd_record(Client& client, const Invocation& inv, std::ostream& out) {
   const std::vector<std::string> fields = inv.fields.empty() ? default_record_fields() : inv.fields;
   std::vector<std::string> subscribed = top_level_fields(fields);
   // `status` says when the vessel is down, even when it is not a column.
-  if (std::find(subscribed.begin(), subscribed.end(), "status") == subscribed.end()) subscribed.push_back("status");
+  if (std::find(subscribed.begin(), subscribed.end(), "status") == subscribed.end())
+    subscribed.push_back("status");
   std::ofstream file(inv.out, std::ios::trunc);
   if (!file) throw UsageError("cannot write '" + inv.out + "'");
   client.connect_and_hello();
-  client.request({{"type", "subscribe"}, {"vessels", json::array({inv.vessel})}, {"rate", inv.rate_hz},
+  client.request({{"type", "subscribe"},
+                  {"vessels", json::array({inv.vessel})},
+                  {"rate", inv.rate_hz},
                   {"fields", subscribed}});
   CsvWriter csv(file, fields);
   csv.header();
   std::optional<double> t0;
   // No state for this long means the stream stopped.
-  const auto silence = std::chrono::milliseconds(static_cast<long>(std::max(10000.0, 5000.0 / inv.rate_hz)));
+  const auto silence =
+      std::chrono::milliseconds(static_cast<long>(std::max(10000.0, 5000.0 / inv.rate_hz)));
   auto deadline = Clock::now() + silence;
   bool done = false;
   while (!done && !stop_flag().load()) {
     auto m = client.next_message(std::min(deadline, Clock::now() + std::chrono::milliseconds(200)));
     if (!m) {
-      if (Clock::now() >= deadline) throw TimeoutError("no state message for " + inv.vessel + " in " +
-                                                       std::to_string(silence.count() / 1000) + " s");
+      if (Clock::now() >= deadline)
+        throw TimeoutError("no state message for " + inv.vessel + " in " +
+                           std::to_string(silence.count() / 1000) + " s");
       continue;
     }
     if (m->value("type", std::string{}) != "state") continue;
@@ -238,8 +240,8 @@ int cmd_render(Client& client, const Invocation& inv, std::ostream& out) {
   client.bye();
   write_file(inv.out, png);
   out << "wrote " << inv.out << " (" << reply.value("width", json()).dump() << "x"
-      << reply.value("height", json()).dump() << ", tick " << reply.value("tick", json()).dump() << ", t "
-      << reply.value("t", json()).dump() << " s, " << png.size() << " bytes)\n";
+      << reply.value("height", json()).dump() << ", tick " << reply.value("tick", json()).dump()
+      << ", t " << reply.value("t", json()).dump() << " s, " << png.size() << " bytes)\n";
   return kExitOk;
 }
 
@@ -248,7 +250,9 @@ int cmd_capture(Client& client, const Invocation& inv, std::ostream& out) {
   std::filesystem::create_directories(inv.out, ec);
   if (ec) throw UsageError("cannot create the folder '" + inv.out + "': " + ec.message());
   client.connect_and_hello();
-  client.request({{"type", "subscribe"}, {"vessels", json::array({inv.vessel})}, {"rate", inv.rate_hz},
+  client.request({{"type", "subscribe"},
+                  {"vessels", json::array({inv.vessel})},
+                  {"rate", inv.rate_hz},
                   {"fields", json::array({"status"})}});
   int frame = 0;
   std::optional<double> start, next;
@@ -271,7 +275,8 @@ int cmd_capture(Client& client, const Invocation& inv, std::ostream& out) {
   while (!done && !stop_flag().load()) {
     auto m = client.next_message(std::min(deadline, Clock::now() + std::chrono::milliseconds(200)));
     if (!m) {
-      if (Clock::now() >= deadline) throw TimeoutError("no state message for " + inv.vessel + " in 30 s");
+      if (Clock::now() >= deadline)
+        throw TimeoutError("no state message for " + inv.vessel + " in 30 s");
       continue;
     }
     if (m->value("type", std::string{}) != "state") continue;
@@ -321,13 +326,15 @@ std::vector<std::string> words(const std::string& line) {
 
 class Shell {
  public:
-  Shell(Client& client, std::ostream& out, std::ostream& err, int fd) : client_(client), out_(out), err_(err), fd_(fd) {}
+  Shell(Client& client, std::ostream& out, std::ostream& err, int fd)
+      : client_(client), out_(out), err_(err), fd_(fd) {}
 
   int run() {
     const json welcome = client_.connect_and_hello();
     out_ << "connected to " << client_.options().host << ":" << client_.options().port << " as "
-         << welcome.value("role", std::string{"?"}) << " in mission " << welcome.value("mission", json()).dump()
-         << " (session " << welcome.value("session", std::string{}) << "), t " << welcome.value("t", json()).dump()
+         << welcome.value("role", std::string{"?"}) << " in mission "
+         << welcome.value("mission", json()).dump() << " (session "
+         << welcome.value("session", std::string{}) << "), t " << welcome.value("t", json()).dump()
          << " s; vessels:";
     if (auto vs = welcome.find("vessels"); vs != welcome.end() && vs->is_array())
       for (const auto& v : *vs) out_ << " " << (v.is_string() ? v.get<std::string>() : v.dump());
@@ -377,8 +384,9 @@ class Shell {
     const std::string type = m.value("type", std::string{});
     if (type == "state") {
       if (auto vs = m.find("vessels"); vs != m.end() && vs->is_array())
-        for (const auto& v : *vs) out_ << "[t=" << bot::format_value(m.contains("t") ? &m["t"] : nullptr, 1) << "] "
-                                       << format_vessel_line(v) << "\n";
+        for (const auto& v : *vs)
+          out_ << "[t=" << bot::format_value(m.contains("t") ? &m["t"] : nullptr, 1) << "] "
+               << format_vessel_line(v) << "\n";
     } else {
       out_ << format_message(m);
     }
@@ -413,7 +421,8 @@ class Shell {
         if (w.size() > 1) m["vessels"] = json(std::vector<std::string>(w.begin() + 1, w.end()));
         out_ << format_state(client_.request(m));
       } else if (c == "hud" && w.size() == 2) {
-        out_ << client_.request({{"type", "hud"}, {"vessel", w[1]}}).value("text", std::string{}) << "\n";
+        out_ << client_.request({{"type", "hud"}, {"vessel", w[1]}}).value("text", std::string{})
+             << "\n";
       } else if (c == "keys" && w.size() == 2) {
         out_ << format_help(client_.request({{"type", "help"}, {"vessel", w[1]}}));
       } else if ((c == "claim" || c == "release") && w.size() == 2) {
@@ -422,7 +431,8 @@ class Shell {
       } else if (c == "key" && (w.size() >= 3 && w.size() <= 5)) {
         json m = {{"type", "key"}, {"vessel", w[1]}, {"key", w[2]}};
         for (std::size_t i = 3; i < w.size(); ++i) {
-          if (w[i] != "shift" && w[i] != "ctrl") throw UsageError("usage: key VESSEL KEY [shift] [ctrl]");
+          if (w[i] != "shift" && w[i] != "ctrl")
+            throw UsageError("usage: key VESSEL KEY [shift] [ctrl]");
           m[w[i]] = true;
         }
         const json r = client_.request(m);
@@ -448,11 +458,14 @@ class Shell {
         const json r = client_.request({{"type", "warp"}, {"factor", std::stod(w[1])}});
         out_ << "warp requested " << r.value("requested", json()).dump() << ", effective "
              << r.value("effective", json()).dump();
-        if (r.contains("votes")) out_ << " (votes " << r["votes"].dump() << " of " << r.value("voters", json()).dump() << ")";
+        if (r.contains("votes"))
+          out_ << " (votes " << r["votes"].dump() << " of " << r.value("voters", json()).dump()
+               << ")";
         out_ << "\n";
       } else if ((c == "pause" || c == "resume") && w.size() == 1) {
         const json r = client_.request({{"type", c}});
-        out_ << (r.value("paused", false) ? "paused" : "running") << " at tick " << r.value("tick", json()).dump() << "\n";
+        out_ << (r.value("paused", false) ? "paused" : "running") << " at tick "
+             << r.value("tick", json()).dump() << "\n";
       } else if ((c == "save" || c == "load") && w.size() == 2) {
         json r = client_.request({{"type", c}, {"name", w[1]}});
         r.erase("id");
@@ -462,13 +475,18 @@ class Shell {
         const auto t0 = Clock::now();
         const json r = client_.request({{"type", "ping"}});
         out_ << "pong at tick " << r.value("tick", json()).dump() << " after "
-             << std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0).count() << " ms\n";
+             << std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0).count()
+             << " ms\n";
       } else if (c == "sleep" && w.size() == 2) {
         const double seconds = std::stod(w[1]);
-        if (!(seconds >= 0 && seconds <= 3600)) throw UsageError("sleep: SECONDS must be from 0 to 3600");
-        const auto end = Clock::now() + std::chrono::milliseconds(static_cast<long>(seconds * 1000));
+        if (!(seconds >= 0 && seconds <= 3600))
+          throw UsageError("sleep: SECONDS must be from 0 to 3600");
+        const auto end =
+            Clock::now() + std::chrono::milliseconds(static_cast<long>(seconds * 1000));
         while (Clock::now() < end && !stop_flag().load())
-          if (auto m = client_.next_message(std::min(end, Clock::now() + std::chrono::milliseconds(200)))) show(*m);
+          if (auto m = client_.next_message(
+                  std::min(end, Clock::now() + std::chrono::milliseconds(200))))
+            show(*m);
       } else if (c == "send") {
         json m = json::parse(line.substr(line.find("send") + 4), nullptr, false);
         if (m.is_discarded() || !m.is_object()) throw UsageError("send: expected a JSON object");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <system_error>
 
 #include "server/log.hpp"
@@ -24,6 +25,12 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 }  // namespace
@@ -128,24 +135,27 @@ TickStats Mission::tick_stats(std::size_t window) const {
   std::lock_guard lock(stats_mutex_);
   TickStats s = stats_;
   // The ring's newest entries: just before durations_next_ once it has wrapped.
-  std::vector<float> d;
+  std::vector<float> d, cpu;
   const std::size_t n = std::min(window, durations_ms_.size());
   d.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t newest = durations_ms_.size() < kStatsWindow ? durations_ms_.size() : durations_next_ + kStatsWindow;
     d.push_back(durations_ms_[(newest - 1 - i) % kStatsWindow]);
+    cpu.push_back(cpu_ms_[(newest - 1 - i) % kStatsWindow]);
   }
   s.window = static_cast<std::int64_t>(d.size());
   if (!d.empty()) {
-    auto pct = [&](double p) {
-      const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(d.size() - 1),
-                                                               std::floor(p * static_cast<double>(d.size()))));
-      std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(k), d.end());
-      return static_cast<double>(d[k]);
+    auto pct = [](std::vector<float>& v, double p) {
+      const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
+                                                               std::floor(p * static_cast<double>(v.size()))));
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+      return static_cast<double>(v[k]);
     };
-    s.p50_ms = pct(0.50);
-    s.p99_ms = pct(0.99);
     s.max_ms = static_cast<double>(*std::max_element(d.begin(), d.end()));
+    s.p50_ms = pct(d, 0.50);
+    s.p99_ms = pct(d, 0.99);
+    s.cpu_p50_ms = pct(cpu, 0.50);
+    s.cpu_p99_ms = pct(cpu, 0.99);
   }
   return s;
 }
@@ -171,12 +181,13 @@ void Mission::run_loop() {
 
 void Mission::tick_once(double wall_dt_s) {
   const auto start = Clock::now();
+  const double cpu0 = thread_cpu_ms();
   std::int64_t tick = 0;
   drain_and_apply(tick);
   step_physics(wall_dt_s, 1.0 / options_.tick_hz);
   publish(tick);
   autosave_if_due();
-  record_tick_duration(seconds_since(start) * 1e3, 1e3 / options_.tick_hz);
+  record_tick_duration(seconds_since(start) * 1e3, thread_cpu_ms() - cpu0, 1e3 / options_.tick_hz);
 }
 
 void Mission::drain_and_apply(std::int64_t& tick_out) {
@@ -280,14 +291,16 @@ void Mission::publish(std::int64_t tick) {
   if (on_published_) on_published_(published);
 }
 
-void Mission::record_tick_duration(double ms, double period_ms) {
+void Mission::record_tick_duration(double ms, double cpu_ms, double period_ms) {
   std::lock_guard lock(stats_mutex_);
   ++stats_.ticks;
   if (ms > period_ms) ++stats_.overruns;
   if (durations_ms_.size() < kStatsWindow) {
     durations_ms_.push_back(static_cast<float>(ms));
+    cpu_ms_.push_back(static_cast<float>(cpu_ms));
   } else {
     durations_ms_[durations_next_] = static_cast<float>(ms);
+    cpu_ms_[durations_next_] = static_cast<float>(cpu_ms);
     durations_next_ = (durations_next_ + 1) % kStatsWindow;
   }
 }

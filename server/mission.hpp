@@ -60,7 +60,9 @@ struct TickStats {
   std::int64_t ticks = 0;
   std::int64_t overruns = 0;       // ticks that took longer than their period
   double dropped_sim_s = 0.0;      // physics skipped because catch-up was capped
-  double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;  // over the last window
+  double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;  // wall time, over the last window
+  // CPU time the tick thread spent: what the tick cost, whatever else the machine was running.
+  double cpu_p50_ms = 0.0, cpu_p99_ms = 0.0;
   std::int64_t window = 0;
 };
 
@@ -144,7 +146,7 @@ class Mission {
   void drain_and_apply(std::int64_t& tick_out);
   void step_physics(double wall_dt_s, double tick_period_s);
   void publish(std::int64_t tick);
-  void record_tick_duration(double ms, double period_ms);
+  void record_tick_duration(double ms, double cpu_ms, double period_ms);
   bool world_busy() const;
   void autosave_if_due();
   std::filesystem::path write_save(const std::string& name);
@@ -178,6 +180,7 @@ class Mission {
 
   mutable std::mutex stats_mutex_;
   std::vector<float> durations_ms_;  // ring of the last kWindow ticks
+  std::vector<float> cpu_ms_;        // the same ticks' thread CPU time
   std::size_t durations_next_ = 0;
   TickStats stats_;
 

@@ -527,6 +527,7 @@ void Server::on_stats(Session& s, const json& m, const json& id) {
   r["overruns"] = st.overruns;
   r["dropped_sim_s"] = st.dropped_sim_s;
   r["tick_ms"] = {{"p50", st.p50_ms}, {"p99", st.p99_ms}, {"max", st.max_ms}, {"window", st.window}};
+  r["tick_cpu_ms"] = {{"p50", st.cpu_p50_ms}, {"p99", st.cpu_p99_ms}};
   r["clients"] = sessions_.size();
   r["bytes_sent"] = bytes;
   s.send(r);
