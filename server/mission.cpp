@@ -234,14 +234,24 @@ void Mission::step_physics(double wall_dt_s, double tick_period_s) {
     stats_.dropped_sim_s += sim_owed_s_ - max_owed;
     sim_owed_s_ = max_owed;
   }
-  const auto steps = static_cast<std::int64_t>(std::floor(sim_owed_s_ / dt + 1e-9));
+  auto steps = static_cast<std::int64_t>(std::floor(sim_owed_s_ / dt + 1e-9));
   if (steps <= 0) return;
   const auto t0 = Clock::now();
-  world_->advance(static_cast<double>(steps) * dt);
-  sim_owed_s_ -= static_cast<double>(steps) * dt;
-  if (busy) {
+  // In slices: a flight that turns busy inside a long vacuum tick (a burn starting, the air
+  // reached at high warp) must not run the rest of the tick at vacuum warp. Once busy and over
+  // budget, the rest stays owed, and the next tick's busy cap decides what of it is run.
+  const auto slice = static_cast<std::int64_t>(kMaxCoastChunkS / dt);
+  std::int64_t done = 0;
+  while (done < steps) {
+    const std::int64_t n = std::min(slice, steps - done);
+    world_->advance(static_cast<double>(n) * dt);
+    done += n;
+    if (done < steps && seconds_since(t0) > options_.busy_budget * tick_period_s && world_busy()) break;
+  }
+  sim_owed_s_ -= static_cast<double>(done) * dt;
+  if (busy || world_busy()) {
     // Follow a rise at once (entering the air at high warp), forget it slowly.
-    const double sample = seconds_since(t0) / (static_cast<double>(steps) * dt);
+    const double sample = seconds_since(t0) / (static_cast<double>(done) * dt);
     cost_per_sim_s_ = std::max(sample, 0.9 * cost_per_sim_s_ + 0.1 * sample);
   }
 }

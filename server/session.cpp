@@ -46,8 +46,14 @@ void Session::start() {
 
 void Session::send(const nlohmann::json& message) { send_line(protocol::to_line(message)); }
 
+void Session::mark_busy_from_now() {
+  // Time with nothing to write is not time stalled: the stall clock starts when data waits.
+  if (queue_.empty() && !pending_state_ && !writing_) last_progress_ = Clock::now();
+}
+
 void Session::send_line(std::string line) {
   if (!open_ || closing_) return;
+  mark_busy_from_now();
   queued_bytes_ += line.size();
   queue_.push_back(std::move(line));
   if (queued_bytes_ > limits_.max_queue_bytes) {
@@ -61,6 +67,7 @@ void Session::send_line(std::string line) {
 
 void Session::send_state(std::shared_ptr<const std::string> line) {
   if (!open_ || closing_) return;
+  mark_busy_from_now();
   pending_state_ = std::move(line);
   wake_writer();
 }

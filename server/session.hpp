@@ -83,6 +83,7 @@ class Session : public std::enable_shared_from_this<Session> {
   void close_now();
   void finish();  // flush what is queued, then close
   void wake_writer();
+  void mark_busy_from_now();
 
   tcp::socket socket_;
   Server& server_;

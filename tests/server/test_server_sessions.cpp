@@ -216,3 +216,21 @@ TEST(ServerSessions, HudAndHelpDescribeTheLander) {
 
 }  // namespace
 }  // namespace drm1::test
+
+namespace drm1::test {
+namespace {
+
+TEST(ServerSessions, AQuietClientIsNotMistakenForAStalledOne) {
+  auto options = test_options();
+  options.limits.stall_timeout_s = 0.5;
+  TestServer server(options);
+  LineClient c(server.port());
+  c.hello("quiet");
+  // Nothing to write for longer than the stall limit, then something: that is not a stall.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_EQ(c.request({{"type", "ping"}})["type"], "pong");
+  EXPECT_EQ(c.request({{"type", "list"}})["type"], "ok");
+}
+
+}  // namespace
+}  // namespace drm1::test
