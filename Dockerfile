@@ -11,7 +11,7 @@
 
 ARG BASE_IMAGE=debian:bookworm-slim
 
-FROM ${BASE_IMAGE} AS build
+FROM ${BASE_IMAGE} AS deps
 # The label lets tests/docker prune stale images of this project and nothing else.
 LABEL org.drm1.stage=build
 # The -dev packages are the Makefile's DEBIAN_PACKAGES (one list for both), less the benchmark
@@ -25,6 +25,7 @@ RUN set -eu; \
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $pkgs >/dev/null; \
     rm -rf /var/lib/apt/lists/*
 
+FROM deps AS build
 # The tests run as an ordinary user, as they do on a developer's machine (a test of a file it
 # may not write means nothing as root).
 RUN useradd --uid 10001 --user-group --create-home builder && install -d -o builder -g builder /src

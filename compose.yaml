@@ -3,7 +3,10 @@
 # the tutorial's cargo lander down. Host networking: every connection stays on loopback.
 #
 #   docker build --network host -t drm1 .      (or let `up` build it)
-#   DRM1_UID=$(id -u) DRM1_GID=$(id -g) docker-compose up  (docker compose up with Compose v2)
+#   mkdir -p out/frames && DRM1_UID=$(id -u) DRM1_GID=$(id -g) docker-compose up
+#                                              (`docker compose up` with Compose v2)
+# The bots exit when the lander is down (the autoland bot's exit code says whether it landed on
+# target); the server keeps the mission running until `docker-compose down`.
 #
 # Settings (environment or an .env file): DRM1_IMAGE (drm1:latest), DRM1_PORT (7777),
 # DRM1_SCENARIO (scenarios/deorbit-autopilot.scn), DRM1_VESSEL (cargo_lander1), DRM1_BOT

@@ -7,4 +7,4 @@ add_test(NAME docker_mission
 # RUN_SERIAL: the image build wants both cores to itself. The timeout covers a cold build
 # (debootstrap, compile, the unit tests inside) and the mission.
 set_tests_properties(docker_mission PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
-                     TIMEOUT 2100)
+                     TIMEOUT 2700)

@@ -10,7 +10,7 @@
 # Exit 0 passed, 1 failed, 77 skipped: no Docker engine answers (DRM1_DOCKER_REQUIRED=1 turns
 # that into a failure, as CI wants). Settings: DRM1_IMAGE (drm1:latest), DRM1_DOCKER_TIMEOUT
 # (wall seconds the mission may take, 480), DRM1_CAPTURE_EVERY (mission seconds between
-# frames, 60).
+# frames, 60); DRM1_SKIP_DOCKER=1 skips the test even where an engine answers.
 set -uo pipefail
 
 src=$(cd "$(dirname "$0")/../.." && pwd)
@@ -47,7 +47,10 @@ phase() {  # phase NAME: report how long the previous phase took
   [ -z "$1" ] || say "phase '$1'"
 }
 
+trap 'phase ""' EXIT
+
 # ---- an engine, a client and compose ----
+[ "${DRM1_SKIP_DOCKER:-0}" != 1 ] || skip "DRM1_SKIP_DOCKER=1 is set"
 command -v docker >/dev/null || skip "no Docker engine answers (no docker command on PATH)"
 if ! why=$(timeout 20 docker info 2>&1 >/dev/null); then
   skip "no Docker engine answers ($(printf '%s\n' "$why" | grep -v '^[[:space:]]*$' | tail -1 | sed 's/^[[:space:]]*//'))"
@@ -67,15 +70,22 @@ timeout 300 "$src/docker/bootstrap-base-image.sh" || fail "no debian:bookworm-sl
 
 phase "image build"
 old_image=$(docker image inspect -f '{{.Id}}' "$image" 2>/dev/null || true)
-# The build stage is tagged too, so that its cache survives and the stale one can be pruned.
-# A failing unit test inside fails this step.
+# The packages stage is tagged so that its cache survives the prune below; the compile and the
+# unit tests inside (a failing test fails this step) are one build of one snapshot of the tree.
 build_log=$work/build.log
-if ! timeout 900 docker build --network host --target build -t "${image%%:*}:build" "$src" >"$build_log" 2>&1 ||
-   ! timeout 300 docker build --network host -t "$image" "$src" >>"$build_log" 2>&1; then
+build() {  # build LIMIT ARGS...: one docker build, its output appended to the log
+  local limit=$1 rc=0; shift
+  timeout "$limit" docker build --network host "$@" "$src" >>"$build_log" 2>&1 || rc=$?
+  [ "$rc" = 0 ] && return 0
   tail -60 "$build_log"
-  fail "docker build failed (whole log: $build_log)"
-fi
-grep -E '^(100% tests passed|[0-9]+% tests passed).*' "$build_log" | tail -1 | sed 's/^/docker_mission: unit tests in the build stage: /'
+  if [ "$rc" = 124 ]; then fail "docker build $* ran out of its $limit s (whole log: $build_log)"; fi
+  fail "docker build $* failed (whole log: $build_log)"
+}
+: >"$build_log"
+build 600 --target deps -t "${image%:*}:deps"
+build 1500 -t "$image"
+grep -E '^[0-9]+% tests passed' "$build_log" | tail -1 | sed 's/^/docker_mission: unit tests in the build stage: /'
+# Stale images of this project only: earlier build stages and runtime images no tag names.
 docker image prune -f --filter label=org.drm1.stage >/dev/null 2>&1 || true
 new_image=$(docker image inspect -f '{{.Id}}' "$image")
 if [ -n "$old_image" ] && [ "$old_image" != "$new_image" ]; then docker rmi "$old_image" >/dev/null 2>&1 || true; fi
@@ -105,17 +115,18 @@ rm -rf "$frames" && mkdir -p "$frames" || fail "cannot make $frames"
 export DRM1_IMAGE=$image DRM1_PORT=$port DRM1_FRAMES=$frames DRM1_VESSEL=$vessel \
   DRM1_CAPTURE_EVERY=${DRM1_CAPTURE_EVERY:-60} DRM1_UID=$(id -u) DRM1_GID=$(id -g)
 compose() { "${compose_cmd[@]}" -f "$src/compose.yaml" -p "$project" "$@"; }
+tcompose() { local limit=$1; shift; timeout "$limit" "${compose_cmd[@]}" -f "$src/compose.yaml" -p "$project" "$@"; }
 say "compose project $project on 127.0.0.1:$port, frames to $frames"
 
 cleanup() {
   local rc=$?
   trap - EXIT INT TERM
-  compose logs --no-color >"$work/compose.log" 2>&1 || true
+  tcompose 60 logs --no-color >"$work/compose.log" 2>&1 || true
   if [ "$rc" != 0 ]; then
     say "the end of the compose logs ($work/compose.log):"
     tail -40 "$work/compose.log"
   fi
-  timeout 120 compose down --volumes --remove-orphans --timeout 10 >/dev/null 2>&1 ||
+  tcompose 120 down --volumes --remove-orphans --timeout 10 >/dev/null 2>&1 ||
     say "compose down failed: project $project may be left behind"
   phase ""
   say "total $(($(date +%s) - t0)) s"
@@ -124,11 +135,11 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 
-timeout 120 compose up -d --no-build || fail "compose up failed"
+tcompose 120 up -d --no-build || fail "compose up failed"
 
 phase "mission"
-autoland=$(compose ps -q autoland)
-capture=$(compose ps -q capture)
+autoland=$(compose ps -a -q autoland)
+capture=$(compose ps -a -q capture)
 [ -n "$autoland" ] && [ -n "$capture" ] || fail "compose did not start the bots"
 bot_rc=$(timeout "$mission_timeout" docker wait "$autoland") || fail "the autoland bot did not finish within $mission_timeout s"
 docker logs "$autoland" 2>&1 | tail -5 | sed 's/^/docker_mission: autoland: /'
