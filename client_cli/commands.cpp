@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "client_cli/base64.hpp"
+#include "protocol/base64.hpp"
 #include "client_cli/bot.hpp"
 #include "client_cli/bot_runner.hpp"
 #include "client_cli/csv.hpp"
@@ -81,7 +81,7 @@ std::pair<json, std::string> render_png(Client& client, const Invocation& inv, i
   for (int attempt = 1;; ++attempt) {
     try {
       json reply = client.request(render_message(inv));
-      const auto png = base64_decode(reply.value("png_base64", std::string{}));
+      const auto png = protocol::base64_decode(reply.value("png_base64", std::string{}));
       if (!png || !has_png_signature(*png))
         throw Refused("the server's render reply holds no PNG (png_base64 is not base64 of a PNG)");
       return {std::move(reply), *png};

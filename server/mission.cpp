@@ -81,6 +81,7 @@ Mission::Mission(std::string name, std::unique_ptr<World> world, scenario::Scena
   world_->update_telemetry();
   world_events_seen_ = world_->events().size();
   durations_ms_.reserve(kStatsWindow);
+  cpu_ms_.reserve(kStatsWindow);
   if (!options_.save_dir.empty()) std::filesystem::create_directories(options_.save_dir);
   publish(0);
   saver_ = std::thread([this] { saver_loop(); });
@@ -138,10 +139,12 @@ TickStats Mission::tick_stats(std::size_t window) const {
   std::vector<float> d, cpu;
   const std::size_t n = std::min(window, durations_ms_.size());
   d.reserve(n);
+  cpu.reserve(n);
+  // One past the newest entry, counted so that stepping back never goes below zero.
+  const std::size_t end = durations_ms_.size() < kStatsWindow ? durations_ms_.size() : durations_next_ + kStatsWindow;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t newest = durations_ms_.size() < kStatsWindow ? durations_ms_.size() : durations_next_ + kStatsWindow;
-    d.push_back(durations_ms_[(newest - 1 - i) % kStatsWindow]);
-    cpu.push_back(cpu_ms_[(newest - 1 - i) % kStatsWindow]);
+    d.push_back(durations_ms_[(end - 1 - i) % kStatsWindow]);
+    cpu.push_back(cpu_ms_[(end - 1 - i) % kStatsWindow]);
   }
   s.window = static_cast<std::int64_t>(d.size());
   if (!d.empty()) {
@@ -261,6 +264,7 @@ void Mission::publish(std::int64_t tick) {
   snap->tick = tick;
   snap->t_s = world_->mission_time_s();
   snap->mjd = world_->mjd();
+  snap->dt_s = world_->options().dt_s;
   snap->warp = warp_effective_;
   snap->warp_requested = warp_requested_;
   snap->paused = paused_;

@@ -72,6 +72,7 @@ struct MissionSnapshot {
   std::int64_t tick = 0;
   double t_s = 0.0;
   double mjd = 0.0;
+  double dt_s = 0.02;           // the world's physics step
   double warp = 1.0;            // effective
   double warp_requested = 1.0;
   bool paused = false;

@@ -50,7 +50,7 @@ void RenderGateway::request(const World& world, std::int64_t tick, const render:
       cached_tick_ = tick;
       cached_hud_for_ = hud_for;
     }
-    queued = service().submit(scene, job, [id, reply](render::RenderResult r) {
+    queued = svc.submit(scene, job, [id, reply](render::RenderResult r) {
       if (!r.ok) {
         reply(protocol::error_reply(id, protocol::ErrorCode::BadValue,
                                     "cannot draw that: " + r.error));

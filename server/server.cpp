@@ -176,14 +176,28 @@ void Server::broadcast(const std::string& mission, const json& message) {
     if (s->welcomed && s->mission == mission) s->send_line(line);
 }
 
+void Server::notify(const Mission& mission, const std::string& message, const json& extra) {
+  const auto snap = mission.snapshot();
+  json n = {{"type", "notice"}, {"message", message}, {"tick", snap->tick}, {"t", snap->t_s}};
+  n.update(extra);
+  broadcast(mission.name(), n);
+}
+
 // ---- fan-out ----------------------------------------------------------------------------
 
-json Server::state_message(const MissionSnapshot& snap, const Subscription& sub) const {
+json Server::owner_json(const std::string& mission, const std::string& vessel) const {
+  const std::string o = owner_of(mission, vessel);
+  return o.empty() ? json(nullptr) : json(o);
+}
+
+json Server::state_message(const std::string& mission, const MissionSnapshot& snap, const Subscription& sub) const {
   json vessels = json::array();
   for (const auto& v : snap.vessels) {
     if (!sub.all_vessels && std::find(sub.vessels.begin(), sub.vessels.end(), v.name) == sub.vessels.end())
       continue;
     json record = v;
+    // Owners live here, on the io thread, not in the world's snapshot.
+    record["owner"] = owner_json(mission, v.name);
     if (!sub.fields.empty()) {
       json filtered = {{"name", v.name}};
       for (const auto& f : sub.fields)
@@ -220,13 +234,7 @@ void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
       if (now >= sub.next_due) {
         auto& line = encoded[sub.cache_key];
         if (!line) {
-          json msg = state_message(*snap, sub);
-          for (auto& v : msg["vessels"])
-            if (sub.fields.empty() || std::find(sub.fields.begin(), sub.fields.end(), "owner") != sub.fields.end()) {
-              const std::string o = owner_of(mission, v["name"].get<std::string>());
-              v["owner"] = o.empty() ? json(nullptr) : json(o);
-            }
-          line = std::make_shared<const std::string>(protocol::to_line(msg));
+          line = std::make_shared<const std::string>(protocol::to_line(state_message(mission, *snap, sub)));
         }
         s->send_state(line);
         const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sub.rate_hz));
@@ -350,7 +358,8 @@ void Server::require_commander(const Session& s, const std::string& vessel) {
 
 void Server::release_claims(const std::string& token, const std::string& mission, std::string_view event) {
   auto& claims = claims_[mission];
-  const auto snap = find_mission(mission) ? find_mission(mission)->snapshot() : nullptr;
+  const Mission* m = find_mission(mission);
+  const auto snap = m ? m->snapshot() : nullptr;
   const std::string owner = owner_names_.count(token) ? owner_names_[token] : std::string("?");
   for (auto it = claims.begin(); it != claims.end();) {
     if (it->second != token) {
@@ -385,8 +394,7 @@ void Server::count_warp_votes(const std::string& mission) {
   m->submit({[factor](MissionControl& c) { c.set_warp(factor); }});
   for (auto& [serial, s] : sessions_)
     if (s->mission == mission) s->warp_vote.reset();
-  broadcast(mission, {{"type", "notice"}, {"message", "every pilot voted: warp " + json(factor).dump()},
-                      {"warp", factor}, {"tick", m->snapshot()->tick}, {"t", m->snapshot()->t_s}});
+  notify(*m, "every pilot voted: warp " + json(factor).dump(), {{"warp", factor}});
 }
 
 }  // namespace drm1::server

@@ -84,6 +84,11 @@ class Server {
   void housekeeping();
   void fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap);
   void broadcast(const std::string& mission, const nlohmann::json& message);
+  /// A `notice` to everyone in the mission, stamped with its newest tick; `extra` adds fields.
+  void notify(const Mission& mission, const std::string& message,
+              const nlohmann::json& extra = nlohmann::json::object());
+  /// pause and resume: the admin's, applied at the next tick, announced to the mission.
+  void set_paused(Session& s, const nlohmann::json& id, bool paused);
   /// Routes a reply from the tick thread back to a session on the io thread.
   std::function<void(nlohmann::json)> replier(Session& s);
 
@@ -122,7 +127,10 @@ class Server {
   std::string owner_of(const std::string& mission, const std::string& vessel) const;
   void release_claims(const std::string& session_token, const std::string& mission, std::string_view event);
   void count_warp_votes(const std::string& mission);
-  nlohmann::json state_message(const MissionSnapshot& snap, const Subscription& sub) const;
+  /// A `state` body for `sub`: the vessels and fields asked for, with their owners.
+  nlohmann::json state_message(const std::string& mission, const MissionSnapshot& snap, const Subscription& sub) const;
+  /// A vessel's owner's name, or null.
+  nlohmann::json owner_json(const std::string& mission, const std::string& vessel) const;
 
   asio::io_context& io_;
   ServerOptions options_;

@@ -163,7 +163,7 @@ void Server::on_hello(Session& s, const json& m, const json& id) {
   json w = {{"type", "welcome"}, {"protocol", protocol::kProtocolVersion}, {"server", kServerVersion},
             {"session", session_token}, {"role", to_string(role)}, {"mission", mission_name},
             {"tick", snap->tick}, {"t", snap->t_s}, {"mjd", snap->mjd},
-            {"tick_hz", mission->options().tick_hz}, {"dt_s", 0.02}, {"vessels", std::move(vessels)},
+            {"tick_hz", mission->options().tick_hz}, {"dt_s", snap->dt_s}, {"vessels", std::move(vessels)},
             {"claims", std::move(claims)}};
   if (!id.is_null()) w["id"] = id;
   s.send(w);
@@ -194,9 +194,8 @@ void Server::on_list(Session& s, const json&, const json& id) {
   const auto snap = snapshot_of(s);
   json vessels = json::array();
   for (const auto& v : snap->vessels) {
-    const std::string owner = owner_of(s.mission, v.name);
     vessels.push_back({{"name", v.name}, {"class", v.class_name}, {"status", v.status},
-                       {"owner", owner.empty() ? json(nullptr) : json(owner)}});
+                       {"owner", owner_json(s.mission, v.name)}});
   }
   json bases = json::array();
   for (const auto& site : mars::known_sites())
@@ -334,12 +333,7 @@ void Server::on_unsubscribe(Session& s, const json&, const json& id) {
 void Server::on_snapshot(Session& s, const json& m, const json& id) {
   const auto snap = snapshot_of(s);
   const Subscription sel = read_selection(m, *snap, false);
-  json body = state_message(*snap, sel);
-  for (auto& v : body["vessels"])
-    if (sel.fields.empty() || std::find(sel.fields.begin(), sel.fields.end(), "owner") != sel.fields.end()) {
-      const std::string o = owner_of(s.mission, v["name"].get<std::string>());
-      v["owner"] = o.empty() ? json(nullptr) : json(o);
-    }
+  json body = state_message(s.mission, *snap, sel);
   body["type"] = "ok";
   if (!id.is_null()) body["id"] = id;
   s.send(body);
@@ -397,8 +391,7 @@ void Server::on_warp(Session& s, const json& m, const json& id) {
     mission.submit({[factor](MissionControl& c) { c.set_warp(factor); }});
     r["effective"] = mission.snapshot()->warp;
     s.send(r);
-    broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " set warp " + json(factor).dump()}, {"warp", factor},
-                          {"tick", mission.snapshot()->tick}, {"t", mission.snapshot()->t_s}});
+    notify(mission, s.name + " set warp " + json(factor).dump(), {{"warp", factor}});
     return;
   }
   if (!options_.warp_vote || s.role != Role::Pilot)
@@ -418,27 +411,19 @@ void Server::on_warp(Session& s, const json& m, const json& id) {
   count_warp_votes(s.mission);
 }
 
-void Server::on_pause(Session& s, const json&, const json& id) {
-  require_admin(s, "pause");
+void Server::set_paused(Session& s, const json& id, bool paused) {
+  require_admin(s, paused ? "pause" : "resume");
   Mission& mission = mission_of(s);
   json r = protocol::ok_reply(id);
-  r["tick"] = mission.submit({[](MissionControl& c) { c.set_paused(true); }});
-  r["paused"] = true;
+  r["tick"] = mission.submit({[paused](MissionControl& c) { c.set_paused(paused); }});
+  r["paused"] = paused;
   s.send(r);
-  broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " paused the mission"}, {"paused", true},
-                        {"tick", mission.snapshot()->tick}, {"t", mission.snapshot()->t_s}});
+  notify(mission, s.name + (paused ? " paused the mission" : " resumed the mission"), {{"paused", paused}});
 }
 
-void Server::on_resume(Session& s, const json&, const json& id) {
-  require_admin(s, "resume");
-  Mission& mission = mission_of(s);
-  json r = protocol::ok_reply(id);
-  r["tick"] = mission.submit({[](MissionControl& c) { c.set_paused(false); }});
-  r["paused"] = false;
-  s.send(r);
-  broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " resumed the mission"}, {"paused", false},
-                        {"tick", mission.snapshot()->tick}, {"t", mission.snapshot()->t_s}});
-}
+void Server::on_pause(Session& s, const json&, const json& id) { set_paused(s, id, true); }
+
+void Server::on_resume(Session& s, const json&, const json& id) { set_paused(s, id, false); }
 
 void Server::on_save(Session& s, const json& m, const json& id) {
   require_admin(s, "save");
@@ -485,8 +470,7 @@ void Server::on_load(Session& s, const json& m, const json& id) {
     c.replace_world(std::move(*shared_world), std::move(*shared_doc));
   }});
   s.send(r);
-  broadcast(s.mission, {{"type", "notice"}, {"message", s.name + " loaded save " + name}, {"tick", r["tick"]},
-                        {"t", mission.snapshot()->t_s}});
+  notify(mission, s.name + " loaded save " + name, {{"tick", r["tick"]}});
 }
 
 void Server::on_open(Session& s, const json& m, const json& id) {

@@ -2,14 +2,12 @@
 // the simulation thread pays for.
 #include <benchmark/benchmark.h>
 
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 #include "render/capture_scene.hpp"
 #include "render/png.hpp"
 #include "render/renderer.hpp"
-#include "world/scenario/scenario_world.hpp"
+#include "tests/render/render_fixtures.hpp"
 #include "world/world.hpp"
 
 using namespace drm1;
@@ -17,21 +15,10 @@ using namespace drm1::render;
 
 namespace {
 
-constexpr const char* kLander = "cargo_lander1";
-
-std::unique_ptr<World> tutorial_until(std::string_view event) {
-  std::ifstream in(std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn");
-  std::stringstream s;
-  s << in.rdbuf();
-  auto w = scenario::load_world(s.str(), "deorbit-autopilot.scn");
-  w->press_key(kLander, {"q"});
-  w->press_key(kLander, {"u"});
-  for (int i = 0; i < 20000; ++i) {
-    for (const auto& e : w->events())
-      if (e.vessel == kLander && e.event == event) return w;
-    w->advance(1.0);
-  }
-  return w;
+// The tests' flight to a phase of the tutorial: the bench draws the scenes the tests check.
+using testing::kLander;
+std::unique_ptr<World> tutorial_until(const std::string& event) {
+  return testing::tutorial_until([&](const World& w) { return testing::has_event(w, event); });
 }
 
 // The touchdown at the base: terrain to the horizon, the outpost, the lander and its parts.

@@ -1,9 +1,9 @@
 // Base64 decoding: RFC 4648's test vectors, whitespace, padding and refusals.
 #include <gtest/gtest.h>
 
-#include "client_cli/base64.hpp"
+#include "protocol/base64.hpp"
 
-using drm1::client::base64_decode;
+using drm1::protocol::base64_decode;
 
 TEST(Base64, DecodesTheRfcVectors) {
   EXPECT_EQ(base64_decode(""), "");

@@ -2,6 +2,7 @@
 // `busy` beyond the renderer's queue, and a burst that leaves the tick alone.
 #include <gtest/gtest.h>
 
+#include "protocol/base64.hpp"
 #include "render/png.hpp"
 #include "server_fixture.hpp"
 
@@ -10,28 +11,6 @@ namespace {
 
 using json = nlohmann::json;
 using namespace std::chrono_literals;
-
-std::vector<std::uint8_t> base64_decode(const std::string& text) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    return c == '+' ? 62 : (c == '/' ? 63 : -1);
-  };
-  std::vector<std::uint8_t> out;
-  int bits = 0, acc = 0;
-  for (char c : text) {
-    const int v = value(c);
-    if (v < 0) continue;
-    acc = (acc << 6) | v;
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out.push_back(static_cast<std::uint8_t>((acc >> bits) & 0xff));
-    }
-  }
-  return out;
-}
 
 TEST(ServerRender, AVesselPictureComesBackAsAPng) {
   TestServer server(test_options());
@@ -42,7 +21,9 @@ TEST(ServerRender, AVesselPictureComesBackAsAPng) {
   EXPECT_EQ(r["width"], 320);
   EXPECT_EQ(r["height"], 240);
   EXPECT_GT(r["tick"].get<std::int64_t>(), 0);
-  const auto png = base64_decode(r["png_base64"]);
+  const auto text = protocol::base64_decode(r["png_base64"].get<std::string>());
+  ASSERT_TRUE(text);
+  const std::vector<std::uint8_t> png(text->begin(), text->end());
   const render::Image img = render::decode_png(png);
   EXPECT_EQ(img.width, 320);
   EXPECT_EQ(img.height, 240);
