@@ -210,32 +210,53 @@ json Server::state_message(const std::string& mission, const MissionSnapshot& sn
           {"warp_requested", snap.warp_requested}, {"paused", snap.paused}, {"vessels", std::move(vessels)}};
 }
 
+/// One snapshot on its way to a mission's sessions, in slices by session serial.
+struct Server::FanOut {
+  std::shared_ptr<const MissionSnapshot> snap;
+  std::map<std::string, std::shared_ptr<const std::string>> encoded;  // by subscription
+  std::vector<std::shared_ptr<const std::string>> event_lines;        // events from oldest_unsent on
+  std::size_t oldest_unsent = 0;
+  std::uint64_t next_serial = 0;  // the first session not yet served
+};
+
 void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
-  const auto now = Clock::now();
+  auto f = std::make_shared<FanOut>();
   const std::string& mission = hub.mission->name();
   const auto& events = *snap->events;
-  std::map<std::string, std::shared_ptr<const std::string>> encoded;  // by subscription
-  std::vector<std::string> event_lines;
-  std::size_t oldest_unsent = events.size();
+  f->oldest_unsent = events.size();
   for (auto& [serial, s] : sessions_)
-    if (s->welcomed && s->mission == mission) oldest_unsent = std::min(oldest_unsent, s->events_sent);
-  for (std::size_t i = oldest_unsent; i < events.size(); ++i) {
+    if (s->welcomed && s->mission == mission) f->oldest_unsent = std::min(f->oldest_unsent, s->events_sent);
+  for (std::size_t i = f->oldest_unsent; i < events.size(); ++i) {
     const MissionEvent& e = events[i];
-    event_lines.push_back(protocol::to_line({{"type", "event"}, {"vessel", e.vessel}, {"event", e.event.event},
-                                             {"t", e.event.t_s}, {"tick", e.tick}, {"alt_m", e.event.alt_m},
-                                             {"agl_m", e.event.agl_m}, {"speed_mps", e.event.speed_mps}}));
+    f->event_lines.push_back(std::make_shared<const std::string>(protocol::to_line(
+        {{"type", "event"}, {"vessel", e.vessel}, {"event", e.event.event}, {"t", e.event.t_s}, {"tick", e.tick},
+         {"alt_m", e.event.alt_m}, {"agl_m", e.event.agl_m}, {"speed_mps", e.event.speed_mps}})));
   }
-  for (auto& [serial, s] : sessions_) {
+  f->snap = std::move(snap);
+  hub.fanning = f;  // an older fan-out still under way stops: this one reaches everyone
+  fan_out_slice(hub, f);
+}
+
+void Server::fan_out_slice(Hub& hub, const std::shared_ptr<FanOut>& f) {
+  // Sixteen sessions take some 0.2 ms to write; a command waits at most about that long.
+  constexpr int kSessionsPerSlice = 16;
+  const auto now = Clock::now();
+  const std::string& mission = hub.mission->name();
+  const auto& events = *f->snap->events;
+  int served = 0;
+  auto it = sessions_.lower_bound(f->next_serial);
+  for (; it != sessions_.end() && served < kSessionsPerSlice; ++it) {
+    const auto& s = it->second;
     if (!s->welcomed || s->mission != mission || !s->open()) continue;
-    for (std::size_t i = s->events_sent; i < events.size(); ++i) s->send_line(event_lines[i - oldest_unsent]);
-    s->events_sent = events.size();
+    ++served;
+    for (std::size_t i = std::max(s->events_sent, f->oldest_unsent); i < events.size(); ++i)
+      s->send_line(f->event_lines[i - f->oldest_unsent]);
+    s->events_sent = std::max(s->events_sent, events.size());
     if (s->subscription) {
       Subscription& sub = *s->subscription;
       if (now >= sub.next_due) {
-        auto& line = encoded[sub.cache_key];
-        if (!line) {
-          line = std::make_shared<const std::string>(protocol::to_line(state_message(mission, *snap, sub)));
-        }
+        auto& line = f->encoded[sub.cache_key];
+        if (!line) line = std::make_shared<const std::string>(protocol::to_line(state_message(mission, *f->snap, sub)));
         s->send_state(line);
         const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sub.rate_hz));
         sub.next_due += period;
@@ -244,6 +265,14 @@ void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
     }
     if (s->stalled(now)) s->drop("stalled: it stopped reading");
   }
+  if (it == sessions_.end()) {
+    if (hub.fanning == f) hub.fanning.reset();
+    return;
+  }
+  f->next_serial = it->first;
+  asio::post(io_, [this, &hub, f] {
+    if (hub.fanning == f) fan_out_slice(hub, f);
+  });
 }
 
 // ---- dispatch ---------------------------------------------------------------------------

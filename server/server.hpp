@@ -73,16 +73,21 @@ class Server {
 
  private:
   /// One mission and its link back to the io thread.
+  struct FanOut;
   struct Hub {
     std::unique_ptr<Mission> mission;
     std::mutex mutex;
     std::shared_ptr<const MissionSnapshot> pending;  // newest snapshot not yet fanned out
     bool posted = false;
+    std::shared_ptr<FanOut> fanning;  // the fan-out under way (io thread); a newer one replaces it
   };
 
   asio::awaitable<void> accept_loop();
   void housekeeping();
   void fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap);
+  /// Serves the next few sessions of a fan-out, then yields to the io loop so that commands
+  /// which arrived meanwhile are answered between slices, not after every socket is written.
+  void fan_out_slice(Hub& hub, const std::shared_ptr<FanOut>& f);
   void broadcast(const std::string& mission, const nlohmann::json& message);
   /// A `notice` to everyone in the mission, stamped with its newest tick; `extra` adds fields.
   void notify(const Mission& mission, const std::string& message,

@@ -1,6 +1,7 @@
 // One handler per client message type: validate everything first, then act. A handler that
 // throws ProtocolError has changed nothing.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -318,7 +319,12 @@ void Server::on_subscribe(Session& s, const json& m, const json& id) {
   Subscription sub = read_selection(m, *snap, true);
   const double asked = protocol::require_number(m, "rate", 0.1, 1000.0);
   sub.rate_hz = std::min(asked, mission_of(s).options().tick_hz);
-  sub.next_due = Clock::now();
+  // Spread subscribers over the period (a golden-ratio sequence by session): clients that
+  // subscribe together must not all fall due on one tick, which would write to every socket
+  // at once and hold back the commands that arrive meanwhile.
+  const double phase = std::fmod(static_cast<double>(s.serial()) * 0.6180339887498949, 1.0);
+  sub.next_due = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                    std::chrono::duration<double>(phase / sub.rate_hz));
   s.subscription = std::move(sub);
   json r = protocol::ok_reply(id);
   r["rate"] = s.subscription->rate_hz;

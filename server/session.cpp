@@ -2,6 +2,8 @@
 #include "server/session.hpp"
 
 #include <algorithm>
+#include <array>
+#include <span>
 
 #include "protocol/wire.hpp"
 #include "server/log.hpp"
@@ -34,6 +36,9 @@ Session::Session(tcp::socket socket, Server& server, std::uint64_t serial, Sessi
   const auto ep = socket_.remote_endpoint(ec);
   remote_ = ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
   socket_.set_option(tcp::no_delay(true), ec);
+  // Writes go straight from the io thread's handlers (a reply leaves as soon as it is made);
+  // a full send buffer must return at once, never block.
+  socket_.non_blocking(true, ec);
   if (limits_.send_buffer_bytes > 0) socket_.set_option(asio::socket_base::send_buffer_size(limits_.send_buffer_bytes), ec);
   wake_.expires_at(Clock::time_point::max());
 }
@@ -48,13 +53,15 @@ void Session::send(const nlohmann::json& message) { send_line(protocol::to_line(
 
 void Session::mark_busy_from_now() {
   // Time with nothing to write is not time stalled: the stall clock starts when data waits.
-  if (queue_.empty() && !pending_state_ && !writing_) last_progress_ = Clock::now();
+  if (queue_.empty() && !pending_state_) last_progress_ = Clock::now();
 }
 
-void Session::send_line(std::string line) {
+void Session::send_line(std::string line) { send_line(std::make_shared<const std::string>(std::move(line))); }
+
+void Session::send_line(std::shared_ptr<const std::string> line) {
   if (!open_ || closing_) return;
   mark_busy_from_now();
-  queued_bytes_ += line.size();
+  queued_bytes_ += line->size();
   queue_.push_back(std::move(line));
   if (queued_bytes_ > limits_.max_queue_bytes) {
     log(LogLevel::Warn, "client ", remote_, " (", name, "): write queue over ",
@@ -62,14 +69,62 @@ void Session::send_line(std::string line) {
     close_now();
     return;
   }
-  wake_writer();
+  write_soon();
 }
 
 void Session::send_state(std::shared_ptr<const std::string> line) {
   if (!open_ || closing_) return;
   mark_busy_from_now();
   pending_state_ = std::move(line);
-  wake_writer();
+  write_soon();
+}
+
+void Session::write_soon() {
+  // While blocked the writer owns the socket and the state slot keeps only the newest.
+  if (blocked_) return;
+  if (!flush()) wake_writer();
+}
+
+bool Session::flush() {
+  constexpr std::size_t kMaxBuffers = 32;
+  while (open_) {
+    if (pending_state_) {
+      // Committed from here on: part of it may be written, so it can no longer be replaced.
+      queued_bytes_ += pending_state_->size();
+      queue_.push_back(std::move(pending_state_));
+      pending_state_.reset();
+    }
+    if (queue_.empty()) return true;
+    std::array<asio::const_buffer, kMaxBuffers> buffers;
+    std::size_t count = 0;
+    for (const auto& line : queue_) {
+      if (count == kMaxBuffers) break;
+      buffers[count] = count == 0 ? asio::buffer(line->data() + front_written_, line->size() - front_written_)
+                                  : asio::buffer(*line);
+      ++count;
+    }
+    boost::system::error_code ec;
+    std::size_t n = socket_.write_some(std::span(buffers.data(), count), ec);
+    if (ec == asio::error::would_block || ec == asio::error::try_again) return false;
+    if (ec) {
+      close_now();
+      return true;
+    }
+    bytes_sent_ += n;
+    last_progress_ = Clock::now();
+    while (n > 0) {
+      const std::size_t left = queue_.front()->size() - front_written_;
+      if (n < left) {
+        front_written_ += n;
+        break;
+      }
+      n -= left;
+      queued_bytes_ -= queue_.front()->size();
+      queue_.pop_front();
+      front_written_ = 0;
+    }
+  }
+  return true;
 }
 
 void Session::disconnect(std::string_view reason, std::string_view message) {
@@ -97,7 +152,7 @@ void Session::finish() {
 }
 
 bool Session::stalled(Clock::time_point now) const {
-  const bool waiting = !queue_.empty() || pending_state_ || writing_;
+  const bool waiting = !queue_.empty() || pending_state_;
   return open_ && waiting &&
          std::chrono::duration<double>(now - last_progress_).count() > limits_.stall_timeout_s;
 }
@@ -111,6 +166,7 @@ void Session::close_now() {
   wake_.cancel();
   linger_.cancel();
   queue_.clear();
+  front_written_ = 0;
   queued_bytes_ = 0;
   pending_state_.reset();
 }
@@ -188,8 +244,9 @@ asio::awaitable<void> Session::reader() {
 }
 
 asio::awaitable<void> Session::writer() {
+  // Most lines leave from the handler that made them (write_soon); the writer takes over when
+  // the kernel's buffer is full, and closes the connection once a finish() has drained it.
   auto self = shared_from_this();
-  std::string batch;
   while (open_) {
     if (queue_.empty() && !pending_state_) {
       if (closing_) {
@@ -203,24 +260,12 @@ asio::awaitable<void> Session::writer() {
       co_await wake_.async_wait(asio::redirect_error(asio::use_awaitable, ec));
       continue;
     }
-    batch.clear();
-    // Everything queued goes in one write: fewer syscalls when a client has fallen behind.
-    while (!queue_.empty() && batch.size() < (256u << 10)) {
-      batch += queue_.front();
-      queued_bytes_ -= queue_.front().size();
-      queue_.pop_front();
-    }
-    if (pending_state_) {
-      batch += *pending_state_;
-      pending_state_.reset();
-    }
-    writing_ = true;
+    if (flush()) continue;
+    blocked_ = true;
     boost::system::error_code ec;
-    co_await asio::async_write(socket_, asio::buffer(batch), asio::redirect_error(asio::use_awaitable, ec));
-    writing_ = false;
+    co_await socket_.async_wait(tcp::socket::wait_write, asio::redirect_error(asio::use_awaitable, ec));
+    blocked_ = false;
     if (ec) break;
-    bytes_sent_ += batch.size();
-    last_progress_ = Clock::now();
   }
   close_now();
 }

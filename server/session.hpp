@@ -49,6 +49,8 @@ class Session : public std::enable_shared_from_this<Session> {
   /// Queues one message. Never blocks; a queue over its limit ends the connection.
   void send(const nlohmann::json& message);
   void send_line(std::string line);
+  /// The same line to many sessions (events in a fan-out) without a copy each.
+  void send_line(std::shared_ptr<const std::string> line);
   /// Replaces any state message not yet written (a slow reader gets the newest one only).
   void send_state(std::shared_ptr<const std::string> line);
   /// Sends a `disconnect` with `reason`, then closes once it is written (or at once if stalled).
@@ -84,6 +86,11 @@ class Session : public std::enable_shared_from_this<Session> {
   void finish();  // flush what is queued, then close
   void wake_writer();
   void mark_busy_from_now();
+  /// Writes what is queued now, without blocking. False when the socket would block (the
+  /// writer then waits until it can write again).
+  bool flush();
+  /// A message was queued: write it at once unless the socket is backed up.
+  void write_soon();
 
   tcp::socket socket_;
   Server& server_;
@@ -92,12 +99,13 @@ class Session : public std::enable_shared_from_this<Session> {
   std::string remote_;
   asio::steady_timer wake_;
   asio::steady_timer linger_;
-  std::deque<std::string> queue_;
+  std::deque<std::shared_ptr<const std::string>> queue_;  // committed lines, oldest first
+  std::size_t front_written_ = 0;  // bytes of queue_.front() already sent
   std::size_t queued_bytes_ = 0;
-  std::shared_ptr<const std::string> pending_state_;
+  std::shared_ptr<const std::string> pending_state_;  // not yet committed: a newer one replaces it
   bool open_ = true;
   bool closing_ = false;  // flush, then close
-  bool writing_ = false;
+  bool blocked_ = false;  // the kernel's send buffer is full; the writer waits for room
   bool peer_done_ = false;   // the peer closed its side (or the connection failed)
   bool write_done_ = false;  // everything was written and our side shut down
   std::chrono::steady_clock::time_point last_progress_;

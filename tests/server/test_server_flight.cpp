@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numeric>
+#include <vector>
 
 #include "server_fixture.hpp"
 
@@ -122,6 +124,44 @@ TEST(ServerFlight, SaveAndLoadStayInsideTheStateDirectory) {
   // Shutting down writes the autosave.
   EXPECT_TRUE(std::filesystem::exists(dir / "main" / "autosave.scn"));
   std::filesystem::remove_all(dir);
+}
+
+TEST(ServerFlight, ASlowReaderGetsWholeLinesInOrderAndOnlyTheNewestStates) {
+  // Tiny buffers at both ends and a reader that takes one line every 40 ms: the server's writes
+  // are partial and often blocked. Replies must arrive whole and in order, and the state stream
+  // must skip to the newest snapshot instead of queueing every tick.
+  auto options = test_options();
+  options.limits.send_buffer_bytes = 4096;
+  TestServer server(options);
+  LineClient slow(server.port(), 4096);
+  slow.hello("slow", {{"role", "observer"}});
+  slow.send({{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", 50}, {"id", "sub"}});
+  for (int i = 1; i <= 20; ++i) slow.send({{"type", "help"}, {"vessel", "cargo_lander1"}, {"id", i}});
+  std::vector<int> ids;
+  std::vector<std::int64_t> ticks;
+  const auto take = [&](const json& m) {
+    if (m["type"] == "state") ticks.push_back(m["tick"].get<std::int64_t>());
+    if (m["type"] == "ok" && m["id"].is_number_integer()) ids.push_back(m["id"].get<int>());
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 2s) {
+    if (auto m = slow.next(100ms)) take(*m);
+    std::this_thread::sleep_for(40ms);
+  }
+  const std::size_t slow_states = ticks.size();
+  while (ids.size() < 20)
+    if (auto m = slow.next(2s)) take(*m);
+    else break;
+  std::vector<int> expected(20);
+  std::iota(expected.begin(), expected.end(), 1);
+  EXPECT_EQ(ids, expected);
+  for (std::size_t i = 1; i < ticks.size(); ++i) EXPECT_GT(ticks[i], ticks[i - 1]);
+  ASSERT_GE(ticks.size(), 2u);
+  // Two seconds at 50 Hz is 100 ticks; the reader took far fewer lines than that, so states
+  // were skipped, and those it got span most of the time (the kernel's buffers hold a few old ones).
+  EXPECT_LT(slow_states, 50u);
+  EXPECT_GT(ticks.back() - ticks.front(), 40);
+  EXPECT_EQ(slow.request({{"type", "ping"}})["type"], "pong");
 }
 
 TEST(ServerFlight, AClientThatNeverReadsDoesNotSlowTheTick) {

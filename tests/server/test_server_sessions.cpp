@@ -2,6 +2,10 @@
 // keys stamped with the tick they apply at, resume after a disconnect.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <memory>
+#include <vector>
+
 #include "server_fixture.hpp"
 
 namespace drm1::test {
@@ -194,6 +198,32 @@ TEST(ServerSessions, SubscribersGetStateAtTheirRateWithTheFieldsTheyAsked) {
   EXPECT_GE(states, 15);  // 10 Hz for 2 s
   EXPECT_LE(states, 25);
   EXPECT_EQ(c.request({{"type", "unsubscribe"}})["type"], "ok");
+}
+
+TEST(ServerSessions, SubscribersAtOneRateAreSpreadOverTheTicks) {
+  // Ten clients subscribe at once at 10 Hz (a state every fifth tick at 50 Hz). Sent on the
+  // same ticks, each tick would write to all ten sockets together and hold back commands.
+  TestServer server(test_options());
+  std::vector<std::unique_ptr<LineClient>> clients;
+  for (int i = 0; i < 10; ++i) {
+    clients.push_back(std::make_unique<LineClient>(server.port()));
+    clients.back()->hello("sub" + std::to_string(i), {{"role", "observer"}});
+  }
+  for (auto& c : clients)
+    ASSERT_EQ(c->request({{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", 10}, {"fields", {"alt_m"}}})["type"], "ok");
+  std::map<std::int64_t, int> clients_per_tick;
+  for (auto& c : clients) {
+    for (int got = 0; got < 6;) {
+      auto m = c->next(2s);
+      ASSERT_TRUE(m);
+      if ((*m)["type"] != "state") continue;
+      ++got;
+      ++clients_per_tick[(*m)["tick"].get<std::int64_t>()];
+    }
+  }
+  int busiest = 0;
+  for (const auto& [tick, n] : clients_per_tick) busiest = std::max(busiest, n);
+  EXPECT_LE(busiest, 4) << "states on " << clients_per_tick.size() << " distinct ticks";
 }
 
 TEST(ServerSessions, HudAndHelpDescribeTheLander) {
