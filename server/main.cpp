@@ -1,4 +1,5 @@
 // drm1-server: one program, subcommands. `run` steps a scenario headless and reports.
+#include <algorithm>
 #include <cctype>
 #include <iostream>
 #include <string>
@@ -31,7 +32,8 @@ constexpr const char* kUsage =
     "  run --scenario FILE [--until SECONDS|landed] [--key VESSEL:KEY[@SIMTIME]]...\n"
     "      [--seed N] [--report FILE.json]   step a scenario headless, as fast as possible\n"
     "  montecarlo --scenario FILE --vessel NAME --runs N [--seed S] [--threads T]\n"
-    "      --report FILE.json [--plot FILE.png]   N dispersed landings in parallel\n"
+    "      --report FILE.json [--plot FILE.png] [--disperse LIST] [--first-run K]\n"
+    "                                         N dispersed landings in parallel\n"
     "  help                                   this text\n";
 
 int run_command(const std::vector<std::string>& args) {
@@ -101,14 +103,17 @@ int run_command(const std::vector<std::string>& args) {
 int montecarlo_command(const std::vector<std::string>& args) {
   po::options_description desc("drm1-server montecarlo");
   drm1::server::MonteCarloOptions opts;
-  std::string report_path, plot_path;
+  std::string report_path, plot_path, disperse;
   desc.add_options()("scenario", po::value(&opts.scenario_path)->required(), "scenario file")(
       "vessel", po::value(&opts.vessel)->required(), "the lander to fly")(
       "runs", po::value(&opts.runs)->required(), "number of dispersed runs")(
       "seed", po::value(&opts.seed)->default_value(1), "master seed")(
+      "first-run", po::value(&opts.first_run)->default_value(0), "number of the first run (to fly run K again: --first-run K --runs 1)")(
       "threads", po::value(&opts.threads)->default_value(0), "worker threads (0: all cores)")(
       "report", po::value(&report_path)->required(), "JSON report file")(
-      "plot", po::value(&plot_path), "PNG plot of the touchdown points");
+      "plot", po::value(&plot_path), "PNG plot of the touchdown points")(
+      "disperse", po::value(&disperse),
+      "comma-separated dispersions to apply (density,wind,lift,drag,chute,mass,fpa,thrust,isp, or none); default all");
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(args).options(desc).run(), vm);
@@ -117,9 +122,22 @@ int montecarlo_command(const std::vector<std::string>& args) {
     std::cerr << "drm1-server montecarlo: " << e.what() << "\n" << desc;
     return 2;
   }
-  if (opts.runs < 1 || opts.runs > 1000000 || opts.threads < 0 || opts.threads > 1024) {
-    std::cerr << "drm1-server montecarlo: --runs must be 1..1000000 and --threads 0..1024\n";
+  if (opts.runs < 1 || opts.runs > 1000000 || opts.threads < 0 || opts.threads > 1024 || opts.first_run < 0 ||
+      opts.first_run > 1000000000) {
+    std::cerr << "drm1-server montecarlo: --runs must be 1..1000000, --threads 0..1024 and --first-run 0..1e9\n";
     return 2;
+  }
+  for (std::size_t at = 0; !disperse.empty() && at <= disperse.size();) {
+    const std::size_t comma = std::min(disperse.find(',', at), disperse.size());
+    const std::string name = disperse.substr(at, comma - at);
+    const auto& known = drm1::server::dispersion_names();
+    if (name != "none" && std::find(known.begin(), known.end(), name) == known.end()) {
+      std::cerr << "drm1-server montecarlo: --disperse: unknown dispersion '" << name
+                << "' (density, wind, lift, drag, chute, mass, fpa, thrust, isp)\n";
+      return 2;
+    }
+    opts.dispersions.push_back(name);
+    at = comma + 1;
   }
   const bool tty = isatty(STDERR_FILENO) != 0;
   auto progress = [&](int done, int total) {

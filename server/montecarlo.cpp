@@ -15,6 +15,8 @@
 #include "server/runner.hpp"
 #include "world/mars/constants.hpp"
 #include "world/scenario/scenario_world.hpp"
+#include "world/gnc/edl_autopilot.hpp"
+#include "world/gnc/entry_predictor.hpp"
 #include "world/vessels/drm1_lander.hpp"
 
 namespace drm1::server {
@@ -47,40 +49,57 @@ void tilt_flight_path(Vessel& v, double dgamma) {
 
 }  // namespace
 
+const std::vector<std::string>& dispersion_names() {
+  static const std::vector<std::string> names = {"density", "wind", "lift", "drag", "chute",
+                                                 "mass", "fpa", "thrust", "isp"};
+  return names;
+}
+
 MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::string& scenario_text, int run) {
   MonteCarloSample out;
   out.run = run;
   out.seed = mix(options.seed, static_cast<std::uint64_t>(run));
   std::mt19937_64 rng(out.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
-  auto three_sigma = [&](double bound) { return std::clamp(n01(rng), -3.0, 3.0) * bound / 3.0; };
+  auto applies = [&](const char* name) {
+    return options.dispersions.empty() ||
+           std::find(options.dispersions.begin(), options.dispersions.end(), name) != options.dispersions.end();
+  };
+  // Drawn whether applied or not, so that a run's other numbers stay the same.
+  auto three_sigma = [&](double bound, const char* name) {
+    const double x = std::clamp(n01(rng), -3.0, 3.0) * bound / 3.0;
+    return applies(name) ? x : 0.0;
+  };
 
   WorldOptions wopts;
   wopts.seed = out.seed;
-  out.density_scale = 1.0 + three_sigma(0.20);
+  out.density_scale = 1.0 + three_sigma(0.20, "density");
   wopts.atmosphere.density_scale = out.density_scale;
   wopts.atmosphere.seed = out.seed;
-  wopts.atmosphere.noise_sigma = 0.03;
+  wopts.atmosphere.noise_sigma = applies("density") ? 0.03 : 0.0;
   wopts.atmosphere.noise_correlation_m = 5000.0;
   auto world = scenario::load_world(scenario_text, options.scenario_path, wopts);
-  auto wind = std::make_unique<mars::DispersedLowWind>(out.seed, 30.0, 10000.0);
-  out.wind_mps = wind->surface_speed_mps();
-  world->set_wind(std::move(wind));
+  if (applies("wind")) {
+    auto wind = std::make_unique<mars::DispersedLowWind>(out.seed, 30.0, 10000.0);
+    out.wind_mps = wind->surface_speed_mps();
+    world->set_wind(std::move(wind));
+  }
 
   auto* lander = dynamic_cast<Drm1Lander*>(world->find_vessel(options.vessel));
   if (!lander) throw std::runtime_error("montecarlo: '" + options.vessel + "' is not a DRM1 lander in the scenario");
   VehicleDispersion d;
-  d.lift_scale = out.lift_scale = 1.0 + three_sigma(0.10);
-  d.drag_scale = out.drag_scale = 1.0 + three_sigma(0.10);
-  d.chute_drag_scale = out.chute_scale = 1.0 + three_sigma(0.10);
-  d.mass_scale = out.mass_scale = 1.0 + three_sigma(0.02);
-  d.thrust_scale = out.thrust_scale = 1.0 + three_sigma(0.03);
-  d.isp_scale = out.isp_scale = 1.0 + three_sigma(0.01);
-  out.fpa_offset_deg = three_sigma(0.25);
+  d.lift_scale = out.lift_scale = 1.0 + three_sigma(0.10, "lift");
+  d.drag_scale = out.drag_scale = 1.0 + three_sigma(0.10, "drag");
+  d.chute_drag_scale = out.chute_scale = 1.0 + three_sigma(0.10, "chute");
+  d.mass_scale = out.mass_scale = 1.0 + three_sigma(0.02, "mass");
+  d.thrust_scale = out.thrust_scale = 1.0 + three_sigma(0.03, "thrust");
+  d.isp_scale = out.isp_scale = 1.0 + three_sigma(0.01, "isp");
+  out.fpa_offset_deg = three_sigma(0.25, "fpa");
   lander->apply_dispersion(d);
 
   for (const auto& k : options.keys) world->press_key(options.vessel, {k});
   bool fpa_applied = false;
+  std::optional<mars::Geo> approach_from;  // where the guided entry began
   while (world->mission_time_s() < options.max_mission_time_s && !lander->landed() && !lander->crashed()) {
     world->advance(lander->telemetry().geo.alt_m < 130e3 ? 1.0 : 10.0);
     if (!fpa_applied) {
@@ -90,7 +109,17 @@ MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::stri
           fpa_applied = true;
         }
     }
+    if (!approach_from && lander->autopilot().phase() == EdlAutopilot::Phase::GuidedEntry)
+      approach_from = lander->telemetry().geo;
   }
+  if (const auto& rg = lander->release_geo(); rg && approach_from) {
+    if (auto t = lander->ground_target(*world)) {
+      const RangeSplit split = split_range(*approach_from, *t, *rg);
+      out.release_downrange_m = split.downrange_m;
+      out.release_crossrange_m = split.crossrange_m;
+    }
+  }
+  out.chute_agl_m = lander->autopilot().chute_agl_m();
   out.landed = lander->landed() && !lander->crashed();
   out.crashed = lander->crashed();
   out.peak_g = lander->telemetry().peak_g;
@@ -124,7 +153,7 @@ MonteCarloResult run_montecarlo(const MonteCarloOptions& options, const std::fun
   auto worker = [&] {
     for (int i = next++; i < options.runs; i = next++) {
       try {
-        result.samples[static_cast<std::size_t>(i)] = fly_dispersed(options, text, i);
+        result.samples[static_cast<std::size_t>(i)] = fly_dispersed(options, text, options.first_run + i);
       } catch (...) {
         std::lock_guard lock(progress_mutex);
         if (!failure) failure = std::current_exception();
@@ -171,6 +200,8 @@ nlohmann::json montecarlo_report(const MonteCarloOptions& options, const MonteCa
                        {"touchdown_miss_m", std::isnan(s.touchdown_miss_m) ? nlohmann::json() : nlohmann::json(s.touchdown_miss_m)},
                        {"touchdown_east_m", s.touchdown_east_m}, {"touchdown_north_m", s.touchdown_north_m},
                        {"release_miss_m", std::isnan(s.release_miss_m) ? nlohmann::json() : nlohmann::json(s.release_miss_m)},
+                       {"release_downrange_m", s.release_downrange_m}, {"release_crossrange_m", s.release_crossrange_m},
+                       {"chute_agl_m", s.chute_agl_m},
                        {"peak_g", s.peak_g}, {"touchdown_v_vertical_mps", s.touchdown_v_vertical_mps},
                        {"touchdown_v_horizontal_mps", s.touchdown_v_horizontal_mps},
                        {"propellant_left_kg", s.propellant_left_kg},
@@ -181,6 +212,7 @@ nlohmann::json montecarlo_report(const MonteCarloOptions& options, const MonteCa
                                         {"surface_wind_mps", s.wind_mps}}}});
   return {{"scenario", options.scenario_path},
           {"vessel", options.vessel},
+          {"dispersions", options.dispersions.empty() ? dispersion_names() : options.dispersions},
           {"seed", options.seed},
           {"runs", static_cast<int>(result.samples.size())},
           {"landed", landed},

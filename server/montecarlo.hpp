@@ -15,12 +15,21 @@ struct MonteCarloOptions {
   std::string scenario_path;
   std::string vessel;
   int runs = 100;
+  /// The first run's number: runs first_run .. first_run + runs - 1 fly exactly as they do in a
+  /// Monte Carlo from 0 with the same seed (to fly one run of a report again).
+  int first_run = 0;
   std::uint64_t seed = 1;
   int threads = 0;  // 0: every core
   /// The keys each run presses at mission time 0 (the manual's q then u).
   std::vector<std::string> keys = {"q", "u"};
   double max_mission_time_s = 2 * 88775.244;
+  /// Which dispersions to apply (names in dispersion_names()); empty: all of them. Every run
+  /// draws all of them either way, so a run's numbers do not depend on this choice.
+  std::vector<std::string> dispersions;
 };
+
+/// density, wind, lift, drag, chute, mass, fpa, thrust, isp.
+const std::vector<std::string>& dispersion_names();
 
 /// One dispersed landing.
 struct MonteCarloSample {
@@ -32,6 +41,11 @@ struct MonteCarloSample {
   double touchdown_east_m = 0.0;   // where it came down relative to the target
   double touchdown_north_m = 0.0;
   double release_miss_m = 0.0;
+  /// The release point against the target: downrange along the approach (the great circle
+  /// from the trim-release point to the target, + = long) and crossrange (+ = right).
+  double release_downrange_m = 0.0;
+  double release_crossrange_m = 0.0;
+  double chute_agl_m = 0.0;  // where the parachutes were opened, height above the target
   double peak_g = 0.0;
   double touchdown_v_vertical_mps = 0.0;
   double touchdown_v_horizontal_mps = 0.0;

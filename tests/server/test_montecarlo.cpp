@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -55,4 +56,36 @@ TEST(MonteCarlo, SameSeedSameRun) {
   EXPECT_EQ(a.density_scale, b.density_scale);
   const auto c = drm1::server::fly_dispersed(o, text, 6);
   EXPECT_NE(a.density_scale, c.density_scale);
+}
+
+TEST(MonteCarlo, ChosenDispersionsAndOneRunFlownAgain) {
+  drm1::server::MonteCarloOptions o;
+  o.scenario_path = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
+  o.vessel = "cargo_lander1";
+  o.seed = 3;
+  o.runs = 1;
+  // Only the chute drag dispersed: the other numbers stay nominal, the chute's is the one a
+  // full Monte Carlo draws for the same run, and the release point moves.
+  o.dispersions = {"chute"};
+  o.first_run = 5;
+  const auto only_chute = drm1::server::run_montecarlo(o).samples.at(0);
+  o.dispersions = {"none"};
+  const auto none = drm1::server::run_montecarlo(o).samples.at(0);
+  o.dispersions = {};
+  const auto all = drm1::server::run_montecarlo(o).samples.at(0);
+  EXPECT_EQ(only_chute.run, 5);
+  EXPECT_EQ(only_chute.density_scale, 1.0);
+  EXPECT_EQ(only_chute.wind_mps, 0.0);
+  EXPECT_EQ(only_chute.chute_scale, all.chute_scale);
+  EXPECT_NE(only_chute.chute_scale, 1.0);
+  EXPECT_EQ(none.chute_scale, 1.0);
+  EXPECT_NE(only_chute.release_downrange_m, none.release_downrange_m);
+  // The release splits into downrange and crossrange that make up its miss.
+  EXPECT_NEAR(std::hypot(all.release_downrange_m, all.release_crossrange_m), all.release_miss_m,
+              0.02 * all.release_miss_m + 5.0);
+  EXPECT_GT(all.chute_agl_m, 5000.0);
+  // --first-run K --runs 1 flies run K exactly as the whole Monte Carlo does.
+  const auto again = drm1::server::fly_dispersed(o, drm1::server::read_text_file(o.scenario_path), 5);
+  EXPECT_EQ(again.touchdown_miss_m, all.touchdown_miss_m);
+  EXPECT_EQ(again.release_miss_m, all.release_miss_m);
 }

@@ -116,6 +116,8 @@ class Drm1Lander : public Vessel {
 
   // ---- what the run report adds for a lander -----------------------------------------------
   std::optional<double> release_miss_m() const { return release_miss_m_; }
+  /// Where the lander was released (longitude, latitude, altitude).
+  const std::optional<mars::Geo>& release_geo() const { return release_geo_; }
   const std::optional<TouchdownRecord>& touchdown_record() const { return touchdown_; }
 
   void set_class_caps() override;
@@ -174,6 +176,7 @@ class Drm1Lander : public Vessel {
   ArrowFunction arrow_function_ = ArrowFunction::Camera;
   char hud_page_ = 0;
   std::optional<double> release_miss_m_;
+  std::optional<mars::Geo> release_geo_;
   std::optional<TouchdownRecord> touchdown_;
   VehicleDispersion dispersion_;
 };

@@ -261,6 +261,7 @@ KeyResult Drm1Lander::release_lander(StepContext& ctx) {
   if (auto t = ground_target(ctx.world)) {
     const mars::Geo& g = telemetry().geo;
     release_miss_m_ = mars::surface_distance_m(g.lon_rad, g.lat_rad, t->lon_rad, t->lat_rad);
+    release_geo_ = g;
   }
   ctx.world.emit_event(*this, "lander_release");
   return KeyResult::ok("lander released");
