@@ -42,6 +42,21 @@ void Mesh::add_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c) {
   indices.insert(indices.end(), {a, b, c});
 }
 
+void Mesh::add_ring_strip(std::uint32_t first, int rings, int segments) {
+  const auto seg = static_cast<std::uint32_t>(segments);
+  for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(rings); ++i)
+    for (std::uint32_t k = 0; k < seg; ++k) {
+      const std::uint32_t a = first + i * seg + k, b = first + i * seg + (k + 1) % seg;
+      add_triangle(a, b, a + seg);
+      add_triangle(b, b + seg, a + seg);
+    }
+}
+
+void Mesh::add_fan(std::uint32_t centre, std::uint32_t first, int segments) {
+  const auto seg = static_cast<std::uint32_t>(segments);
+  for (std::uint32_t k = 0; k < seg; ++k) add_triangle(centre, first + k, first + (k + 1) % seg);
+}
+
 void Mesh::append(const Mesh& other) {
   const auto base = static_cast<std::uint32_t>(vertices.size());
   vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
@@ -82,7 +97,7 @@ void Shapes::frustum(const Vec3& a0, const Vec3& b0, double ra, double rb, const
       const double t = kTwoPi * k / segments;
       mesh_.add_vertex(centre + r * (std::cos(t) * e1 + std::sin(t) * e2), n, c, emissive);
     }
-    for (std::uint32_t k = 0; k < seg; ++k) mesh_.add_triangle(ci, ring + k, ring + (k + 1) % seg);
+    mesh_.add_fan(ci, ring, segments);
   }
 }
 
@@ -100,13 +115,7 @@ void Shapes::ellipsoid(const Vec3& centre, const Vec3& radii, const Rgb& c, int 
       mesh_.add_vertex(to_owner(p), dir_to_owner(n), c, emissive);
     }
   }
-  const auto seg = static_cast<std::uint32_t>(segments);
-  for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(rings); ++i)
-    for (std::uint32_t k = 0; k < seg; ++k) {
-      const std::uint32_t a = first + i * seg + k, b = first + i * seg + (k + 1) % seg;
-      mesh_.add_triangle(a, b, a + seg);
-      mesh_.add_triangle(b, b + seg, a + seg);
-    }
+  mesh_.add_ring_strip(first, rings, segments);
 }
 
 void Shapes::box(const Vec3& centre, const Vec3& half, const Rgb& c) {
@@ -201,17 +210,11 @@ void Shapes::plume(const Vec3& base0, const Vec3& dir0, double length, double r0
       mesh_.add_vertex(base + u * (length * t) + r * radial, radial, c, 1.0);
     }
   }
-  const auto seg = static_cast<std::uint32_t>(segments);
-  for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(kRows); ++i)
-    for (std::uint32_t s = 0; s < seg; ++s) {
-      const std::uint32_t a = first + i * seg + s, b = first + i * seg + (s + 1) % seg;
-      mesh_.add_triangle(a, b, a + seg);
-      mesh_.add_triangle(b, b + seg, a + seg);
-    }
+  mesh_.add_ring_strip(first, kRows, segments);
   // A disc across the nozzle exit so the plume reads as solid looking up its axis.
   const std::uint32_t ci = mesh_.add_vertex(base, -u, {colour.r * intensity, colour.g * intensity,
                                                        colour.b * intensity}, 1.0);
-  for (std::uint32_t s = 0; s < seg; ++s) mesh_.add_triangle(ci, first + s, first + (s + 1) % seg);
+  mesh_.add_fan(ci, first, segments);
 }
 
 void Shapes::shock(const Vec3& apex0, const Vec3& dir0, double length, double r, const Rgb& colour,
@@ -234,14 +237,8 @@ void Shapes::shock(const Vec3& apex0, const Vec3& dir0, double length, double r,
       mesh_.add_vertex(apex + u * (length * t) + r * std::sqrt(t) * radial, radial, c, 1.0);
     }
   }
-  const auto seg = static_cast<std::uint32_t>(segments);
-  for (std::uint32_t s = 0; s < seg; ++s) mesh_.add_triangle(tip, first + s, first + (s + 1) % seg);
-  for (std::uint32_t i = 0; i + 1 < static_cast<std::uint32_t>(kRows); ++i)
-    for (std::uint32_t s = 0; s < seg; ++s) {
-      const std::uint32_t a = first + i * seg + s, b = first + i * seg + (s + 1) % seg;
-      mesh_.add_triangle(a, b, a + seg);
-      mesh_.add_triangle(b, b + seg, a + seg);
-    }
+  mesh_.add_fan(tip, first, segments);
+  mesh_.add_ring_strip(first, kRows - 1, segments);
 }
 
 void Shapes::line(const Vec3& a, const Vec3& b, const Rgb& c) {

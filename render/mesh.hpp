@@ -37,6 +37,11 @@ struct Mesh {
   }
   std::uint32_t add_vertex(const Vec3& p, const Vec3& n, const Rgb& c, double emissive = 0.0);
   void add_triangle(std::uint32_t a, std::uint32_t b, std::uint32_t c);
+  /// Closes `rings` + 1 rings of `segments` vertices each, laid down one after the other from
+  /// `first`, into a tube of quads (the ring index wraps round).
+  void add_ring_strip(std::uint32_t first, int rings, int segments);
+  /// A fan from `centre` to the ring of `segments` vertices that starts at `first`.
+  void add_fan(std::uint32_t centre, std::uint32_t first, int segments);
   /// Appends another mesh's triangles (or lines).
   void append(const Mesh& other);
 };

@@ -1,5 +1,4 @@
 // drm1-server: one program, subcommands. `run` steps a scenario headless and reports.
-#include <algorithm>
 #include <cctype>
 #include <iostream>
 #include <string>
@@ -127,17 +126,13 @@ int montecarlo_command(const std::vector<std::string>& args) {
     std::cerr << "drm1-server montecarlo: --runs must be 1..1000000, --threads 0..1024 and --first-run 0..1e9\n";
     return 2;
   }
-  for (std::size_t at = 0; !disperse.empty() && at <= disperse.size();) {
-    const std::size_t comma = std::min(disperse.find(',', at), disperse.size());
-    const std::string name = disperse.substr(at, comma - at);
-    const auto& known = drm1::server::dispersion_names();
-    if (name != "none" && std::find(known.begin(), known.end(), name) == known.end()) {
-      std::cerr << "drm1-server montecarlo: --disperse: unknown dispersion '" << name
-                << "' (density, wind, lift, drag, chute, mass, fpa, thrust, isp)\n";
+  if (vm.count("disperse")) {
+    try {
+      opts.dispersions = drm1::server::parse_dispersions(disperse);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "drm1-server montecarlo: --disperse: " << e.what() << "\n";
       return 2;
     }
-    opts.dispersions.push_back(name);
-    at = comma + 1;
   }
   const bool tty = isatty(STDERR_FILENO) != 0;
   auto progress = [&](int done, int total) {

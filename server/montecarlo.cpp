@@ -10,6 +10,8 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "server/runner.hpp"
@@ -55,6 +57,20 @@ const std::vector<std::string>& dispersion_names() {
   return names;
 }
 
+std::vector<std::string> parse_dispersions(const std::string& list) {
+  if (list == "none") return {};
+  std::vector<std::string> out;
+  std::istringstream in(list);
+  for (std::string name; std::getline(in, name, ',');) {
+    const auto& known = dispersion_names();
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw std::invalid_argument("unknown dispersion '" + name +
+                                  "' (density, wind, lift, drag, chute, mass, fpa, thrust, isp, or none)");
+    out.push_back(name);
+  }
+  return out;
+}
+
 MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::string& scenario_text, int run) {
   MonteCarloSample out;
   out.run = run;
@@ -62,8 +78,7 @@ MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::stri
   std::mt19937_64 rng(out.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   auto applies = [&](const char* name) {
-    return options.dispersions.empty() ||
-           std::find(options.dispersions.begin(), options.dispersions.end(), name) != options.dispersions.end();
+    return std::find(options.dispersions.begin(), options.dispersions.end(), name) != options.dispersions.end();
   };
   // Drawn whether applied or not, so that a run's other numbers stay the same.
   auto three_sigma = [&](double bound, const char* name) {
@@ -212,7 +227,7 @@ nlohmann::json montecarlo_report(const MonteCarloOptions& options, const MonteCa
                                         {"surface_wind_mps", s.wind_mps}}}});
   return {{"scenario", options.scenario_path},
           {"vessel", options.vessel},
-          {"dispersions", options.dispersions.empty() ? dispersion_names() : options.dispersions},
+          {"dispersions", options.dispersions},
           {"seed", options.seed},
           {"runs", static_cast<int>(result.samples.size())},
           {"landed", landed},

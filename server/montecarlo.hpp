@@ -11,6 +11,9 @@
 
 namespace drm1::server {
 
+/// density, wind, lift, drag, chute, mass, fpa, thrust, isp.
+const std::vector<std::string>& dispersion_names();
+
 struct MonteCarloOptions {
   std::string scenario_path;
   std::string vessel;
@@ -23,13 +26,14 @@ struct MonteCarloOptions {
   /// The keys each run presses at mission time 0 (the manual's q then u).
   std::vector<std::string> keys = {"q", "u"};
   double max_mission_time_s = 2 * 88775.244;
-  /// Which dispersions to apply (names in dispersion_names()); empty: all of them. Every run
-  /// draws all of them either way, so a run's numbers do not depend on this choice.
-  std::vector<std::string> dispersions;
+  /// Which dispersions to apply (names from dispersion_names()). Every run draws all of them
+  /// either way, so a run's numbers do not depend on this choice.
+  std::vector<std::string> dispersions = dispersion_names();
 };
 
-/// density, wind, lift, drag, chute, mass, fpa, thrust, isp.
-const std::vector<std::string>& dispersion_names();
+/// The `--disperse` list: names from dispersion_names() separated by commas, or "none".
+/// Throws std::invalid_argument naming an unknown one.
+std::vector<std::string> parse_dispersions(const std::string& list);
 
 /// One dispersed landing.
 struct MonteCarloSample {

@@ -7,9 +7,6 @@
 #include <boost/program_options.hpp>
 #include <nlohmann/json.hpp>
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -21,12 +18,11 @@
 #include <iostream>
 #include <memory>
 #include <random>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "tests/server/server_process.hpp"
 
 namespace {
 
@@ -55,68 +51,35 @@ double percentile(std::vector<double> v, double p) {
 
 // ---- the server process ----------------------------------------------------------------
 
-class ServerProcess {
+/// A drm1-server of its own for one measurement: state directory off, an admin token, room for
+/// the clients; SIGTERM (not the helper's SIGKILL) ends it, so it shuts down as in service.
+class LoadServer {
  public:
-  explicit ServerProcess(const Options& o) {
-    dir_ = std::filesystem::temp_directory_path() / ("drm1-load-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    std::ofstream(dir_ / "token") << "load-token\n";
-    std::vector<std::string> args = {o.server, "serve", "--port", "0", "--port-file", (dir_ / "port").string(),
-                                     "--state-dir", "", "--admin-token-file", (dir_ / "token").string(),
-                                     "--scenario", o.scenario, "--max-clients", std::to_string(o.clients + 16),
-                                     "--log-level", "warn"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0)
-      throw std::runtime_error("cannot start " + o.server);
-    for (int i = 0; i < 200 && port_ == 0; ++i) {
-      std::ifstream in(dir_ / "port");
-      int p = 0;
-      if (in >> p) port_ = static_cast<unsigned short>(p);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    if (port_ == 0) throw std::runtime_error("the server did not come up");
+  explicit LoadServer(const Options& o)
+      : dir_(std::filesystem::temp_directory_path() / ("drm1-load-" + std::to_string(::getpid()))),
+        process_(make(o, dir_)) {
+    if (process_.port() == 0) throw std::runtime_error("the server did not come up");
   }
-  ~ServerProcess() {
-    ::kill(pid_, SIGTERM);
-    ::waitpid(pid_, nullptr, 0);
+  ~LoadServer() {
+    process_.stop(SIGTERM, std::chrono::seconds(30));
     std::filesystem::remove_all(dir_);
   }
-  unsigned short port() const { return port_; }
-  /// utime + stime of the server, seconds.
-  double cpu_s() const {
-    std::ifstream in("/proc/" + std::to_string(pid_) + "/stat");
-    std::string line;
-    std::getline(in, line);
-    std::istringstream s(line.substr(line.rfind(')') + 2));
-    std::string field;
-    double ut = 0, st = 0;
-    for (int i = 3; i <= 15 && s >> field; ++i) {
-      if (i == 14) ut = std::stod(field);
-      if (i == 15) st = std::stod(field);
-    }
-    return (ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
-  }
-  double rss_mib() const {
-    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
-    std::string key;
-    while (in >> key) {
-      if (key == "VmRSS:") {
-        double kb = 0;
-        in >> kb;
-        return kb / 1024.0;
-      }
-      in.ignore(1 << 20, '\n');
-    }
-    return 0;
-  }
+  unsigned short port() { return process_.port(); }
+  double cpu_s() const { return process_.cpu_s(); }
+  double rss_mib() const { return process_.rss_mib(); }
 
  private:
+  static drm1::test::ServerProcess make(const Options& o, const std::filesystem::path& dir) {
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "token") << "load-token\n";
+    return drm1::test::ServerProcess(
+        o.server, dir / "port",
+        {"serve", "--state-dir", "", "--admin-token-file", (dir / "token").string(), "--scenario", o.scenario,
+         "--max-clients", std::to_string(o.clients + 16), "--log-level", "warn"});
+  }
   std::filesystem::path dir_;
-  pid_t pid_ = -1;
-  unsigned short port_ = 0;
+  drm1::test::ServerProcess process_;
 };
 
 // ---- one simulated client --------------------------------------------------------------
@@ -217,7 +180,7 @@ json stats_of(unsigned short port, int window) {
 }
 
 json measure(const Options& o, int clients) {
-  ServerProcess server(o);
+  LoadServer server(o);
   asio::io_context io;
   Totals totals;
   std::vector<std::shared_ptr<Client>> pool;

@@ -69,9 +69,9 @@ TEST(MonteCarlo, ChosenDispersionsAndOneRunFlownAgain) {
   o.dispersions = {"chute"};
   o.first_run = 5;
   const auto only_chute = drm1::server::run_montecarlo(o).samples.at(0);
-  o.dispersions = {"none"};
+  o.dispersions = drm1::server::parse_dispersions("none");
   const auto none = drm1::server::run_montecarlo(o).samples.at(0);
-  o.dispersions = {};
+  o.dispersions = drm1::server::dispersion_names();
   const auto all = drm1::server::run_montecarlo(o).samples.at(0);
   EXPECT_EQ(only_chute.run, 5);
   EXPECT_EQ(only_chute.density_scale, 1.0);

@@ -2,18 +2,12 @@
 // SIGKILL leaves a save that --resume continues from.
 #include <gtest/gtest.h>
 
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 
 #include "server_fixture.hpp"
+#include "server_process.hpp"
 #include "world/scenario/scenario_text.hpp"
-
-extern char** environ;
 
 namespace drm1::test {
 namespace {
@@ -22,55 +16,14 @@ using json = nlohmann::json;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-class ServerProcess {
- public:
-  ServerProcess(const fs::path& dir, std::vector<std::string> extra) : port_file_(dir / "port") {
-    fs::remove(port_file_);
-    std::vector<std::string> args = {DRM1_SERVER_BINARY, "--port", "0", "--port-file", port_file_.string(),
-                                     "--state-dir", (dir / "state").string(), "--admin-token-file",
-                                     (dir / "token").string(), "--scenario",
-                                     source_path("scenarios/deorbit-autopilot.scn"), "--log-level", "warn"};
-    args.insert(args.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
-  }
-  ~ServerProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  /// Waits for the port file; 0 when the server did not come up.
-  unsigned short port() {
-    for (int i = 0; i < 200 && pid_ > 0; ++i) {
-      std::ifstream in(port_file_);
-      int p = 0;
-      if (in >> p && p > 0) return static_cast<unsigned short>(p);
-      std::this_thread::sleep_for(50ms);
-    }
-    return 0;
-  }
-  /// Sends `sig` and returns the exit status (or -1 when it did not exit within `timeout`).
-  int stop(int sig, std::chrono::milliseconds timeout) {
-    ::kill(pid_, sig);
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(20ms);
-    }
-    return -1;
-  }
-
- private:
-  fs::path port_file_;
-  pid_t pid_ = -1;
-};
+// The server under test, with the state directory and admin token of `dir` and `extra` flags.
+ServerProcess serve(const fs::path& dir, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"--state-dir", (dir / "state").string(), "--admin-token-file",
+                                   (dir / "token").string(), "--scenario",
+                                   source_path("scenarios/deorbit-autopilot.scn"), "--log-level", "warn"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return ServerProcess(DRM1_SERVER_BINARY, dir / "port", args);
+}
 
 fs::path fresh_dir(const std::string& name) {
   const auto dir = fs::temp_directory_path() / (name + "-" + std::to_string(::getpid()));
@@ -92,7 +45,7 @@ TEST(ServeProcess, SigtermSavesAndResumeContinuesFromTheSave) {
   const auto dir = fresh_dir("drm1-serve");
   double mjd_before_stop = 0;
   {
-    ServerProcess server(dir, {"--autosave", "0"});
+    ServerProcess server = serve(dir, {"--autosave", "0"});
     const auto port = server.port();
     ASSERT_NE(port, 0) << "the server did not start";
     mjd_before_stop = mjd_after_some_warp(port);
@@ -104,7 +57,7 @@ TEST(ServeProcess, SigtermSavesAndResumeContinuesFromTheSave) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NO_THROW(scenario::parse_scenario(text, save.string()));
 
-  ServerProcess resumed(dir, {"--resume"});
+  ServerProcess resumed = serve(dir, {"--resume"});
   const auto port = resumed.port();
   ASSERT_NE(port, 0);
   LineClient c(port);
@@ -118,7 +71,7 @@ TEST(ServeProcess, SigtermSavesAndResumeContinuesFromTheSave) {
 TEST(ServeProcess, AKilledServerLeavesASaveToResumeFrom) {
   const auto dir = fresh_dir("drm1-kill");
   {
-    ServerProcess server(dir, {"--autosave", "0.2"});
+    ServerProcess server = serve(dir, {"--autosave", "0.2"});
     const auto port = server.port();
     ASSERT_NE(port, 0);
     mjd_after_some_warp(port);
@@ -131,7 +84,7 @@ TEST(ServeProcess, AKilledServerLeavesASaveToResumeFrom) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NO_THROW(scenario::parse_scenario(text, e.path().string())) << e.path();
   }
-  ServerProcess resumed(dir, {"--resume"});
+  ServerProcess resumed = serve(dir, {"--resume"});
   const auto port = resumed.port();
   ASSERT_NE(port, 0) << "could not resume from the killed server's save";
   LineClient c(port);
@@ -141,12 +94,12 @@ TEST(ServeProcess, AKilledServerLeavesASaveToResumeFrom) {
 
 TEST(ServeProcess, ServeIsTheDefaultCommandAndRefusesBadOptions) {
   const auto dir = fresh_dir("drm1-default");
-  ServerProcess server(dir, {});
+  ServerProcess server = serve(dir, {});
   ASSERT_NE(server.port(), 0);
   LineClient c(server.port());
   EXPECT_EQ(c.request({{"type", "ping"}})["type"], "pong");
   EXPECT_EQ(server.stop(SIGTERM, 10s), 0);
-  ServerProcess bad(dir, {"--tick-hz", "0"});
+  ServerProcess bad = serve(dir, {"--tick-hz", "0"});
   EXPECT_EQ(bad.stop(0, 5s), 2);  // signal 0 only waits: it exits by itself, as bad usage
   fs::remove_all(dir);
 }

@@ -1,0 +1,107 @@
+// A drm1-server child process on a free loopback port, for the process tests and the load
+// driver: spawned with its arguments, found through its port file, stopped by a signal, killed
+// if still running when it goes out of scope.
+#pragma once
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace drm1::test {
+
+class ServerProcess {
+ public:
+  /// Runs `binary` with `args` and `--port 0 --port-file PORT_FILE` added in front.
+  ServerProcess(const std::string& binary, const std::filesystem::path& port_file, std::vector<std::string> args)
+      : port_file_(port_file) {
+    std::filesystem::remove(port_file_);
+    args.insert(args.begin(), {binary, "--port", "0", "--port-file", port_file_.string()});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~ServerProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  /// Waits up to 10 s for the port file; 0 when the server did not come up.
+  unsigned short port() {
+    for (int i = 0; i < 200 && pid_ > 0 && port_ == 0; ++i) {
+      std::ifstream in(port_file_);
+      int p = 0;
+      if (in >> p && p > 0) port_ = static_cast<unsigned short>(p);
+      else std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return port_;
+  }
+
+  /// Sends `sig` and returns the exit status, 128 + the signal when one ended it, or -1 when
+  /// it did not exit within `timeout`.
+  int stop(int sig, std::chrono::milliseconds timeout) {
+    ::kill(pid_, sig);
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        pid_ = -1;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1;
+  }
+
+  /// User plus system CPU time so far, seconds (from /proc).
+  double cpu_s() const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/stat");
+    std::string line;
+    std::getline(in, line);
+    std::istringstream s(line.substr(line.rfind(')') + 2));
+    std::string field;
+    double ut = 0, st = 0;
+    for (int i = 3; i <= 15 && s >> field; ++i) {
+      if (i == 14) ut = std::stod(field);
+      if (i == 15) st = std::stod(field);
+    }
+    return (ut + st) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+
+  /// Resident memory, MiB (from /proc).
+  double rss_mib() const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    std::string key;
+    while (in >> key) {
+      if (key == "VmRSS:") {
+        double kb = 0;
+        in >> kb;
+        return kb / 1024.0;
+      }
+      in.ignore(1 << 20, '\n');
+    }
+    return 0;
+  }
+
+ private:
+  std::filesystem::path port_file_;
+  pid_t pid_ = -1;
+  unsigned short port_ = 0;
+};
+
+}  // namespace drm1::test
