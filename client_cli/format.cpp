@@ -34,6 +34,15 @@ void field(std::string& out, const char* label, const std::string& value, const 
   out += unit;
 }
 
+// "label: a b c" and a newline, for a reply's array of names, when it has one.
+void name_list(std::string& out, const json& reply, const char* key, const char* label) {
+  auto it = reply.find(key);
+  if (it == reply.end() || !it->is_array()) return;
+  out += label;
+  for (const auto& m : *it) out += " " + (m.is_string() ? m.get<std::string>() : m.dump());
+  out += "\n";
+}
+
 }  // namespace
 
 std::string format_vessel_line(const json& v) {
@@ -99,11 +108,7 @@ std::string format_list(const json& reply) {
   if (auto bs = reply.find("bases"); bs != reply.end() && bs->is_array())
     for (const auto& b : *bs)
       out += "base " + str(b, "name") + " (lat " + num(b, "lat_deg", 3) + ", lon " + num(b, "lon_deg", 3) + ")\n";
-  if (auto ms = reply.find("missions"); ms != reply.end() && ms->is_array()) {
-    out += "missions:";
-    for (const auto& m : *ms) out += " " + (m.is_string() ? m.get<std::string>() : m.dump());
-    out += "\n";
-  }
+  name_list(out, reply, "missions", "missions:");
   return out;
 }
 
@@ -120,11 +125,7 @@ std::string format_help(const json& reply) {
       out += buf;
     }
   }
-  if (auto ms = reply.find("messages"); ms != reply.end() && ms->is_array()) {
-    out += "server messages:";
-    for (const auto& m : *ms) out += " " + (m.is_string() ? m.get<std::string>() : m.dump());
-    out += "\n";
-  }
+  name_list(out, reply, "messages", "server messages:");
   return out;
 }
 

@@ -35,6 +35,19 @@ constexpr const char* kUsage =
     "                                         N dispersed landings in parallel\n"
     "  help                                   this text\n";
 
+// Parses a subcommand's options; on a mistake says what and shows the usage.
+bool parse_options(const std::vector<std::string>& args, const po::options_description& desc,
+                   po::variables_map& vm, const char* command) {
+  try {
+    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::notify(vm);
+    return true;
+  } catch (const po::error& e) {
+    std::cerr << "drm1-server " << command << ": " << e.what() << "\n" << desc;
+    return false;
+  }
+}
+
 int run_command(const std::vector<std::string>& args) {
   po::options_description desc("drm1-server run");
   std::string until;
@@ -47,13 +60,7 @@ int run_command(const std::vector<std::string>& args) {
       "seed", po::value(&opts.seed)->default_value(1), "random seed")(
       "report", po::value(&report_path), "write the JSON report here (else to stdout)");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "drm1-server run: " << e.what() << "\n" << desc;
-    return 2;
-  }
+  if (!parse_options(args, desc, vm, "run")) return 2;
   if (until == "landed") {
     opts.until_landed = true;
   } else if (!until.empty()) {
@@ -114,13 +121,7 @@ int montecarlo_command(const std::vector<std::string>& args) {
       "disperse", po::value(&disperse),
       "comma-separated dispersions to apply (density,wind,lift,drag,chute,mass,fpa,thrust,isp, or none); default all");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "drm1-server montecarlo: " << e.what() << "\n" << desc;
-    return 2;
-  }
+  if (!parse_options(args, desc, vm, "montecarlo")) return 2;
   if (opts.runs < 1 || opts.runs > 1000000 || opts.threads < 0 || opts.threads > 1024 || opts.first_run < 0 ||
       opts.first_run > 1000000000) {
     std::cerr << "drm1-server montecarlo: --runs must be 1..1000000, --threads 0..1024 and --first-run 0..1e9\n";
@@ -189,13 +190,7 @@ int serve_command(const std::vector<std::string>& args) {
       "messages a second a client may send")(
       "log-level", po::value(&log_level)->default_value(log_level), "debug, info, warn or error");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(args).options(desc).run(), vm);
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "drm1-server serve: " << e.what() << "\n" << desc;
-    return 2;
-  }
+  if (!parse_options(args, desc, vm, "serve")) return 2;
   if (vm.count("help")) {
     std::cout << desc;
     return 0;
