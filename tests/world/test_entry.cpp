@@ -11,6 +11,7 @@
 
 #include "world/gnc/entry_guidance.hpp"
 #include "world/gnc/entry_predictor.hpp"
+#include "world/gnc/onboard_atmosphere.hpp"
 #include "world/mars/atmosphere.hpp"
 #include "world/mars/constants.hpp"
 #include "world/mars/frames.hpp"
@@ -91,7 +92,8 @@ Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const V
   const double q = 0.5 * m.density(r.norm() - kR) * speed * speed;
   const double blend =
       s.flipping ? std::clamp((t - s.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
-  const AeroCoefficients c = biconic_coefficients(s.alpha);
+  // The vehicle's trim walks to 180 deg over the flip, through broadside.
+  const AeroCoefficients c = biconic_coefficients(s.alpha + blend * (kPi - s.alpha));
   double cda = (1.0 - blend) * c.cd * kBiconicReferenceAreaM2 * m.drag_scale +
                blend * kFlippedDragAreaM2 * m.drag_scale;
   if (s.chute) cda += edl::chute_drag_area_m2(t - s.chute_t0);
@@ -276,10 +278,7 @@ NavState nav_of(const mars::MarsFrames& frames, const Vec3& r, const Vec3& v, do
   return n;
 }
 
-double onboard_density(double alt_m) {
-  static const mars::OnboardExponentialAtmosphere air;
-  return air.density_kgm3(alt_m);
-}
+double onboard_density(double alt_m) { return OnboardAtmosphere::density_kgm3(alt_m); }
 
 // The scenario of the manual's tutorial, roughly: 120 km, 3.5 km/s, -1.9 deg, heading south-east
 // toward Isidis Planitia.

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "world/mars/atmosphere.hpp"
+#include "world/gnc/onboard_atmosphere.hpp"
 #include "world/mars/constants.hpp"
 #include "world/physics/biconic_aero.hpp"
 #include "world/vessels/drm1_edl_figures.hpp"
@@ -152,6 +152,10 @@ EntryPredictorConfig EntryGuidance::predictor_config(const NavState& nav, double
   return p;
 }
 
+double EntryGuidance::aimed_downrange(const EntryPrediction& p) const {
+  return p.downrange_m + cfg_.release_drift_lead_s * p.release_downrange_rate_mps;
+}
+
 void EntryGuidance::filter(const NavState& nav, double dt_s) {
   if (flip_start_s_ >= 0.0) return;  // the trimmed-shell model no longer applies
   const Vec3 a_N = nav.q_NB * nav.accel_nongrav_B;
@@ -165,8 +169,7 @@ void EntryGuidance::filter(const NavState& nav, double dt_s) {
   // so a vehicle held level above the trim-release altitude is judged fairly.
   const Vec3 v_B = nav.q_NB.conjugate() * va;
   const AeroCoefficients k = biconic_coefficients(std::atan2(v_B.z(), v_B.x()));
-  const mars::OnboardExponentialAtmosphere air;
-  const double q = 0.5 * air.density_kgm3(nav.geo.alt_m) * speed * speed;
+  const double q = 0.5 * OnboardAtmosphere::density_kgm3(nav.geo.alt_m) * speed * speed;
   const double drag_model = q * kBiconicReferenceAreaM2 * k.cd / nav.mass_kg;
   model_drag_ = drag_model;
   if (!(drag >= cfg_.filter_min_drag_mps2)) return;  // also: no accelerometer data at all
@@ -219,9 +222,9 @@ void EntryGuidance::correct(const NavState& nav, const mars::MarsFrames& frames,
     // The first evaluation is the prediction already made at the warm start.
     if (first) {
       first = false;
-      return pred.downrange_m;
+      return aimed_downrange(pred);
     }
-    return predict(p).downrange_m;
+    return aimed_downrange(predict(p));
   };
   const double solved = secant(range, lever_, lo, hi, kLeverProbe, kMaxLeverMove, kRangeToleranceM,
                                cfg_.max_predictions_per_cycle, -1.0);
@@ -337,13 +340,13 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
     EntryPredictorConfig c = predictor_config(nav, bank, bank, cmd_.alpha_rad);
     c.chute_agl_m = chute_now;
     const EntryPrediction p = predict_entry(nav, frames, target, c);
-    const mars::OnboardExponentialAtmosphere air;
-    const double rho = air.density_kgm3(target.elevation_m + chute_now) * c.density_scale;
+    const double rho =
+        OnboardAtmosphere::density_kgm3(target.elevation_m + chute_now) * c.density_scale;
     const double q = 0.5 * rho * p.chute_speed_mps * p.chute_speed_mps;
     const double mach = p.chute_speed_mps / cfg_.onboard_speed_of_sound_mps;
     const bool safe = mach <= cfg_.trigger_max_mach && mach >= cfg_.trigger_min_mach &&
                       q <= cfg_.trigger_max_dynamic_pressure_pa;
-    const double dr = p.downrange_m;
+    const double dr = aimed_downrange(p);
     cmd_.trigger_downrange_m = dr;
     if (safe && dr >= 0.0) {
       fire = true;

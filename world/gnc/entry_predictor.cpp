@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "world/mars/atmosphere.hpp"
+#include "world/gnc/onboard_atmosphere.hpp"
 #include "world/mars/constants.hpp"
 #include "world/physics/biconic_aero.hpp"
 #include "world/physics/gravity.hpp"
@@ -32,13 +32,15 @@ constexpr double kMinChuteStepS = 0.25;
 constexpr double kMaxChuteStepS = 2.0;
 
 struct Vehicle {
-  double rho0;         // on-board surface density times the density scale
-  double inv_scale_h;  // 1 / scale height
+  double density_scale;  // on the on-board density
   double omega;        // spin rate of the air (0 for a non-rotating planet)
   double inv_mass;
   double cds_trim;     // CD S of the trimmed shell, drag-scaled
   double cls_trim;     // CL S of the trimmed shell, lift-scaled
   double cds_flipped;  // CD S of the flipped shell, drag-scaled
+  double alpha_trim;   // trimmed angle of attack, where the back-flip starts from
+  double s_drag;       // reference area, drag-scaled and lift-scaled: for the coefficients
+  double s_lift;       // the shell has on its way through broadside during the flip
   bool lateral;
 };
 
@@ -60,7 +62,7 @@ Sample accel(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, d
              double sb) {
   Vec3 a = gravity_accel(r, true);
   const double rn = r.norm();
-  const double rho = k.rho0 * std::exp(-(rn - mars::kReferenceRadiusM) * k.inv_scale_h);
+  const double rho = k.density_scale * OnboardAtmosphere::density_kgm3(rn - mars::kReferenceRadiusM);
   // The air turns with the planet: v_air = v - omega x r with omega along z.
   const Vec3 va(v.x() + k.omega * r.y(), v.y() - k.omega * r.x(), v.z());
   const double speed2 = va.squaredNorm();
@@ -68,13 +70,22 @@ Sample accel(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, d
   const double speed = std::sqrt(speed2);
   const double q = 0.5 * rho * speed2;
   double blend = 0.0;
-  if (ev.flipping) blend = std::clamp((t - ev.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0);
-  double drag_area = (1.0 - blend) * k.cds_trim + blend * k.cds_flipped;
+  double cds_shell = k.cds_trim;
+  double cls_shell = k.cls_trim;
+  if (ev.flipping) {
+    blend = std::clamp((t - ev.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0);
+    // As on the vehicle, the shell's trimmed share walks from the trim angle to 180 deg,
+    // through broadside, where its drag is three times the trimmed figure.
+    const AeroCoefficients c = biconic_coefficients(k.alpha_trim + blend * (kPi - k.alpha_trim));
+    cds_shell = c.cd * k.s_drag;
+    cls_shell = c.cl * k.s_lift;
+  }
+  double drag_area = (1.0 - blend) * cds_shell + blend * k.cds_flipped;
   if (ev.chute) drag_area += edl::chute_drag_area_m2(t - ev.chute_t0);
   const Vec3 v_hat = va / speed;
   const double drag = q * drag_area * k.inv_mass;
   Vec3 a_aero = -drag * v_hat;
-  const double lift = q * (1.0 - blend) * k.cls_trim * k.inv_mass;
+  const double lift = q * (1.0 - blend) * cls_shell * k.inv_mass;
   if (lift > 0.0) {
     const Vec3 up = r / rn;
     Vec3 up_perp = up - up.dot(v_hat) * v_hat;
@@ -141,16 +152,17 @@ RangeSplit split_range(const mars::Geo& from, const GroundTarget& target, const 
 EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frames,
                               const GroundTarget& target, const EntryPredictorConfig& cfg) {
   EntryPrediction out;
-  const mars::OnboardExponentialAtmosphere air;
   const AeroCoefficients k_trim = biconic_coefficients(cfg.alpha_rad);
   const double mass = cfg.mass_kg > 0.0 ? cfg.mass_kg : nav.mass_kg;
-  const Vehicle veh{air.surface_density_kgm3() * cfg.density_scale,
-                    1.0 / air.scale_height_m(),
+  const Vehicle veh{cfg.density_scale,
                     cfg.rotating_planet ? mars::kSiderealRateRadS : 0.0,
                     1.0 / std::max(mass, 1.0),
                     k_trim.cd * kBiconicReferenceAreaM2 * cfg.drag_scale,
                     k_trim.cl * kBiconicReferenceAreaM2 * cfg.lift_scale,
                     kFlippedDragAreaM2 * cfg.drag_scale,
+                    cfg.alpha_rad,
+                    kBiconicReferenceAreaM2 * cfg.drag_scale,
+                    kBiconicReferenceAreaM2 * cfg.lift_scale,
                     cfg.lateral_lift};
   const double step = std::max(cfg.step_s, 1e-3);
   constexpr double R = mars::kReferenceRadiusM;
@@ -331,6 +343,11 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
   const RangeSplit split = split_range(start_geo, target, out.release_geo);
   out.downrange_m = split.downrange_m;
   out.crossrange_m = split.crossrange_m;
+  if (released) {
+    // A second of flight on from the release, straight (the fall does not move the ground point).
+    const RangeSplit on = split_range(start_geo, target, geo_at(r + v, t + 1.0));
+    out.release_downrange_rate_mps = on.downrange_m - split.downrange_m;
+  }
   out.miss_m = mars::surface_distance_m(out.release_geo.lon_rad, out.release_geo.lat_rad,
                                         target.lon_rad, target.lat_rad);
   return out;

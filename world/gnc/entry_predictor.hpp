@@ -1,6 +1,6 @@
 // The on-board entry predictor: integrates the lander's flight from its navigation state through
 // the hypersonic glide, the back-flip and the parachutes to the lander's release, on the flight
-// software's own models (exponential atmosphere, nominal biconic aerodynamics, J2 gravity).
+// software's own models (stored nominal atmosphere, nominal biconic aerodynamics, J2 gravity).
 #pragma once
 
 #include "world/gnc/nav_state.hpp"
@@ -55,6 +55,9 @@ struct EntryPrediction {
   double downrange_m = 0.0;
   double crossrange_m = 0.0;
   double miss_m = 0.0;
+  /// How fast the downrange grows once the lander is let go: its ground speed along the line
+  /// at the release (0 when the prediction stops before it).
+  double release_downrange_rate_mps = 0.0;
   double time_to_flip_s = 0.0;
   int steps = 0;  // integration steps taken (cost)
 };
