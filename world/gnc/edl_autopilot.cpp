@@ -289,25 +289,40 @@ void EdlAutopilot::sequence(StepContext& ctx) {
       if (!lander_.engine_doors_open()) lander_.set_engine_doors(true);  // the manual's n
       if (to_go * nav_.v_N.norm() < edl::kRetrogradeTurnDistanceM) lander_.set_nav_mode(NavMode::Retrograde);
       if (deorbit_.burn_now(nav_.t_s)) {
-        // The plan's duration cuts the burn: at ~80 km of downrange per m/s, a cut on the
-        // periapsis test alone would land kilometres off.
-        burn_end_time_s_ = nav_.t_s + deorbit_.status().burn_duration_s;
-        lander_.set_group_level(ThrusterGroup::Main, 1.0);
+        // The burn is cut on the velocity the accelerometer has counted, not on the clock: at
+        // ~80 km of downrange per m/s, a 1.6 % strong engine run for the planned time lands
+        // 10 km short. The planned duration, with a margin, remains the backstop.
+        burn_dv_goal_mps_ = deorbit_.status().burn_dv_mps;
+        burn_dv_sensed_mps_ = 0.0;
+        burn_level_ = 1.0;
+        burn_end_time_s_ = nav_.t_s + kBurnBackstopFactor * deorbit_.status().burn_duration_s;
+        lander_.set_group_level(ThrusterGroup::Main, burn_level_);
         event(ctx, "deorbit_burn_start");
         deorbit_.deactivate();
         enter(Phase::DeorbitBurn);
       }
       return;
     }
-    case Phase::DeorbitBurn:
-      if (nav_.t_s >= burn_end_time_s_ - 1e-9 ||
-          lander_.tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0) {
-        lander_.set_group_level(ThrusterGroup::Main, 0.0);
-        lander_.set_nav_mode(NavMode::None);
-        event(ctx, "deorbit_burn_end");
-        enter(Phase::Coast);
+    case Phase::DeorbitBurn: {
+      // What the last step's thrust level gave; at full level, a step gives `full_step`.
+      const double sensed = nav_.accel_nongrav_B.norm() * ctx.dt_s;
+      burn_dv_sensed_mps_ += sensed;
+      const double full_step = burn_level_ > 0.0 ? sensed / burn_level_ : 0.0;
+      const double to_go = burn_dv_goal_mps_ - burn_dv_sensed_mps_;
+      const bool done = to_go <= 1e-6 || burn_level_ < 1.0 || nav_.t_s >= burn_end_time_s_ - 1e-9 ||
+                        lander_.tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0;
+      if (!done) {
+        // The last step runs at the fraction of full thrust that ends on the goal.
+        if (full_step > to_go) burn_level_ = std::clamp(to_go / full_step, 0.0, 1.0);
+        lander_.set_group_level(ThrusterGroup::Main, burn_level_);
+        return;
       }
+      lander_.set_group_level(ThrusterGroup::Main, 0.0);
+      lander_.set_nav_mode(NavMode::None);
+      event(ctx, "deorbit_burn_end");
+      enter(Phase::Coast);
       return;
+    }
     case Phase::Coast:
       if (alt < edl::kEntryInterfaceAltM) {
         lander_.set_nav_mode(NavMode::Prograde);

@@ -89,7 +89,12 @@ class EdlAutopilot {
   DeorbitProgram deorbit_;
   EntryGuidance entry_;
   std::optional<EntryCommand> entry_command_;
-  double burn_end_time_s_ = -1.0;
+  double burn_end_time_s_ = -1.0;  // the deorbit burn's backstop
+  double burn_dv_goal_mps_ = 0.0;
+  double burn_dv_sensed_mps_ = 0.0;
+  double burn_level_ = 1.0;
+  /// The burn may run this much past its planned duration (a weak engine) before it is cut.
+  static constexpr double kBurnBackstopFactor = 1.2;
   bool last_programmes_[4] = {false, false, false, false};
   std::optional<PoweredDescentCommand> last_command_;
 };
