@@ -188,8 +188,14 @@ TEST(PoweredDescent, IgnitionAltitudeGrowsToMeetTheLander) {
   for (size_t i = 1; i < r.hud_ignition_alts.size(); ++i) {
     EXPECT_GE(r.hud_ignition_alts[i], r.hud_ignition_alts[i - 1] - 1.0) << i;
   }
-  // Within two steps' fall (0.02 s at ~130 m/s is 2.6 m) of where the two lines meet.
-  EXPECT_NEAR(r.hud_heights.back(), r.hud_ignition_alts.back(), 6.0);
+  // The engines light on the cycle nearest to where the two lines meet: the last cycle before
+  // it is at most one and a half cycles' closing (the fall plus the prediction's rise) above.
+  const size_t n = r.hud_heights.size();
+  const double closing = (r.hud_heights[n - 2] - r.hud_heights[n - 1]) +
+                         (r.hud_ignition_alts[n - 1] - r.hud_ignition_alts[n - 2]);
+  EXPECT_GT(r.hud_heights.back(), r.hud_ignition_alts.back());
+  EXPECT_LT(r.hud_heights.back() - r.hud_ignition_alts.back(), 1.5 * closing + 0.1);
+  EXPECT_NEAR(r.ignition_alt_m, r.hud_ignition_alts.back(), 1.5 * closing + 0.1);
 }
 
 TEST(PoweredDescent, ThrustEstimateFindsAWeakEngine) {

@@ -42,26 +42,39 @@ double tan_tilt_at(const PlanLimits& lim, double height_above_aim_m) {
 
 struct Plan {
   Vec3 a0_H = Vec3::Zero();  // thrust acceleration now
-  double jerk_z = 0.0;       // of the vertical profile
-  double violation = 0.0;    // zero when every limit holds
+  // The vertical net acceleration (thrust less weight) is n0 + n1 tau + n2 tau^2.
+  double n0 = 0.0, n1 = 0.0, n2 = 0.0;
+  double shape = 0.0;      // of the vertical profile, see evaluate_plan
+  double violation = 0.0;  // zero when every limit holds
+
+  /// Vertical velocity the plan holds `tau` seconds from now, starting from `vz`.
+  double vertical_speed(double vz, double tau) const {
+    return vz + tau * (n0 + tau * (n1 / 2.0 + tau * n2 / 3.0));
+  }
 };
 
 constexpr int kPlanSamples = 8;
 
 // The polynomial profile from (dr = r_f - r, v) to v_f in t_go, and how far it breaks the limits.
-// Vertically it is E-guidance's linear acceleration, free at the end, so the braking can stay
-// hard to the aim point; horizontally the acceleration is quadratic (Apollo's form with a target
-// acceleration) and ends at zero, so the lander arrives upright and the hand-over to the
-// terminal descent asks for no sudden change of attitude.
+// Horizontally the acceleration is quadratic and ends at zero (Apollo's form with a target
+// acceleration), so the lander arrives upright and the hand-over to the terminal descent asks for
+// no sudden change of attitude. Vertically it is E-guidance's linear acceleration, free at the
+// end, plus `shape` times mu q(s), where q(s) = 1 - 6 s + 6 s^2 (s = tau / t_go) is the one
+// quadratic that changes neither velocity nor position over the burn and mu takes a third of
+// the linear law's start-to-end slope off its ends. Shape 0 is the plain linear law, which
+// brakes hardest at the start; shape 1 the flattest, nearest the fuel-optimal constant
+// thrust, leaving the most thrust at the start for the horizontal. Which one lights lowest
+// depends on how much turning back the horizontal has to do (a lander released long and
+// drifting away needs a partial flattening), so guidance tries several.
 Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
-                   const PlanLimits& lim) {
+                   const PlanLimits& lim, double shape) {
   const double t = t_go;
   const double t2 = t * t;
-  // Vertical: a(tau) = az0 + jz tau.
+  // Vertical: linear from az0 to azf, plus shape * mu q(s).
   const double az0 = 6.0 * dr.z() / t2 - 2.0 * (2.0 * v.z() + v_f.z()) / t;
   const double azf = -6.0 * dr.z() / t2 + 2.0 * (v.z() + 2.0 * v_f.z()) / t;
-  const double jz = (azf - az0) / t;
-  // Horizontal: a(tau) = a0 + b tau + c tau^2 with a(t_go) = 0.
+  const double mu = -shape * (az0 - azf) / 3.0;
+  // Horizontal: a(tau) = a0 + b tau + c tau^2.
   const Vec3 rem = dr - v * t;  // displacement beyond coasting
   const Vec3 dv = v_f - v;
   const Vec3 a0 = 12.0 * rem / t2 - 6.0 * dv / t;
@@ -69,8 +82,11 @@ Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, dou
   const Vec3 c = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
 
   Plan p;
-  p.a0_H = Vec3(a0.x(), a0.y(), az0 + g);
-  p.jerk_z = jz;
+  p.n0 = az0 + mu;
+  p.n1 = (azf - az0) / t - 6.0 * mu / t;
+  p.n2 = 6.0 * mu / t2;
+  p.a0_H = Vec3(a0.x(), a0.y(), p.n0 + g);
+  p.shape = shape;
   double viol = 0.0;
   const double z0 = -dr.z();  // height above the aim point
   for (int k = 0; k <= kPlanSamples; ++k) {
@@ -80,8 +96,9 @@ Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, dou
     const double ah_y = a0.y() + b.y() * tau + c.y() * tau * tau;
     const double ah2 = ah_x * ah_x + ah_y * ah_y;
     const double ah = std::sqrt(ah2);
-    const double az = az0 + jz * tau + g;
-    const double z = z0 + v.z() * tau + 0.5 * az0 * tau * tau + jz * tau * tau * tau / 6.0;
+    const double az = p.n0 + p.n1 * tau + p.n2 * tau * tau + g;
+    const double z =
+        z0 + tau * (v.z() + tau * (p.n0 / 2.0 + tau * (p.n1 / 6.0 + tau * p.n2 / 12.0)));
     const double a_lim = lim.accel_start + f * (lim.accel_end - lim.accel_start);
     viol += std::max(0.0, std::sqrt(ah2 + az * az) - a_lim);
     viol += std::max(0.0, lim.accel_min - az);
@@ -89,9 +106,25 @@ Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, dou
     // The path must come down onto the aim point from above, never through it.
     viol += 0.05 * std::max(0.0, -0.5 - z);
   }
-  viol += std::max(0.0, azf + g - lim.accel_z_end_max);
+  viol += std::max(0.0, azf + mu + g - lim.accel_z_end_max);
   p.violation = viol;
   return p;
+}
+
+// Vertical shapes tried, flattest first: it lights lowest in most cases.
+constexpr double kVerticalShapes[] = {1.0, 2.0 / 3.0, 1.0 / 3.0, 0.0};
+
+// The first shape that keeps every limit, else the least-violating one.
+Plan evaluate_shapes(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
+                     const PlanLimits& lim) {
+  Plan best;
+  best.violation = 1e300;
+  for (const double shape : kVerticalShapes) {
+    const Plan p = evaluate_plan(dr, v, v_f, g, t_go, lim, shape);
+    if (p.violation <= 0.0) return p;
+    if (p.violation < best.violation) best = p;
+  }
+  return best;
 }
 
 constexpr double kMinTgoS = 1.0;
@@ -110,7 +143,7 @@ TgoChoice refine_edge(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
   Plan ph = at_hi;
   while (hi - lo > 0.01) {
     const double mid = 0.5 * (lo + hi);
-    const Plan pm = evaluate_plan(dr, v, v_f, g, mid, lim);
+    const Plan pm = evaluate_shapes(dr, v, v_f, g, mid, lim);
     if (pm.violation <= 0.0) {
       hi = mid;
       ph = pm;
@@ -121,18 +154,27 @@ TgoChoice refine_edge(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
   return {true, hi, ph};
 }
 
+// The scan's times to go are kMinTgoS * kTgoGrowth^k, wherever it starts: near the edge of
+// feasibility a plan may be feasible over less than one step, and a grid that moved with the hint
+// would make the answer (and the ignition height found with it) flicker from cycle to cycle.
+double on_tgo_grid(double t_s) {
+  const double k = std::floor(std::log(std::clamp(t_s, kMinTgoS, kMaxTgoS) / kMinTgoS) /
+                              std::log(kTgoGrowth));
+  return kMinTgoS * std::pow(kTgoGrowth, k);
+}
+
 // Shortest feasible time to go: a geometric scan, then bisection on the first feasible step.
 // A hint (last cycle's answer) starts the scan near the edge: scan down while feasible, up while
 // not. Without any feasible time to go it returns the least-violating one.
 TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
                        const PlanLimits& lim, double hint_s = 0.0) {
   if (hint_s > kMinTgoS) {
-    double t = std::min(hint_s, kMaxTgoS);
-    Plan p = evaluate_plan(dr, v, v_f, g, t, lim);
+    double t = on_tgo_grid(hint_s);
+    Plan p = evaluate_shapes(dr, v, v_f, g, t, lim);
     if (p.violation <= 0.0) {
       while (t > kMinTgoS) {
         const double lower = std::max(kMinTgoS, t / kTgoGrowth);
-        const Plan pl = evaluate_plan(dr, v, v_f, g, lower, lim);
+        const Plan pl = evaluate_shapes(dr, v, v_f, g, lower, lim);
         if (pl.violation > 0.0) return refine_edge(dr, v, v_f, g, lim, lower, t, p);
         t = lower;
         p = pl;
@@ -144,9 +186,9 @@ TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
   double best_t = kMinTgoS;
   double best_v = 1e300;
   Plan best_plan;
-  const double t0 = hint_s > kMinTgoS ? std::min(hint_s, kMaxTgoS) : kMinTgoS;
+  const double t0 = hint_s > kMinTgoS ? on_tgo_grid(hint_s) : kMinTgoS;
   for (double t = t0; t <= kMaxTgoS; t *= kTgoGrowth) {
-    const Plan p = evaluate_plan(dr, v, v_f, g, t, lim);
+    const Plan p = evaluate_shapes(dr, v, v_f, g, t, lim);
     if (p.violation <= 0.0) {
       if (prev <= 0.0) return {true, t, p};
       return refine_edge(dr, v, v_f, g, lim, prev, t, p);
@@ -316,7 +358,7 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
   Plan plan;
   if (t_go_s_ > 0.0 && t_go_s_ < kFreezeTgoS) {
     t_go_s_ = std::max(t_go_s_ - dt_s, 1e-3);
-    plan = evaluate_plan(dr, in.v_H, v_f, in.g_mps2, t_go_s_, PlanLimits{});
+    plan = evaluate_plan(dr, in.v_H, v_f, in.g_mps2, t_go_s_, PlanLimits{}, plan_shape_);
   } else {
     const double a_max = thrust_scale_ * in.max_thrust_n / in.mass_kg;
     PlanLimits lim = base_limits(cfg_, in.g_mps2);
@@ -334,11 +376,12 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
     }
     t_go_s_ = c.t_go;
     plan = c.plan;
+    plan_shape_ = plan.shape;
   }
   if (t_go_s_ <= kTerminalTgoS) terminal_ = true;
   // "set@": the descent rate the plan holds a second from now.
   const double tau = std::min(1.0, t_go_s_);
-  const double vz = in.v_H.z() + (plan.a0_H.z() - in.g_mps2) * tau + 0.5 * plan.jerk_z * tau * tau;
+  const double vz = plan.vertical_speed(in.v_H.z(), tau);
   return {plan.a0_H, -vz};
 }
 
@@ -491,9 +534,13 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
 
   if (autopilot_) {
     if (!ignited_) {
+      const double last_prediction = ignition_alt_m_;
       ignition_alt_m_ = predict_ignition_alt(in);
-      // Light when the required height meets the present one (a cycle's fall of lead).
-      if (in.r_H.z() <= ignition_alt_m_ + std::max(0.0, -in.v_H.z()) * dt_s) {
+      // Light on the cycle nearest to where the required height meets the present one: the gap
+      // closes by a cycle's fall plus the prediction's own rise.
+      const double closing = std::max(0.0, -in.v_H.z()) * dt_s +
+                             (last_prediction > 0.0 ? std::max(0.0, ignition_alt_m_ - last_prediction) : 0.0);
+      if (in.r_H.z() - ignition_alt_m_ <= 0.5 * closing) {
         ignited_ = true;
         ignition_t_s_ = in.t_s;
         ignition_alt_m_ = in.r_H.z();

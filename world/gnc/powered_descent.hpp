@@ -40,7 +40,7 @@ struct PoweredDescentConfig {
   double aim_decel_mps2 = 1.5;             // most net deceleration still left on arrival there
   double touchdown_rate_mps = 0.7;         // terminal descent rate at the ground
   double terminal_rate_gain_per_m = 0.1;   // terminal rate schedule: slower as the ground nears
-  double ignition_thrust_fraction = 1.0;  // thrust margin the ignition point is planned with
+  double ignition_thrust_fraction = 0.97;  // thrust margin the ignition point is planned with
   double run_thrust_fraction = 0.90;       // thrust the running plan may use
   double min_throttle = 0.10;
   double max_tilt_rad = 30.0 * kDegToRad;  // high up
@@ -119,6 +119,7 @@ class PoweredDescentGuidance {
   double pred_tgo_s_ = 0.0;
   double stage_t_s_ = 0.0;  // when the current stage began
   double t_go_s_ = 0.0;
+  double plan_shape_ = 0.0;  // the last plan's vertical shape, kept once it is frozen
   double thrust_scale_ = 1.0;
   double last_throttle_ = 0.0;
   double lit_time_s_ = 0.0;
