@@ -96,6 +96,7 @@ Result fly(const Case& c, PoweredDescentGuidance& gd, const Hook& hook = {}) {
     in.g_mps2 = kG;
     in.accel_meas_H = accel_meas;
     in.heading_rad = heading;
+    in.thrust_axis_H = axis;
     in.t_s = t;
     const PoweredDescentCommand cmd = gd.update(in, kDt);
     if (hook) hook(gd, r, cmd);
@@ -414,4 +415,28 @@ TEST(PoweredDescent, ThrustEstimateIgnoresADeadAccelerometer) {
     gd.update(in, kDt);
   }
   EXPECT_DOUBLE_EQ(gd.thrust_scale(), 1.0);
+}
+
+TEST(PoweredDescent, ATumblingLanderTurnsBeforeItPushes) {
+  // Low and fast, so the engines must light at once; the lander still rolled over from release.
+  PoweredDescentInput in;
+  in.r_H = Vec3(0.0, 0.0, 1500.0);
+  in.v_H = Vec3(0.0, 0.0, -110.0);
+  in.mass_kg = kCargoMassKg;
+  in.max_thrust_n = kMaxThrustN;
+  in.isp_s = edl::kHoverIspS;
+  in.g_mps2 = kG;
+  in.thrust_axis_H = Vec3(std::sin(120.0 * kDegToRad), 0.0, std::cos(120.0 * kDegToRad));
+  PoweredDescentGuidance tumbling;
+  const PoweredDescentCommand c_tumbling = tumbling.update(in, kDt);
+  ASSERT_TRUE(c_tumbling.engines_on);
+  EXPECT_DOUBLE_EQ(c_tumbling.throttle, PoweredDescentConfig{}.min_throttle);
+  // Upright, or tilted as far as the profile ever asks, the same state gets the full push.
+  for (const double tilt_deg : {0.0, 30.0}) {
+    in.thrust_axis_H = Vec3(std::sin(tilt_deg * kDegToRad), 0.0, std::cos(tilt_deg * kDegToRad));
+    PoweredDescentGuidance upright;
+    const PoweredDescentCommand c = upright.update(in, kDt);
+    ASSERT_TRUE(c.engines_on);
+    EXPECT_GT(c.throttle, 0.9) << tilt_deg;
+  }
 }

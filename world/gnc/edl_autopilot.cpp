@@ -253,6 +253,7 @@ void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
   in.accel_meas_H = H_N.transpose() * lander_.telemetry().accel_nongrav_N;
   const Vec3 nose_H = H_N.transpose() * (nav_.q_NB * Vec3::UnitX());
   in.heading_rad = std::atan2(nose_H.y(), nose_H.x());
+  in.thrust_axis_H = -(H_N.transpose() * (nav_.q_NB * Vec3::UnitZ()));
   in.t_s = nav_.t_s;
   const PoweredDescentCommand cmd = descent_->update(in, ctx.dt_s);
 

@@ -559,6 +559,9 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
     }
     const Accel a = terminal_ ? terminal_guidance(in) : polynomial_guidance(in, dt_s);
     cmd = to_command(in, a, terminal_ ? cfg_.low_tilt_rad : tilt_limit(in.r_H.z()));
+    const double axis_error =
+        std::acos(std::clamp(in.thrust_axis_H.normalized().dot(cmd.thrust_dir_H), -1.0, 1.0));
+    if (axis_error > cfg_.max_thrust_axis_error_rad) cmd.throttle = cfg_.min_throttle;
     cmd.ignition_alt_m = ignition_alt_m_;
     cmd.stage = stage_;
     cmd.p1 = true;

@@ -18,6 +18,7 @@ struct PoweredDescentInput {
   double g_mps2 = 3.71;
   Vec3 accel_meas_H = Vec3::Zero();  // accelerometer: thrust and drag, no gravity
   double heading_rad = 0.0;          // nose direction, clockwise from north
+  Vec3 thrust_axis_H = Vec3::UnitZ();  // unit: the way the engines push now (attitude)
   double t_s = 0.0;
 };
 
@@ -47,6 +48,11 @@ struct PoweredDescentConfig {
   double low_tilt_rad = 12.0 * kDegToRad;  // at the aim point and in the terminal descent
   double tilt_taper_height_m = 300.0;      // above the aim point, over which the limit narrows
   double thrust_filter_time_s = 1.5;
+  /// Further than this between the engines' axis and the wanted thrust, they run at the minimum
+  /// throttle while the lander turns: a lander let go tumbling must not push the wrong way.
+  /// Upright within the tilt limit, commands and attitude are never this far apart (twice the
+  /// 30 deg limit, with a margin), so the gate never cuts a lander flying its profile.
+  double max_thrust_axis_error_rad = 70.0 * kDegToRad;
 };
 
 /// Stateful powered-descent software. Call update() every guidance cycle after the lander is
