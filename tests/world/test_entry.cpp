@@ -53,6 +53,7 @@ struct Control {
   double chute_agl_m = edl::kNominalChuteAglM;
   bool deploy_chutes = false;
   double lateral_accel_mps2 = 0.0;  // + to the right of the flight path
+  bool chutes_on_command = false;   // guidance says when (deploy_chutes); else at chute_agl_m
 };
 
 struct TruthResult {
@@ -83,6 +84,15 @@ Vec3 omega_N() {
 }
 
 // Aerodynamic acceleration (N components) and the lift direction used, at the given controls.
+double flip_blend(const TruthState& s, double t) {
+  return s.flipping ? std::clamp((t - s.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
+}
+
+// The vehicle's trim walks to 180 deg over the flip, through broadside.
+double flown_alpha(const TruthState& s, double t) {
+  return s.alpha + flip_blend(s, t) * (kPi - s.alpha);
+}
+
 Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const Vec3& v, double t,
                 Vec3* lift_dir_out = nullptr) {
   const Vec3 va = v - omega_N().cross(r);
@@ -90,10 +100,8 @@ Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const V
   if (speed < 1e-3) return Vec3::Zero();
   const Vec3 vh = va / speed;
   const double q = 0.5 * m.density(r.norm() - kR) * speed * speed;
-  const double blend =
-      s.flipping ? std::clamp((t - s.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
-  // The vehicle's trim walks to 180 deg over the flip, through broadside.
-  const AeroCoefficients c = biconic_coefficients(s.alpha + blend * (kPi - s.alpha));
+  const double blend = flip_blend(s, t);
+  const AeroCoefficients c = biconic_coefficients(flown_alpha(s, t));
   double cda = (1.0 - blend) * c.cd * kBiconicReferenceAreaM2 * m.drag_scale +
                blend * kFlippedDragAreaM2 * m.drag_scale;
   if (s.chute) cda += edl::chute_drag_area_m2(t - s.chute_t0);
@@ -129,7 +137,8 @@ NavState navigate(const mars::MarsFrames& frames, const TruthModel& m, const Tru
   st.chute = false;
   aero_accel(m, st, s.r, s.v, s.t, &lift_dir);
   const Vec3 vh = va.normalized();
-  const double ca = std::cos(s.alpha), sa = std::sin(s.alpha);
+  const double alpha = flown_alpha(s, s.t);
+  const double ca = std::cos(alpha), sa = std::sin(alpha);
   Mat3 R_NB;
   R_NB.col(0) = ca * vh + sa * lift_dir;
   R_NB.col(2) = sa * vh - ca * lift_dir;
@@ -179,7 +188,7 @@ TruthResult fly(const mars::MarsFrames& frames, const TruthModel& m, const Vec3&
       s.flipping = true;
       s.flip_t0 = s.t;
     }
-    if (!s.chute && (agl <= cmd.chute_agl_m || cmd.deploy_chutes)) {
+    if (!s.chute && (cmd.chutes_on_command ? cmd.deploy_chutes : agl <= cmd.chute_agl_m)) {
       s.chute = true;
       s.chute_t0 = s.t;
       out.chute_time_s = s.t;
@@ -486,7 +495,14 @@ TruthModel orbiter_truth(const Dispersion& d) {
 }
 
 Control to_control(const EntryCommand& c) {
-  return {c.bank_rad, c.alpha_rad, c.chute_agl_m, c.deploy_chutes, c.lateral_accel_mps2};
+  Control k;
+  k.bank_rad = c.bank_rad;
+  k.alpha_rad = c.alpha_rad;
+  k.chute_agl_m = c.chute_agl_m;
+  k.deploy_chutes = c.deploy_chutes;
+  k.chutes_on_command = true;
+  k.lateral_accel_mps2 = c.lateral_accel_mps2;
+  return k;
 }
 
 struct Scenario {
@@ -596,6 +612,39 @@ TEST(EntryGuidance, GuidedReleaseInADispersionSweep) {
   std::printf("worst guided release miss in the sweep: %.0f m\n", worst);
 }
 
+TEST(EntryGuidance, DeployTriggerTakesOutTheErrorOfTheFlip) {
+  // Density, drag and flight path errors act on the 25 s of the flip after the range trigger's
+  // decision; the deploy trigger decides again during it. Over dispersed flights its downrange
+  // spread at release is smaller than with the canopies at the planned height.
+  const std::vector<Dispersion> cases = {
+      {1.15, 0.05, 21, 1.0, 1.05, 1.0, 0.1},  {0.85, 0.05, 22, 1.0, 0.95, 1.0, -0.1},
+      {1.1, 0.05, 23, 0.95, 1.0, 1.01, 0.2},  {0.9, 0.05, 24, 1.05, 1.0, 0.99, -0.2},
+      {1.0, 0.05, 25, 1.0, 1.08, 1.0, 0.0},   {1.0, 0.05, 26, 1.0, 0.92, 1.0, 0.0},
+  };
+  const Scenario s = make_scenario(30e3, 5e3);
+  // Aiming at the release point itself, so that the release miss measures the triggers alone.
+  EntryGuidanceConfig on_cfg;
+  on_cfg.release_drift_lead_s = 0.0;
+  EntryGuidanceConfig off = on_cfg;
+  off.deploy_trigger = false;
+  double ss_on = 0.0, ss_off = 0.0;
+  for (const Dispersion& d : cases) {
+    const GuidedRun on = fly_guided(s, d, on_cfg);
+    const GuidedRun planned = fly_guided(s, d, off);
+    print_run("deploy trigger:", d, on);
+    print_run("planned height:", d, planned);
+    ASSERT_TRUE(on.truth.released);
+    ASSERT_TRUE(planned.truth.released);
+    ss_on += on.split.downrange_m * on.split.downrange_m;
+    ss_off += planned.split.downrange_m * planned.split.downrange_m;
+  }
+  const double rms_on = std::sqrt(ss_on / static_cast<double>(cases.size()));
+  const double rms_off = std::sqrt(ss_off / static_cast<double>(cases.size()));
+  std::printf("release downrange rms: %.0f m with the deploy trigger, %.0f m without\n", rms_on,
+              rms_off);
+  EXPECT_LT(rms_on, 0.8 * rms_off);
+}
+
 TEST(EntryGuidance, FilterLearnsDensityAndLiftToDrag) {
   // Lift 0.9 and drag 1.1 of the model: L/D is 0.818 of it, and drag measures density times the
   // drag coefficient. Near the end the estimates must have found both; without them (no
@@ -660,11 +709,14 @@ TEST(EntryGuidance, CommandsStayWithinTheirLimits) {
         EXPECT_GE(c.chute_agl_m, cfg.trigger_min_chute_agl_m - 1e-9);
         EXPECT_LE(c.chute_agl_m, cfg.trigger_max_chute_agl_m + 1e-9);
         EXPECT_EQ(c.lateral_accel_mps2, 0.0);
-        // The canopies open only after the trigger, at or below the height it set.
-        if (c.deploy_chutes) {
+        // The canopies open only after the trigger, inside the deploy window about the height
+        // it set.
+        if (c.deploy_chutes && !any_chute) {
           any_chute = true;
           EXPECT_TRUE(c.range_triggered);
-          EXPECT_LE(n.agl_m, c.chute_agl_m + 1.0);
+          EXPECT_LE(n.agl_m, c.chute_agl_m + cfg.deploy_window_above_m + 1.0);
+          // One 0.1 s step of fall past the floor at most.
+          EXPECT_GE(n.agl_m, c.chute_agl_m - cfg.deploy_window_below_m - 20.0);
         }
         return to_control(c);
       },

@@ -355,13 +355,17 @@ void EdlAutopilot::sequence(StepContext& ctx) {
         enter(Phase::Backflip);
       }
       return;
-    case Phase::Backflip:
+    case Phase::Backflip: {
       fly_entry(ctx);
-      if (agl < chute_agl_m()) {
+      // Entry guidance's deploy trigger decides, unless the pilot moved the chute height.
+      const bool deploy = entry_command_ && chute_offset_m_ == 0.0 ? entry_command_->deploy_chutes
+                                                                   : agl < chute_agl_m();
+      if (deploy) {
         lander_.deploy_chutes(ctx);
         enter(Phase::Parachutes);
       }
       return;
+    }
     case Phase::Parachutes:
       lander_.set_lateral_rcs(0.0);
       if (agl < edl::kBackplateJettisonAglM && lander_.backplate_attached()) lander_.jettison_backplate(ctx);

@@ -93,6 +93,9 @@ void EntryGuidance::reset() {
   triggered_ = false;
   flip_start_s_ = -1.0;
   chute_start_s_ = -1.0;
+  deploy_fired_ = false;
+  deploy_prev_t_ = -1.0;
+  deploy_prev_dr_ = 0.0;
   flip_bank_ = 0.0;
   terminal_started_ = false;
   terminal_bank_ = 0.0;
@@ -157,7 +160,8 @@ double EntryGuidance::aimed_downrange(const EntryPrediction& p) const {
 }
 
 void EntryGuidance::filter(const NavState& nav, double dt_s) {
-  if (flip_start_s_ >= 0.0) return;  // the trimmed-shell model no longer applies
+  // Once the canopies open, their drag (dispersed on its own) joins the shell's: stop there.
+  if (chute_start_s_ >= 0.0) return;
   const Vec3 a_N = nav.q_NB * nav.accel_nongrav_B;
   const Vec3 va = air_velocity_N(nav);
   const double speed = va.norm();
@@ -166,17 +170,24 @@ void EntryGuidance::filter(const NavState& nav, double dt_s) {
   const double drag = -a_N.dot(vh);
   const double lift = (a_N + drag * vh).norm();
   // The model is evaluated at the angle of attack the vehicle actually flies (from attitude),
-  // so a vehicle held level above the trim-release altitude is judged fairly.
+  // so a vehicle held level above the trim-release altitude is judged fairly, and one walking
+  // its trim through broadside in the back-flip too.
   const Vec3 v_B = nav.q_NB.conjugate() * va;
   const AeroCoefficients k = biconic_coefficients(std::atan2(v_B.z(), v_B.x()));
   const double q = 0.5 * OnboardAtmosphere::density_kgm3(nav.geo.alt_m) * speed * speed;
-  const double drag_model = q * kBiconicReferenceAreaM2 * k.cd / nav.mass_kg;
+  const bool flipping = flip_start_s_ >= 0.0;
+  const double blend =
+      flipping ? std::clamp((nav.t_s - flip_start_s_) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
+  const double drag_model =
+      q * ((1.0 - blend) * kBiconicReferenceAreaM2 * k.cd + blend * kFlippedDragAreaM2) /
+      nav.mass_kg;
   model_drag_ = drag_model;
   if (!(drag >= cfg_.filter_min_drag_mps2)) return;  // also: no accelerometer data at all
   if (drag_model <= 0.0) return;
   const double k_density = std::clamp(drag / drag_model, kMinDensityScale, kMaxDensityScale);
   const double model_ld = k.cl / k.cd;
-  const bool ld_observable = model_ld > kMinModelLd;
+  // In the flip the lift fades with the blend and turns with the trim: not a fair measure.
+  const bool ld_observable = !flipping && model_ld > kMinModelLd;
   const double k_ld =
       ld_observable ? std::clamp((lift / drag) / model_ld, kMinLdScale, kMaxLdScale) : 1.0;
   if (!filter_started_) {
@@ -378,6 +389,37 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
   }
 }
 
+void EntryGuidance::deploy_trigger(const NavState& nav, const mars::MarsFrames& frames,
+                                   const GroundTarget& target, double dt_s) {
+  // The range trigger chose the flip with what it knew 2.5 km higher; in the 25 s since, the
+  // density, drag and flight path have had their say. Each second the canopies wait moves the
+  // release some 300 m on, so one more decision, on the filter kept running through the flip,
+  // takes most of that error out: open them when the release point predicted for "open now"
+  // reaches the aimed point, inside a window about the planned height.
+  const double h = nav.geo.alt_m - target.elevation_m;
+  const double earliest = cmd_.chute_agl_m + cfg_.deploy_window_above_m;
+  const double latest = cmd_.chute_agl_m - cfg_.deploy_window_below_m;
+  if (deploy_fired_ || h > earliest) return;
+  if (h <= latest) {
+    deploy_fired_ = true;  // the window's floor
+    return;
+  }
+  EntryPredictorConfig c = predictor_config(nav, flip_bank_, flip_bank_, cmd_.alpha_rad);
+  c.chute_agl_m = h;
+  const EntryPrediction p = predict_entry(nav, frames, target, c);
+  const double dr = aimed_downrange(p);
+  cmd_.deploy_downrange_m = dr;
+  bool fire = dr >= 0.0;
+  if (!fire && deploy_prev_t_ >= 0.0 && nav.t_s > deploy_prev_t_) {
+    // As for the range trigger: fire now if the crossing comes before the next call.
+    const double rate = (dr - deploy_prev_dr_) / (nav.t_s - deploy_prev_t_);
+    fire = rate > 0.0 && -dr / rate < 0.5 * dt_s;
+  }
+  deploy_prev_t_ = nav.t_s;
+  deploy_prev_dr_ = dr;
+  deploy_fired_ = fire;
+}
+
 EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& frames,
                                    const GroundTarget& target, double dt_s) {
   if (!started_) {
@@ -391,8 +433,8 @@ EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& 
     flip_start_s_ = nav.t_s;
     flip_bank_ = measured_bank_rad(nav);
   }
-  if (chute_start_s_ < 0.0 && flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m)
-    chute_start_s_ = nav.t_s;
+  // The canopies open on the last cycle's command, which the sequencer acted on.
+  if (chute_start_s_ < 0.0 && cmd_.deploy_chutes) chute_start_s_ = nav.t_s;
 
   filter(nav, dt_s);
 
@@ -437,8 +479,11 @@ EntryCommand EntryGuidance::update(const NavState& nav, const mars::MarsFrames& 
 
   if (cfg_.range_trigger && !triggered_ && flip_start_s_ < 0.0)
     range_trigger(nav, frames, target, dt_s);
+  if (deploy_trigger_on() && flip_start_s_ >= 0.0 && chute_start_s_ < 0.0)
+    deploy_trigger(nav, frames, target, dt_s);
   if (!cfg_.range_trigger && !triggered_) cmd_.chute_agl_m = cfg_.nominal_chute_agl_m;
-  cmd_.deploy_chutes = flip_start_s_ >= 0.0 && h <= cmd_.chute_agl_m;
+  cmd_.deploy_chutes = flip_start_s_ >= 0.0 &&
+                       (deploy_trigger_on() ? deploy_fired_ : h <= cmd_.chute_agl_m);
   cmd_.density_scale = density_scale_;
   cmd_.lift_scale = ld_scale_;
   cmd_.range_triggered = triggered_;

@@ -78,6 +78,13 @@ struct EntryGuidanceConfig {
   /// the canopies leave it drifting along the track, and a lander released over the target
   /// would light its engines past it, moving away, and need a higher ignition to turn back.
   double release_drift_lead_s = 5.0;
+  /// Deploy trigger: during the flip the canopies open when the release point predicted for
+  /// "open now" reaches the aimed point, between this far above and below the range trigger's
+  /// chute height (at the floor whatever the prediction says); EntryCommand::deploy_chutes
+  /// says when. chute_agl_m stays the planned height, which the flip started from.
+  bool deploy_trigger = true;
+  double deploy_window_above_m = 300.0;
+  double deploy_window_below_m = 700.0;
   /// The flight software's speed of sound (its atmosphere has no temperature).
   double onboard_speed_of_sound_mps = 225.0;
 };
@@ -105,6 +112,8 @@ struct EntryCommand {
   /// Downrange of the aimed point (release_drift_lead_s) predicted for a flip now: the range
   /// trigger's test.
   double trigger_downrange_m = 0.0;
+  /// The same for "open the canopies now", during the flip: the deploy trigger's test.
+  double deploy_downrange_m = 0.0;
 };
 
 class EntryGuidance {
@@ -141,6 +150,10 @@ class EntryGuidance {
   double aimed_downrange(const EntryPrediction& p) const;
   void range_trigger(const NavState& nav, const mars::MarsFrames& frames,
                      const GroundTarget& target, double dt_s);
+  void deploy_trigger(const NavState& nav, const mars::MarsFrames& frames,
+                      const GroundTarget& target, double dt_s);
+  /// The canopies wait for the deploy trigger (else they open at chute_agl_m).
+  bool deploy_trigger_on() const { return cfg_.range_trigger && cfg_.deploy_trigger && triggered_; }
   double corridor_m(double speed_mps) const;
   static double measured_bank_rad(const NavState& nav);
 
@@ -160,6 +173,9 @@ class EntryGuidance {
   double trigger_prev_dr_ = 0.0;
   double flip_start_s_ = -1.0;
   double chute_start_s_ = -1.0;
+  bool deploy_fired_ = false;
+  double deploy_prev_t_ = -1.0;
+  double deploy_prev_dr_ = 0.0;
   double flip_bank_ = 0.0;
   bool terminal_started_ = false;
   double terminal_bank_ = 0.0;    // bank magnitude at the freeze
