@@ -64,6 +64,39 @@ TEST(EdlAutopilot, DescendsFromTheChutesToASoftTouchdownOnTarget) {
                                       "lander_release", "legs_deploy", "engines_ignite", "touchdown"}));
 }
 
+TEST(EdlAutopilot, LetsTheLanderGoWhenTheDriftBringsItAbreastOfTheTarget) {
+  // Without a target the lander is let go at the manual's 4 km. With a target 150 m beyond that
+  // point along the drift it waits for the drift to bring it there; with one 150 m short the
+  // entry's own triggers already aim it (the flight above 4 km is not the same), and either way
+  // it is let go nearer the target than the offset.
+  auto probe = low_entry_world(std::nullopt);
+  ASSERT_TRUE(probe->press_key("lander", {"u"}).accepted);
+  while (lander(*probe).aeroshell() != AeroshellState::Released && probe->mission_time_s() < 600) probe->advance(0.1);
+  ASSERT_LT(probe->mission_time_s(), 600.0);
+  const Drm1Lander& p = lander(*probe);
+  const mars::Geo rel = p.telemetry().geo;
+  EXPECT_NEAR(p.telemetry().agl_m, 4000.0, 50.0);
+  const Vec3 drift = p.telemetry().v_surface_H;  // north, east
+  const Vec3 along = Vec3(drift.x(), drift.y(), 0.0).normalized();
+  for (const double offset_m : {150.0, -150.0}) {
+    SCOPED_TRACE(offset_m);
+    const double R = mars::kReferenceRadiusM;
+    const double tlat = rel.lat_rad + offset_m * along.x() / R;
+    const double tlon = rel.lon_rad + offset_m * along.y() / (R * std::cos(rel.lat_rad));
+    auto w = low_entry_world(std::make_pair(tlon * kRadToDeg, tlat * kRadToDeg));
+    ASSERT_TRUE(w->press_key("lander", {"u"}).accepted);
+    while (lander(*w).aeroshell() != AeroshellState::Released && w->mission_time_s() < 600) w->advance(0.1);
+    const Drm1Lander& l = lander(*w);
+    ASSERT_TRUE(l.release_miss_m().has_value());
+    if (offset_m > 0) {
+      EXPECT_LT(l.telemetry().agl_m, 3950.0);
+    }
+    EXPECT_GT(l.telemetry().agl_m, 3200.0 - 20.0);
+    EXPECT_LT(l.telemetry().agl_m, 4800.0 + 20.0);
+    EXPECT_LT(*l.release_miss_m(), 0.5 * std::abs(offset_m));
+  }
+}
+
 TEST(EdlAutopilot, KeysRefuseWhatTheyCannotDo) {
   auto w = scenario::load_world(
       "BEGIN_ENVIRONMENT\n  Date MJD 54613.125\nEND_ENVIRONMENT\nBEGIN_SHIPS\n"

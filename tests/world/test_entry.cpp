@@ -622,9 +622,7 @@ TEST(EntryGuidance, DeployTriggerTakesOutTheErrorOfTheFlip) {
       {1.0, 0.05, 25, 1.0, 1.08, 1.0, 0.0},   {1.0, 0.05, 26, 1.0, 0.92, 1.0, 0.0},
   };
   const Scenario s = make_scenario(30e3, 5e3);
-  // Aiming at the release point itself, so that the release miss measures the triggers alone.
-  EntryGuidanceConfig on_cfg;
-  on_cfg.release_drift_lead_s = 0.0;
+  const EntryGuidanceConfig on_cfg;
   EntryGuidanceConfig off = on_cfg;
   off.deploy_trigger = false;
   double ss_on = 0.0, ss_off = 0.0;

@@ -45,6 +45,10 @@ DeorbitConfig deorbit_config() {
 // Farthest divert the descent is asked to fly (dispersed runs land from up to ~5 km): beyond it the lander lands softly short of the
 // target rather than run out of height trying.
 constexpr double kMaxDivertM = 4000.0;
+// Heights above the ground between which the lander is let go when the drift brings it over the
+// target (the manual's 4 km +-20 %); at the floor whatever, above the legs' 3 km.
+constexpr double kReleaseBandTopAglM = 4800.0;
+constexpr double kReleaseBandFloorAglM = 3200.0;
 
 }  // namespace
 
@@ -220,6 +224,27 @@ void EdlAutopilot::fly_entry(StepContext& ctx) {
   lander_.set_lateral_rcs(std::clamp(cmd.lateral_accel_mps2 / std::max(jets, 1e-9), -1.0, 1.0));
 }
 
+Vec3 EdlAutopilot::relative_to(const GroundTarget& t) const {
+  // In the target's local horizon (north, east, up); "up" is the height of the feet above the
+  // target's ground, from the navigated altitude and the target's known elevation.
+  const double R = mars::kReferenceRadiusM;
+  return {(nav_.geo.lat_rad - t.lat_rad) * R,
+          wrap_pi(nav_.geo.lon_rad - t.lon_rad) * std::cos(t.lat_rad) * R,
+          nav_.geo.alt_m - t.elevation_m - lander_.contact_height_m()};
+}
+
+bool EdlAutopilot::release_now(double agl) const {
+  // Under the canopies the lander drifts along the track; what is left of the release error
+  // after the parachute decision (the canopies' own drag, the wind) is taken out by letting it
+  // go when the drift brings it abreast of the target, within a band about the manual's 4 km.
+  if (agl > kReleaseBandTopAglM) return false;
+  if (agl <= kReleaseBandFloorAglM) return true;
+  const Vec3 v_h(nav_.v_surface_H.x(), nav_.v_surface_H.y(), 0.0);
+  if (!target_ || v_h.norm() < 2.0) return agl < edl::kLanderReleaseAglM;
+  const Vec3 r = relative_to(*target_);
+  return Vec3(r.x(), r.y(), 0.0).dot(v_h.normalized()) >= 0.0;
+}
+
 void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
   if (!target_) target_ = lander_.ground_target(ctx.world);
   const double R = mars::kReferenceRadiusM;
@@ -237,13 +262,8 @@ void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
     }
     descent_target_ = t;
   }
-  const GroundTarget tgt = *descent_target_;
   PoweredDescentInput in;
-  // Relative to the target in its local horizon; "up" is the height of the feet above the
-  // target's ground, from the navigated altitude and the target's known elevation.
-  in.r_H = Vec3((nav_.geo.lat_rad - tgt.lat_rad) * R,
-                wrap_pi(nav_.geo.lon_rad - tgt.lon_rad) * std::cos(tgt.lat_rad) * R,
-                nav_.geo.alt_m - tgt.elevation_m - lander_.contact_height_m());
+  in.r_H = relative_to(*descent_target_);
   in.v_H = nav_.v_surface_H;
   in.mass_kg = nav_.mass_kg;
   in.max_thrust_n = edl::kHoverEngineCount * edl::kHoverEngineThrustN;
@@ -369,7 +389,7 @@ void EdlAutopilot::sequence(StepContext& ctx) {
     case Phase::Parachutes:
       lander_.set_lateral_rcs(0.0);
       if (agl < edl::kBackplateJettisonAglM && lander_.backplate_attached()) lander_.jettison_backplate(ctx);
-      if (agl < edl::kLanderReleaseAglM && !lander_.backplate_attached()) {
+      if (!lander_.backplate_attached() && release_now(agl)) {
         lander_.release_lander(ctx);
         enter(Phase::Released);
       }

@@ -76,6 +76,10 @@ class EdlAutopilot {
   void enter(Phase p) { phase_ = p; }
   void fly_entry(StepContext& ctx);
   void fly_powered_descent(StepContext& ctx);
+  /// The navigated position relative to a ground target: north, east, feet above its ground.
+  Vec3 relative_to(const GroundTarget& t) const;
+  /// Under the canopies: let the lander go now (the release trigger)?
+  bool release_now(double agl) const;
 
   Drm1Lander& lander_;
   bool engaged_ = false;

@@ -155,10 +155,6 @@ EntryPredictorConfig EntryGuidance::predictor_config(const NavState& nav, double
   return p;
 }
 
-double EntryGuidance::aimed_downrange(const EntryPrediction& p) const {
-  return p.downrange_m + cfg_.release_drift_lead_s * p.release_downrange_rate_mps;
-}
-
 void EntryGuidance::filter(const NavState& nav, double dt_s) {
   // Once the canopies open, their drag (dispersed on its own) joins the shell's: stop there.
   if (chute_start_s_ >= 0.0) return;
@@ -233,9 +229,9 @@ void EntryGuidance::correct(const NavState& nav, const mars::MarsFrames& frames,
     // The first evaluation is the prediction already made at the warm start.
     if (first) {
       first = false;
-      return aimed_downrange(pred);
+      return pred.downrange_m;
     }
-    return aimed_downrange(predict(p));
+    return predict(p).downrange_m;
   };
   const double solved = secant(range, lever_, lo, hi, kLeverProbe, kMaxLeverMove, kRangeToleranceM,
                                cfg_.max_predictions_per_cycle, -1.0);
@@ -357,7 +353,7 @@ void EntryGuidance::range_trigger(const NavState& nav, const mars::MarsFrames& f
     const double mach = p.chute_speed_mps / cfg_.onboard_speed_of_sound_mps;
     const bool safe = mach <= cfg_.trigger_max_mach && mach >= cfg_.trigger_min_mach &&
                       q <= cfg_.trigger_max_dynamic_pressure_pa;
-    const double dr = aimed_downrange(p);
+    const double dr = p.downrange_m;
     cmd_.trigger_downrange_m = dr;
     if (safe && dr >= 0.0) {
       fire = true;
@@ -395,7 +391,7 @@ void EntryGuidance::deploy_trigger(const NavState& nav, const mars::MarsFrames& 
   // density, drag and flight path have had their say. Each second the canopies wait moves the
   // release some 300 m on, so one more decision, on the filter kept running through the flip,
   // takes most of that error out: open them when the release point predicted for "open now"
-  // reaches the aimed point, inside a window about the planned height.
+  // reaches the target, inside a window about the planned height.
   const double h = nav.geo.alt_m - target.elevation_m;
   const double earliest = cmd_.chute_agl_m + cfg_.deploy_window_above_m;
   const double latest = cmd_.chute_agl_m - cfg_.deploy_window_below_m;
@@ -407,7 +403,7 @@ void EntryGuidance::deploy_trigger(const NavState& nav, const mars::MarsFrames& 
   EntryPredictorConfig c = predictor_config(nav, flip_bank_, flip_bank_, cmd_.alpha_rad);
   c.chute_agl_m = h;
   const EntryPrediction p = predict_entry(nav, frames, target, c);
-  const double dr = aimed_downrange(p);
+  const double dr = p.downrange_m;
   cmd_.deploy_downrange_m = dr;
   bool fire = dr >= 0.0;
   if (!fire && deploy_prev_t_ >= 0.0 && nav.t_s > deploy_prev_t_) {

@@ -73,13 +73,8 @@ struct EntryGuidanceConfig {
   double trigger_max_mach = 7.0;
   double trigger_min_mach = 1.5;
   double trigger_max_dynamic_pressure_pa = 8000.0;
-  /// Guidance (corrector and range trigger) aims the point the lander reaches this long after
-  /// its release, drifting at its release ground speed, rather than the release point itself:
-  /// the canopies leave it drifting along the track, and a lander released over the target
-  /// would light its engines past it, moving away, and need a higher ignition to turn back.
-  double release_drift_lead_s = 5.0;
   /// Deploy trigger: during the flip the canopies open when the release point predicted for
-  /// "open now" reaches the aimed point, between this far above and below the range trigger's
+  /// "open now" reaches the target, between this far above and below the range trigger's
   /// chute height (at the floor whatever the prediction says); EntryCommand::deploy_chutes
   /// says when. chute_agl_m stays the planned height, which the flip started from.
   bool deploy_trigger = true;
@@ -109,8 +104,7 @@ struct EntryCommand {
   bool range_triggered = false;
   bool frozen = false;
   bool terminal = false;
-  /// Downrange of the aimed point (release_drift_lead_s) predicted for a flip now: the range
-  /// trigger's test.
+  /// Downrange of the release point predicted for a flip now (the range trigger's test).
   double trigger_downrange_m = 0.0;
   /// The same for "open the canopies now", during the flip: the deploy trigger's test.
   double deploy_downrange_m = 0.0;
@@ -146,8 +140,6 @@ class EntryGuidance {
                 double energy);
   void run_programmes(const NavState& nav, const mars::MarsFrames& frames,
                       const GroundTarget& target);
-  /// Downrange of the point guidance aims at (see release_drift_lead_s).
-  double aimed_downrange(const EntryPrediction& p) const;
   void range_trigger(const NavState& nav, const mars::MarsFrames& frames,
                      const GroundTarget& target, double dt_s);
   void deploy_trigger(const NavState& nav, const mars::MarsFrames& frames,

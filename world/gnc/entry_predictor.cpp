@@ -343,11 +343,6 @@ EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frame
   const RangeSplit split = split_range(start_geo, target, out.release_geo);
   out.downrange_m = split.downrange_m;
   out.crossrange_m = split.crossrange_m;
-  if (released) {
-    // A second of flight on from the release, straight (the fall does not move the ground point).
-    const RangeSplit on = split_range(start_geo, target, geo_at(r + v, t + 1.0));
-    out.release_downrange_rate_mps = on.downrange_m - split.downrange_m;
-  }
   out.miss_m = mars::surface_distance_m(out.release_geo.lon_rad, out.release_geo.lat_rad,
                                         target.lon_rad, target.lat_rad);
   return out;

@@ -55,9 +55,6 @@ struct EntryPrediction {
   double downrange_m = 0.0;
   double crossrange_m = 0.0;
   double miss_m = 0.0;
-  /// How fast the downrange grows once the lander is let go: its ground speed along the line
-  /// at the release (0 when the prediction stops before it).
-  double release_downrange_rate_mps = 0.0;
   double time_to_flip_s = 0.0;
   int steps = 0;  // integration steps taken (cost)
 };
