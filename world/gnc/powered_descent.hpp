@@ -41,7 +41,7 @@ struct PoweredDescentConfig {
   double aim_decel_mps2 = 1.5;             // most net deceleration still left on arrival there
   double touchdown_rate_mps = 0.7;         // terminal descent rate at the ground
   double terminal_rate_gain_per_m = 0.1;   // terminal rate schedule: slower as the ground nears
-  double ignition_thrust_fraction = 0.97;  // thrust margin the ignition point is planned with
+  double ignition_thrust_fraction = 0.93;  // thrust margin the ignition point is planned with
   double run_thrust_fraction = 0.90;       // thrust the running plan may use
   double min_throttle = 0.10;
   double max_tilt_rad = 30.0 * kDegToRad;  // high up
