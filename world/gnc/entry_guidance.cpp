@@ -16,6 +16,9 @@ namespace {
 // A solution this close is as good as the models behind it.
 constexpr double kRangeToleranceM = 30.0;
 constexpr double kCrossToleranceM = 30.0;
+// The terminal phase bisects across its whole bank band when the secant leaves this much.
+constexpr double kTerminalBisectAboveM = 300.0;
+constexpr int kTerminalBisections = 6;
 // The corrector's unknown u is the bank now (u >= the least bank) or, below that, a cut in the
 // angle of attack of this much per radian of u. With the energy-linear profile the range falls by
 // about 1.3-1.8 km per degree of bank near zero and by 20-40 km per degree of trim, so this ratio
@@ -284,6 +287,27 @@ void EntryGuidance::terminal(const NavState& nav, const mars::MarsFrames& frames
   double start_bank = terminal_signed_ != 0.0 ? terminal_signed_ : bank_sign_ * mag;
   double b = secant(cross, start_bank, -hi_mag, hi_mag, kBankProbeRad, kMaxLeverMove,
                     kCrossToleranceM, cfg_.max_predictions_per_cycle, 1.0);
+  // More bank on the side flown can move the landing less, not more (less vertical lift, a
+  // shorter flight), and the secant stalls there. If it is still far off and the band's two
+  // ends bracket the null, bisect across the whole band, reversal included.
+  if (std::abs(cross(b)) > kTerminalBisectAboveM) {
+    double lo_b = -hi_mag, hi_b = hi_mag;
+    double f_lo = cross(lo_b);
+    const double f_hi = cross(hi_b);
+    if (f_lo * f_hi < 0.0) {
+      for (int i = 0; i < kTerminalBisections; ++i) {
+        const double mid = 0.5 * (lo_b + hi_b);
+        const double f_mid = cross(mid);
+        if ((f_mid < 0.0) == (f_lo < 0.0)) {
+          lo_b = mid;
+          f_lo = f_mid;
+        } else {
+          hi_b = mid;
+        }
+      }
+      b = 0.5 * (lo_b + hi_b);
+    }
+  }
   if (std::abs(b) < lo_mag) {
     // The root lies in the band's gap about zero: take the edge on the side flown unless the
     // other lands clearly closer, so that the bank does not chatter between the two.
