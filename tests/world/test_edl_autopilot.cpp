@@ -68,7 +68,7 @@ TEST(EdlAutopilot, LetsTheLanderGoWhenTheDriftBringsItAbreastOfTheTarget) {
   // Without a target the lander is let go at the manual's 4 km. With a target 150 m beyond that
   // point along the drift it waits for the drift to bring it there; with one 150 m short the
   // entry's own triggers already aim it (the flight above 4 km is not the same), and either way
-  // it is let go nearer the target than the offset.
+  // it is let go nearer the target than the offset, inside the release band.
   auto probe = low_entry_world(std::nullopt);
   ASSERT_TRUE(probe->press_key("lander", {"u"}).accepted);
   while (lander(*probe).aeroshell() != AeroshellState::Released && probe->mission_time_s() < 600) probe->advance(0.1);
@@ -91,7 +91,7 @@ TEST(EdlAutopilot, LetsTheLanderGoWhenTheDriftBringsItAbreastOfTheTarget) {
     if (offset_m > 0) {
       EXPECT_LT(l.telemetry().agl_m, 3950.0);
     }
-    EXPECT_GT(l.telemetry().agl_m, 3200.0 - 20.0);
+    EXPECT_GT(l.telemetry().agl_m, 3500.0 - 20.0);
     EXPECT_LT(l.telemetry().agl_m, 4800.0 + 20.0);
     EXPECT_LT(*l.release_miss_m(), 0.5 * std::abs(offset_m));
   }

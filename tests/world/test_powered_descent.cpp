@@ -440,3 +440,24 @@ TEST(PoweredDescent, ATumblingLanderTurnsBeforeItPushes) {
     EXPECT_GT(c.throttle, 0.9) << tilt_deg;
   }
 }
+
+TEST(PoweredDescent, StageATurnsTheEnginesToTheBurnsFirstDirectionBeforeIgnition) {
+  // The nominal case crosses the approach at 20 m/s: the burn starts tilted. The last command
+  // before ignition already points where the first one after it does.
+  PoweredDescentGuidance gd;
+  Vec3 last_a = Vec3::Zero(), first_burn = Vec3::Zero();
+  bool lit = false;
+  const Result r = fly(Case{}, gd, [&](const PoweredDescentGuidance& g, const Vec3&,
+                                       const PoweredDescentCommand& cmd) {
+    if (!g.ignited()) {
+      last_a = cmd.thrust_dir_H;
+    } else if (!lit) {
+      lit = true;
+      first_burn = cmd.thrust_dir_H;
+    }
+  });
+  ASSERT_TRUE(r.touched_down);
+  ASSERT_TRUE(lit);
+  EXPECT_GT(std::acos(std::clamp(last_a.z(), -1.0, 1.0)), 5.0 * kDegToRad);
+  EXPECT_LT(std::acos(std::clamp(last_a.dot(first_burn), -1.0, 1.0)), 5.0 * kDegToRad);
+}

@@ -46,9 +46,10 @@ DeorbitConfig deorbit_config() {
 // target rather than run out of height trying.
 constexpr double kMaxDivertM = 4000.0;
 // Heights above the ground between which the lander is let go when the drift brings it over the
-// target (the manual's 4 km +-20 %); at the floor whatever, above the legs' 3 km.
+// target, about the manual's 4 km (at the floor whatever). The floor leaves the lander, which
+// hangs engines-up in the shell, the ~10 s it needs to turn over before its engines light.
 constexpr double kReleaseBandTopAglM = 4800.0;
-constexpr double kReleaseBandFloorAglM = 3200.0;
+constexpr double kReleaseBandFloorAglM = 3500.0;
 
 }  // namespace
 

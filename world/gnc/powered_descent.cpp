@@ -225,6 +225,8 @@ double horizontal_norm(const Vec3& a) {
 
 // Below this the polynomial's gains grow too stiff for the attitude loop: stop re-planning.
 constexpr double kFreezeTgoS = 4.0;
+// Stage A turns the engines to the burn's first direction this far above the ignition height.
+constexpr double kPreTiltAboveIgnitionM = 400.0;
 // Hand over to the terminal descent this close to the aim point.
 constexpr double kTerminalTgoS = 1.0;
 // Stage B lasts while the engines come up to thrust.
@@ -307,10 +309,18 @@ double PoweredDescentGuidance::predict_ignition_alt(const PoweredDescentInput& i
   lim.accel_min = cfg_.min_throttle * a_max * 1.05;
   const Vec3 v_f(0.0, 0.0, -cfg_.aim_descent_rate_mps);
   double hint = pred_tgo_s_;
+  double feasible_height = -1.0;
   const auto feasible = [&](double height) {
     const Vec3 dr(-in.r_H.x(), -in.r_H.y(), cfg_.aim_height_m - height);
     const TgoChoice c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
-    if (c.feasible) hint = c.t_go;
+    if (c.feasible) {
+      hint = c.t_go;
+      // The burn's first thrust direction, from the lowest feasible height tried so far.
+      if (feasible_height < 0.0 || height < feasible_height) {
+        feasible_height = height;
+        ignition_dir_H_ = c.plan.a0_H.normalized();
+      }
+    }
     return c.feasible;
   };
   constexpr double kCeilingM = 10000.0;
@@ -548,8 +558,11 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
     }
     advance_stage(in);
     if (!ignited_) {
-      // Stage A: level the lander, nose held, engines cold.
-      cmd.thrust_dir_H = Vec3::UnitZ();
+      // Stage A: level the lander, nose held, engines cold. Near the ignition height the
+      // engines turn to where the burn will first push, so that it does not start with seconds
+      // of turning (up to the 30 deg tilt) while the plan, at the edge of feasibility, runs on.
+      const bool near = in.r_H.z() < ignition_alt_m_ + kPreTiltAboveIgnitionM;
+      cmd.thrust_dir_H = near && ignition_dir_H_.z() > 0.0 ? ignition_dir_H_ : Vec3::UnitZ();
       cmd.heading_rad = hold_heading_rad_;
       cmd.stage = stage_;
       cmd.ignition_alt_m = ignition_alt_m_;

@@ -123,6 +123,7 @@ class PoweredDescentGuidance {
   double ignition_alt_m_ = 0.0;  // predicted, then where the engines lit
   double pred_alt_m_ = 0.0;      // last prediction and its time to go: next cycle's warm start
   double pred_tgo_s_ = 0.0;
+  Vec3 ignition_dir_H_ = Vec3::UnitZ();  // the predicted burn's first thrust direction
   double stage_t_s_ = 0.0;  // when the current stage began
   double t_go_s_ = 0.0;
   double plan_shape_ = 0.0;  // the last plan's vertical shape, kept once it is frozen
