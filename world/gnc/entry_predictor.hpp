@@ -60,8 +60,8 @@ struct EntryPrediction {
 };
 
 /// Predicts the flight from `nav` to the release point (or the chute, see the config).
-/// Cost, Release build, one core of a 2-core AMD EPYC VM (a scratch benchmark timing 2000
-/// calls): ~80 us from 120 km (310 RK4 steps), ~57 us from 100 km, ~16 us from 17 km;
+/// Cost, Release build, one core of a 2-core AMD EPYC VM: ~84 us from 120 km (bench_gnc,
+/// 310 RK4 steps), ~57 us from 100 km, ~16 us from 17 km (a scratch benchmark, 2000 calls);
 /// about 250 ns a step. Accuracy: release within 30 m of a 0.01 s integration of the same
 /// models (test_entry.cpp).
 EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frames,
