@@ -34,8 +34,11 @@ std::string_view EdlAutopilot::phase_name(Phase p) {
 
 namespace {
 
-// Plan the deorbit for a banked entry, not lift-up: the entry guidance then has range to give
-// and to take (lift up stretches, more bank shortens) against a shallow or steep entry.
+// The deorbit is planned for a lift-up entry: guidance shortens by banking and stretches only by
+// lowering the angle of attack, so a steep entry in dense air can fall short (Monte Carlo: the
+// cargo lander's run 376; six in 200 of the habitat lander's). Planning on 30 deg of bank leaves
+// lift to stretch with (the habitat's far-short runs fell to one in 200), but moves the
+// tutorial's canopies to 10.9 km; it is measured in the README, not adopted yet.
 DeorbitConfig deorbit_config() {
   DeorbitConfig c;
   c.planning_bank_rad = 0.0;
