@@ -59,7 +59,8 @@ struct PoweredDescentConfig {
 /// released (one instance per descent).
 ///
 /// Autopilot on: A level, engines cold, until the predicted ignition height ("eng ign@") meets
-/// the lander; B..E one polynomial burn to the aim point, labelled by the manual's stages (B
+/// the lander (in its last 400 m the engines turn to the burn's first direction); B..E one
+/// polynomial burn to the aim point, labelled by the manual's stages (B
 /// engines up, C the velocity not carrying the lander toward the target gone, D nose turned to
 /// the target, E closing on it); F the terminal descent to touchdown.
 ///
