@@ -25,13 +25,13 @@ class EdlAutopilot {
   enum class Phase {
     Off,
     AwaitBurn,      // deorbit program counting down; retrograde 200 km before the burn point
-    DeorbitBurn,    // main engines until periapsis is 20 km under the surface
+    DeorbitBurn,    // main engines until the planned delta-v has been sensed
     Coast,          // to the entry interface
     EntryPrograde,  // 120 km: prograde
     HoldLevel,      // 100 km: level, heat shield down
     GuidedEntry,    // 50 km: released to trim; bank and CoM guidance
-    Backflip,
-    Parachutes,
+    Backflip,       // the range trigger fired; the deploy trigger opens the canopies
+    Parachutes,     // the release trigger lets the lander go (4.8-3.5 km)
     Released,       // stage A: level the lander
     PoweredDescent,  // stages B-F
     Landed,
