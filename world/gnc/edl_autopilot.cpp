@@ -37,8 +37,9 @@ namespace {
 // The deorbit is planned for a lift-up entry: guidance shortens by banking and stretches only by
 // lowering the angle of attack, so a steep entry in dense air can fall short (Monte Carlo: the
 // cargo lander's run 376; six in 200 of the habitat lander's). Planning on 30 deg of bank leaves
-// lift to stretch with (the habitat's far-short runs fell to one in 200), but moves the
-// tutorial's canopies to 10.9 km; it is measured in the README, not adopted yet.
+// lift to stretch with (the habitat's far-short runs fell to one in 200), but the cargo lander's
+// 1000 runs got worse (4 crashed) and the tutorial's canopies moved to 10.9 km: measured in the
+// README, not adopted.
 DeorbitConfig deorbit_config() {
   DeorbitConfig c;
   c.planning_bank_rad = 0.0;
