@@ -85,12 +85,12 @@ Vec3 omega_N() {
 
 // Aerodynamic acceleration (N components) and the lift direction used, at the given controls.
 double flip_blend(const TruthState& s, double t) {
-  return s.flipping ? std::clamp((t - s.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
+  return s.flipping ? edl::backflip_progress(t - s.flip_t0) : 0.0;
 }
 
 // The vehicle's trim walks to 180 deg over the flip, through broadside.
 double flown_alpha(const TruthState& s, double t) {
-  return s.alpha + flip_blend(s, t) * (kPi - s.alpha);
+  return edl::backflip_trim_rad(s.alpha, flip_blend(s, t));
 }
 
 Vec3 aero_accel(const TruthModel& m, const TruthState& s, const Vec3& r, const Vec3& v, double t,

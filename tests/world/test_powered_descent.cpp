@@ -26,6 +26,19 @@ constexpr double kCargoPropKg = 44670.0;
 constexpr double kHabitatMassKg = 72680.0;
 constexpr double kHabitatPropKg = 11970.0;
 
+// What the descent software reads for a lander at r, v (target frame) of the flight computer's
+// mass, with the nominal engines, on Mars.
+PoweredDescentInput lander_input(const Vec3& r, const Vec3& v, double mass_kg = kCargoMassKg) {
+  PoweredDescentInput in;
+  in.r_H = r;
+  in.v_H = v;
+  in.mass_kg = mass_kg;
+  in.max_thrust_n = kMaxThrustN;
+  in.isp_s = edl::kHoverIspS;
+  in.g_mps2 = kG;
+  return in;
+}
+
 struct Case {
   double mass_kg = kCargoMassKg;
   double prop_kg = kCargoPropKg;
@@ -87,13 +100,7 @@ Result fly(const Case& c, PoweredDescentGuidance& gd, const Hook& hook = {}) {
   const double isp_true = edl::kHoverIspS * (1.0 + c.isp_error);
   char last_stage = 0;
   for (double t = 0.0; t < c.max_time_s; t += kDt) {
-    PoweredDescentInput in;
-    in.r_H = r;
-    in.v_H = v;
-    in.mass_kg = m_est;
-    in.max_thrust_n = kMaxThrustN;
-    in.isp_s = edl::kHoverIspS;
-    in.g_mps2 = kG;
+    PoweredDescentInput in = lander_input(r, v, m_est);
     in.accel_meas_H = accel_meas;
     in.heading_rad = heading;
     in.thrust_axis_H = axis;
@@ -291,13 +298,7 @@ TEST(PoweredDescent, P1AloneHoldsTheSetDescentRate) {
   Vec3 acc = Vec3::Zero();
   double worst = 0.0;
   for (double t = 0.0; t < 60.0; t += kDt) {
-    PoweredDescentInput in;
-    in.r_H = r;
-    in.v_H = v;
-    in.mass_kg = m;
-    in.max_thrust_n = kMaxThrustN;
-    in.isp_s = edl::kHoverIspS;
-    in.g_mps2 = kG;
+    PoweredDescentInput in = lander_input(r, v, m);
     in.accel_meas_H = acc;
     in.t_s = t;
     const PoweredDescentCommand cmd = gd.update(in, kDt);
@@ -324,13 +325,7 @@ TEST(PoweredDescent, P2AloneNullsHorizontalVelocity) {
   double m = kCargoMassKg;
   Vec3 acc = Vec3::Zero();
   for (double t = 0.0; t < 40.0; t += kDt) {
-    PoweredDescentInput in;
-    in.r_H = r;
-    in.v_H = v;
-    in.mass_kg = m;
-    in.max_thrust_n = kMaxThrustN;
-    in.isp_s = edl::kHoverIspS;
-    in.g_mps2 = kG;
+    PoweredDescentInput in = lander_input(r, v, m);
     in.accel_meas_H = acc;
     in.t_s = t;
     const PoweredDescentCommand cmd = gd.update(in, kDt);
@@ -367,10 +362,7 @@ TEST(PoweredDescent, P4AloneWithP1FliesToTheTargetAndLands) {
 TEST(PoweredDescent, EnginesStayOffAfterTouchdown) {
   PoweredDescentGuidance gd;
   gd.notify_touchdown();
-  PoweredDescentInput in;
-  in.mass_kg = kCargoMassKg;
-  in.max_thrust_n = kMaxThrustN;
-  in.isp_s = edl::kHoverIspS;
+  const PoweredDescentInput in = lander_input(Vec3::Zero(), Vec3::Zero());
   const PoweredDescentCommand cmd = gd.update(in, kDt);
   EXPECT_FALSE(cmd.engines_on);
   EXPECT_DOUBLE_EQ(cmd.throttle, 0.0);
@@ -403,12 +395,7 @@ TEST(PoweredDescent, ThrustEstimateIgnoresADeadAccelerometer) {
   PoweredDescentGuidance gd;
   gd.set_autopilot(false);
   gd.set_programmes(true, false, false, false);
-  PoweredDescentInput in;
-  in.r_H = Vec3(0.0, 0.0, 1000.0);
-  in.v_H = Vec3(0.0, 0.0, -5.0);
-  in.mass_kg = kCargoMassKg;
-  in.max_thrust_n = kMaxThrustN;
-  in.isp_s = edl::kHoverIspS;
+  PoweredDescentInput in = lander_input(Vec3(0.0, 0.0, 1000.0), Vec3(0.0, 0.0, -5.0));
   in.accel_meas_H = Vec3::Zero();
   for (int i = 0; i < 500; ++i) {
     in.t_s = i * kDt;
@@ -419,13 +406,7 @@ TEST(PoweredDescent, ThrustEstimateIgnoresADeadAccelerometer) {
 
 TEST(PoweredDescent, ATumblingLanderTurnsBeforeItPushes) {
   // Low and fast, so the engines must light at once; the lander still rolled over from release.
-  PoweredDescentInput in;
-  in.r_H = Vec3(0.0, 0.0, 1500.0);
-  in.v_H = Vec3(0.0, 0.0, -110.0);
-  in.mass_kg = kCargoMassKg;
-  in.max_thrust_n = kMaxThrustN;
-  in.isp_s = edl::kHoverIspS;
-  in.g_mps2 = kG;
+  PoweredDescentInput in = lander_input(Vec3(0.0, 0.0, 1500.0), Vec3(0.0, 0.0, -110.0));
   in.thrust_axis_H = Vec3(std::sin(120.0 * kDegToRad), 0.0, std::cos(120.0 * kDegToRad));
   PoweredDescentGuidance tumbling;
   const PoweredDescentCommand c_tumbling = tumbling.update(in, kDt);

@@ -54,6 +54,8 @@ constexpr double kMaxDivertM = 4000.0;
 // hangs engines-up in the shell, the ~10 s it needs to turn over before its engines light.
 constexpr double kReleaseBandTopAglM = 4800.0;
 constexpr double kReleaseBandFloorAglM = 3500.0;
+// Slower than this the drift has no direction to release along: the manual's 4 km instead.
+constexpr double kReleaseMinDriftMps = 2.0;
 
 }  // namespace
 
@@ -245,7 +247,7 @@ bool EdlAutopilot::release_now(double agl) const {
   if (agl > kReleaseBandTopAglM) return false;
   if (agl <= kReleaseBandFloorAglM) return true;
   const Vec3 v_h(nav_.v_surface_H.x(), nav_.v_surface_H.y(), 0.0);
-  if (!target_ || v_h.norm() < 2.0) return agl < edl::kLanderReleaseAglM;
+  if (!target_ || v_h.norm() < kReleaseMinDriftMps) return agl < edl::kLanderReleaseAglM;
   const Vec3 r = relative_to(*target_);
   return Vec3(r.x(), r.y(), 0.0).dot(v_h.normalized()) >= 0.0;
 }

@@ -175,8 +175,7 @@ void EntryGuidance::filter(const NavState& nav, double dt_s) {
   const AeroCoefficients k = biconic_coefficients(std::atan2(v_B.z(), v_B.x()));
   const double q = 0.5 * OnboardAtmosphere::density_kgm3(nav.geo.alt_m) * speed * speed;
   const bool flipping = flip_start_s_ >= 0.0;
-  const double blend =
-      flipping ? std::clamp((nav.t_s - flip_start_s_) / edl::kBackflipDurationS, 0.0, 1.0) : 0.0;
+  const double blend = flipping ? edl::backflip_progress(nav.t_s - flip_start_s_) : 0.0;
   const double drag_model =
       q * ((1.0 - blend) * kBiconicReferenceAreaM2 * k.cd + blend * kFlippedDragAreaM2) /
       nav.mass_kg;
@@ -428,7 +427,6 @@ void EntryGuidance::deploy_trigger(const NavState& nav, const mars::MarsFrames& 
   c.chute_agl_m = h;
   const EntryPrediction p = predict_entry(nav, frames, target, c);
   const double dr = p.downrange_m;
-  cmd_.deploy_downrange_m = dr;
   bool fire = dr >= 0.0;
   if (!fire && deploy_prev_t_ >= 0.0 && nav.t_s > deploy_prev_t_) {
     // As for the range trigger: fire now if the crossing comes before the next call.

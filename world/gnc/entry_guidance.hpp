@@ -106,8 +106,6 @@ struct EntryCommand {
   bool terminal = false;
   /// Downrange of the release point predicted for a flip now (the range trigger's test).
   double trigger_downrange_m = 0.0;
-  /// The same for "open the canopies now", during the flip: the deploy trigger's test.
-  double deploy_downrange_m = 0.0;
 };
 
 class EntryGuidance {

@@ -39,8 +39,8 @@ struct Vehicle {
   double cls_trim;     // CL S of the trimmed shell, lift-scaled
   double cds_flipped;  // CD S of the flipped shell, drag-scaled
   double alpha_trim;   // trimmed angle of attack, where the back-flip starts from
-  double s_drag;       // reference area, drag-scaled and lift-scaled: for the coefficients
-  double s_lift;       // the shell has on its way through broadside during the flip
+  double area_drag;    // reference area, drag-scaled and lift-scaled, for the coefficients
+  double area_lift;    // of the angles the trim walks through in the flip
   bool lateral;
 };
 
@@ -73,12 +73,12 @@ Sample accel(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, d
   double cds_shell = k.cds_trim;
   double cls_shell = k.cls_trim;
   if (ev.flipping) {
-    blend = std::clamp((t - ev.flip_t0) / edl::kBackflipDurationS, 0.0, 1.0);
+    blend = edl::backflip_progress(t - ev.flip_t0);
     // As on the vehicle, the shell's trimmed share walks from the trim angle to 180 deg,
     // through broadside, where its drag is three times the trimmed figure.
-    const AeroCoefficients c = biconic_coefficients(k.alpha_trim + blend * (kPi - k.alpha_trim));
-    cds_shell = c.cd * k.s_drag;
-    cls_shell = c.cl * k.s_lift;
+    const AeroCoefficients c = biconic_coefficients(edl::backflip_trim_rad(k.alpha_trim, blend));
+    cds_shell = c.cd * k.area_drag;
+    cls_shell = c.cl * k.area_lift;
   }
   double drag_area = (1.0 - blend) * cds_shell + blend * k.cds_flipped;
   if (ev.chute) drag_area += edl::chute_drag_area_m2(t - ev.chute_t0);

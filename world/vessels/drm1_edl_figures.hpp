@@ -41,4 +41,11 @@ inline constexpr double kHoverIspS = 380.0;
 /// inflation time, which puts the peak load (about 20 g, the manual's figure) near full open.
 double chute_drag_area_m2(double seconds_since_deploy);
 
+/// How far the back-flip has gone, 0 at its start to 1 after kBackflipDurationS: the share of
+/// the blunt, flipped shell's forces in the blend with the trimmed shell's.
+double backflip_progress(double seconds_since_start);
+/// The angle the trim has walked to at that progress: from the trimmed angle of attack round
+/// through broadside to 180 deg (backplate forward), as the centre-of-mass shift moves it.
+double backflip_trim_rad(double trim_aoa_rad, double progress);
+
 }  // namespace drm1::edl

@@ -109,10 +109,9 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
     return f;
   }
   // Lift and drag blend from the trimmed biconic to the blunt, flipped shell over the flip.
-  const double flip = flipped_ ? 1.0
-                      : flip_started_s_ >= 0.0
-                          ? std::clamp((now_s_ - flip_started_s_) / edl::kBackflipDurationS, 0.0, 1.0)
-                          : 0.0;
+  const double flip = flipped_                ? 1.0
+                      : flip_started_s_ >= 0.0 ? edl::backflip_progress(now_s_ - flip_started_s_)
+                                               : 0.0;
   const AeroForces trimmed = biconic_forces(in, false, dispersion_.lift_scale, dispersion_.drag_scale);
   const AeroForces blunt = biconic_forces(in, true, dispersion_.lift_scale, dispersion_.drag_scale);
   f.force_B = (1.0 - flip) * trimmed.force_B + flip * blunt.force_B;
@@ -124,7 +123,7 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
   // shift mechanism walks the trim point round to 180 deg (backplate forward).
   const double alpha = std::atan2(v_hat.z(), v_hat.x());
   const double beta = std::asin(std::clamp(v_hat.y(), -1.0, 1.0));
-  const double trim = flipped_ ? kPi : trim_aoa_rad() + flip * (kPi - trim_aoa_rad());
+  const double trim = flipped_ ? kPi : edl::backflip_trim_rad(trim_aoa_rad(), flip);
   const double stiffness = kMomentCoefficient * in.dynamic_pressure_pa * kBiconicReferenceAreaM2 * kShellLengthM;
   const Mat3& I = in.inertia_B;
   f.torque_B.y() = -stiffness * std::sin(wrap_pi(alpha - trim)) -
