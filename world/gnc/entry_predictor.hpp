@@ -61,8 +61,9 @@ struct EntryPrediction {
 
 /// Predicts the flight from `nav` to the release point (or the chute, see the config).
 /// Cost, Release build, one core of a 2-core AMD EPYC VM: ~84 us from 120 km (bench_gnc,
-/// 310 RK4 steps), ~57 us from 100 km, ~16 us from 17 km (a scratch benchmark, 2000 calls);
-/// about 250 ns a step. Accuracy: release within 30 m of a 0.01 s integration of the same
+/// 310 RK4 steps, with the stored density table and the flip through broadside); before those,
+/// a scratch benchmark of 2000 calls gave ~57 us from 100 km and ~16 us from 17 km, about
+/// 250 ns a step (not re-measured; bench_gnc puts the change at x1.05). Accuracy: release within 30 m of a 0.01 s integration of the same
 /// models (test_entry.cpp).
 EntryPrediction predict_entry(const NavState& nav, const mars::MarsFrames& frames,
                               const GroundTarget& target, const EntryPredictorConfig& cfg);
