@@ -7,7 +7,7 @@ namespace drm1::protocol {
 
 const std::vector<std::string>& vessel_field_names() {
   static const std::vector<std::string> kNames = {
-      "name", "class", "status", "owner", "lon_deg", "lat_deg", "alt_m", "agl_m",
+      "name", "id", "class", "status", "owner", "attached_to", "docked", "site", "lon_deg", "lat_deg", "alt_m", "agl_m",
       "v_vertical_mps", "v_horizontal_mps", "mass_kg", "propellant_kg", "peak_g", "events",
       "elements", "target", "release_miss_m", "touchdown"};
   return kNames;
@@ -19,6 +19,7 @@ void to_json(nlohmann::json& j, const ElementsReport& r) {
 
 void to_json(nlohmann::json& j, const EventReport& r) {
   j = {{"t_s", r.t_s}, {"event", r.event}, {"alt_m", r.alt_m}, {"agl_m", r.agl_m}, {"speed_mps", r.speed_mps}};
+  if (!r.other.empty()) j["other"] = r.other;
 }
 
 void to_json(nlohmann::json& j, const TargetReport& r) {
@@ -30,8 +31,16 @@ void to_json(nlohmann::json& j, const TouchdownReport& r) {
 }
 
 void to_json(nlohmann::json& j, const VesselReport& r) {
+  nlohmann::json docked = nlohmann::json::array();
+  for (const DockedReport& d : r.docked)
+    docked.push_back({{"port", d.port}, {"vessel", d.vessel}, {"their_port", d.their_port}});
   j = {{"name", r.name},
+       {"id", r.id},
        {"class", r.class_name},
+       {"attached_to", r.attached_to ? nlohmann::json{{"vessel", r.attached_to->vessel}, {"point", r.attached_to->point}}
+                                     : nlohmann::json(nullptr)},
+       {"docked", std::move(docked)},
+       {"site", r.site ? nlohmann::json(*r.site) : nlohmann::json(nullptr)},
        {"status", r.status},
        {"lon_deg", r.lon_deg},
        {"lat_deg", r.lat_deg},

@@ -26,6 +26,20 @@ struct EventReport {
   double alt_m = 0.0;
   double agl_m = 0.0;
   double speed_mps = 0.0;  // over the ground, when it happened
+  std::string other;       // the second vessel of attached/detached/docked/undocked; "" if none
+};
+
+/// Where a vessel hangs: its parent and the parent's attachment point.
+struct AttachedReport {
+  std::string vessel;
+  int point = 0;
+};
+
+/// One docked port: ours, the vessel on the other side and its port.
+struct DockedReport {
+  int port = 0;
+  std::string vessel;
+  int their_port = 0;
 };
 
 /// A lander's landing target.
@@ -43,6 +57,7 @@ struct TouchdownReport {
 
 struct VesselReport {
   std::string name;
+  int id = 0;  // stable for the vessel's life
   std::string class_name;  // "class" in JSON
   std::string status;      // landed | orbiting | flying | crashed
   double lon_deg = 0.0;
@@ -56,6 +71,9 @@ struct VesselReport {
   std::optional<ElementsReport> elements;  // while orbiting
   std::vector<EventReport> events;
   double peak_g = 0.0;  // largest non-gravitational acceleration so far
+  std::optional<AttachedReport> attached_to;
+  std::vector<DockedReport> docked;
+  std::optional<std::string> site;  // the surface site the vessel is in
   // Landers only:
   std::optional<TargetReport> target;
   std::optional<double> release_miss_m;

@@ -275,7 +275,7 @@ void Mission::publish(std::int64_t tick) {
     auto next = std::make_shared<std::vector<MissionEvent>>(*events_);
     for (std::size_t i = world_events_seen_; i < world_events.size(); ++i) {
       const WorldEvent& e = world_events[i];
-      next->push_back({tick, e.vessel, {e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps}});
+      next->push_back({tick, e.vessel, {e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other}});
     }
     world_events_seen_ = world_events.size();
     events_ = std::move(next);

@@ -10,6 +10,9 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
   protocol::VesselReport r;
   const Telemetry& t = v.telemetry();
   r.name = v.name();
+  r.id = v.id();
+  if (const auto a = world.attachment_of(v)) r.attached_to = protocol::AttachedReport{a->parent->name(), a->parent_point};
+  for (const auto& d : world.docks_of(v)) r.docked.push_back({d.port, d.other->name(), d.their_port});
   r.class_name = std::string(v.class_name());
   r.status = std::string(to_string(v.status()));
   r.lon_deg = t.geo.lon_rad * kRadToDeg;
@@ -27,7 +30,7 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
                                           wrap_two_pi(el.argp_rad) * kRadToDeg};
   }
   for (const WorldEvent& e : world.events())
-    if (e.vessel == v.name()) r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps});
+    if (e.vessel == v.name()) r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other});
   r.peak_g = t.peak_g;
   if (const auto* lander = dynamic_cast<const Drm1Lander*>(&v)) {
     if (const auto& tgt = lander->target()) {

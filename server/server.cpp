@@ -228,9 +228,10 @@ void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
     if (s->welcomed && s->mission == mission) f->oldest_unsent = std::min(f->oldest_unsent, s->events_sent);
   for (std::size_t i = f->oldest_unsent; i < events.size(); ++i) {
     const MissionEvent& e = events[i];
-    f->event_lines.push_back(std::make_shared<const std::string>(protocol::to_line(
-        {{"type", "event"}, {"vessel", e.vessel}, {"event", e.event.event}, {"t", e.event.t_s}, {"tick", e.tick},
-         {"alt_m", e.event.alt_m}, {"agl_m", e.event.agl_m}, {"speed_mps", e.event.speed_mps}})));
+    json line = {{"type", "event"}, {"vessel", e.vessel}, {"event", e.event.event}, {"t", e.event.t_s}, {"tick", e.tick},
+                 {"alt_m", e.event.alt_m}, {"agl_m", e.event.agl_m}, {"speed_mps", e.event.speed_mps}};
+    if (!e.event.other.empty()) line["other"] = e.event.other;
+    f->event_lines.push_back(std::make_shared<const std::string>(protocol::to_line(line)));
   }
   f->snap = std::move(snap);
   hub.fanning = f;  // an older fan-out still under way stops: this one reaches everyone

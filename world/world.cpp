@@ -81,7 +81,7 @@ World::~World() = default;
 
 void World::emit_event(const Vessel& v, std::string_view event) {
   events_.push_back({mission_time_s(), v.name(), std::string(event), v.telemetry().geo.alt_m,
-                     v.telemetry().agl_m, v.telemetry().v_surface_H.norm()});
+                     v.telemetry().agl_m, v.telemetry().v_surface_H.norm(), {}});
 }
 
 Vessel* World::find_vessel(std::string_view name) {
@@ -96,14 +96,27 @@ const Vessel* World::vessel_named(std::string_view name) const {
   return const_cast<World*>(this)->find_vessel(name);  // lookup only; nothing is modified
 }
 
-void World::spawn(std::unique_ptr<Vessel> v) { spawned_.push_back(std::move(v)); }
+void World::spawn(std::unique_ptr<Vessel> v) {
+  v->set_id(next_id_++);
+  spawned_.push_back(std::move(v));
+}
 
-Vessel& World::add_vessel(std::unique_ptr<Vessel> v) {
+void World::join_spawned() {
+  for (auto& s : spawned_) {
+    vessels_.push_back(std::move(s));
+    emit_event(*vessels_.back(), "created");
+  }
+  spawned_.clear();
+}
+
+Vessel& World::add_vessel(std::unique_ptr<Vessel> v, bool announce) {
   if (!v) throw std::invalid_argument("null vessel");
   if (find_vessel(v->name())) throw std::invalid_argument("a vessel named '" + v->name() + "' exists");
+  v->set_id(next_id_++);
   vessels_.push_back(std::move(v));
   Vessel& added = *vessels_.back();
   update_telemetry(added, Vec3::Zero());
+  if (announce) emit_event(added, "created");
   return added;
 }
 
@@ -118,8 +131,7 @@ KeyResult World::press_key(std::string_view vessel, const KeyPress& key) {
   if (!v) return KeyResult::refused("no vessel named '" + std::string(vessel) + "'");
   StepContext ctx{*this, options_.dt_s};
   KeyResult r = v->consume_key(key, ctx);
-  for (auto& s : spawned_) vessels_.push_back(std::move(s));
-  spawned_.clear();
+  join_spawned();
   return r;
 }
 
@@ -137,7 +149,7 @@ void World::hold_landed(Vessel& v) {
 }
 
 bool World::can_coast(const Vessel& v, double h) const {
-  if (v.crashed() || v.landed()) return true;
+  if (v.crashed() || v.landed() || joints_.contains(v.id())) return true;
   if (v.under_thrust()) return false;
   if (v.nav_mode() != NavMode::None) return false;
   const RigidState& s = v.state();
@@ -367,10 +379,10 @@ void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
 }
 
 void World::update_telemetry() {
-  for (auto& v : vessels_) {
-    if (v->landed()) hold_landed(*v);
-    update_telemetry(*v, Vec3::Zero());
-  }
+  for (auto& v : vessels_)
+    if (v->landed() && !joints_.contains(v->id())) hold_landed(*v);
+  place_all_children();
+  for (auto& v : vessels_) update_telemetry(*v, Vec3::Zero());
 }
 
 void World::run_chunk(std::int64_t steps) {
@@ -385,7 +397,7 @@ void World::run_chunk(std::int64_t steps) {
   std::vector<Vec3> nongrav(n, Vec3::Zero());
   for (std::size_t i = 0; i < n; ++i) {
     Vessel& v = *vessels_[i];
-    if (v.crashed() || v.landed()) continue;
+    if (v.crashed() || v.landed() || joints_.contains(v.id())) continue;
     ContactSession* contact = contact_session_for(v);
     if (contact && contact->active) {
       for (std::int64_t k = 0; k < steps; ++k) nongrav[i] = step_vessel_contact(v, *contact, options_.dt_s);
@@ -405,8 +417,13 @@ void World::run_chunk(std::int64_t steps) {
   step_count_ += steps;
   for (std::size_t i = 0; i < n; ++i) {
     Vessel& v = *vessels_[i];
-    if (v.landed()) hold_landed(v);
+    if (v.landed() && !joints_.contains(v.id())) hold_landed(v);
+  }
+  place_all_children();
+  for (std::size_t i = 0; i < n; ++i) {
+    Vessel& v = *vessels_[i];
     update_telemetry(v, nongrav[i]);
+    if (joints_.contains(v.id())) continue;
     if (ContactSession* c = contact_session_for(v); c && c->active)
       settle_contact(v, *c);
     else
@@ -414,12 +431,12 @@ void World::run_chunk(std::int64_t steps) {
   }
   for (auto it = contacts_.begin(); it != contacts_.end();)
     it = it->second.done ? contacts_.erase(it) : std::next(it);
+  capture_docks();
   for (std::size_t i = 0; i < n; ++i) {
     StepContext ctx{*this, h};
     vessels_[i]->post_step(ctx);
   }
-  for (auto& s : spawned_) vessels_.push_back(std::move(s));
-  spawned_.clear();
+  join_spawned();
 }
 
 void World::step() { run_chunk(1); }
@@ -434,6 +451,8 @@ void World::advance(double seconds) {
       chunk = std::min(chunk, std::max<std::int64_t>(1, limit));
       if (chunk > 1 && !can_coast(*v, static_cast<double>(chunk) * options_.dt_s)) chunk = 1;
     }
+    // A capture is checked once a chunk: ports that may meet need every step.
+    if (chunk > 1 && free_ports_near()) chunk = 1;
     run_chunk(chunk);
     remaining -= chunk;
   }

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <memory>
 #include <span>
 #include <string>
@@ -30,6 +31,8 @@ struct WorldOptions {
 inline constexpr double kDragCeilingM = 150e3;
 /// Longest coast chunk; short enough for events keyed to mission time and for flight software.
 inline constexpr double kMaxCoastChunkS = 10.0;
+/// Separation speed of two vessels undocking (Orbiter's default push is of this order).
+inline constexpr double kUndockSpeedMps = 0.1;
 
 class World final : public WorldServices {
  public:
@@ -42,13 +45,52 @@ class World final : public WorldServices {
   const mars::MarsFrames& frames() const override { return frames_; }
   const mars::AtmosphereModel& atmosphere() const override { return *atmosphere_; }
   void emit_event(const Vessel& v, std::string_view event) override;
+  void emit_event(const Vessel& v, std::string_view event, const Vessel& other);
+  int undock_all(Vessel& v) override;
   Vessel* find_vessel(std::string_view name) override;
   const Vessel* vessel_named(std::string_view name) const override;
   void spawn(std::unique_ptr<Vessel> v) override;
 
   // ---- building --------------------------------------------------------------------------
-  /// Adds a vessel; throws std::invalid_argument when the name is taken.
-  Vessel& add_vessel(std::unique_ptr<Vessel> v);
+  /// Adds a vessel and gives it the next id; throws std::invalid_argument when the name is
+  /// taken. `announce`: emit a `created` event (a vessel that appears while the world runs).
+  Vessel& add_vessel(std::unique_ptr<Vessel> v, bool announce = false);
+  /// Removes a vessel: its children are detached and its docks undocked first (announced), then
+  /// `deleted`. False when there is no such vessel.
+  bool delete_vessel(std::string_view name);
+  Vessel* find_vessel(int id);
+  const Vessel* vessel_with_id(int id) const;
+
+  // ---- relations (owned here; each vessel's children() mirrors them) ---------------------
+  struct RelationResult {
+    bool ok = false;
+    std::string message;
+  };
+  /// Hangs `child` by its to-parent point `child_point` on `parent`'s child point
+  /// `parent_point`. With `conserve_momentum` the joined vessels move on with their common
+  /// momentum; without it (a scenario being loaded) the child is simply placed.
+  RelationResult attach(Vessel& child, int child_point, Vessel& parent, int parent_point,
+                        bool conserve_momentum = true);
+  /// Lets a child go with `dv_N` more velocity than its point has; momentum is conserved.
+  RelationResult detach(Vessel& child, const Vec3& dv_N = Vec3::Zero());
+  /// Joins a's port to b's port face to face (the capture check calls it; scenarios too).
+  RelationResult dock(Vessel& a, int port_a, Vessel& b, int port_b, bool conserve_momentum = true);
+  /// Separates the vessel docked at `port`, pushing the two apart at kUndockSpeedMps.
+  RelationResult undock(Vessel& v, int port);
+  struct AttachInfo {
+    const Vessel* parent = nullptr;
+    int parent_point = 0;
+    int child_point = 0;
+  };
+  std::optional<AttachInfo> attachment_of(const Vessel& v) const;
+  struct DockInfo {
+    int port = 0;
+    const Vessel* other = nullptr;
+    int their_port = 0;
+  };
+  std::vector<DockInfo> docks_of(const Vessel& v) const;
+  /// The vessel at the top of v's tree of joints (v itself when it is free).
+  const Vessel& root_of(const Vessel& v) const;
   /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet.
   void land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad);
   void set_atmosphere(std::unique_ptr<mars::AtmosphereModel> atm) { atmosphere_ = std::move(atm); }
@@ -111,6 +153,26 @@ class World final : public WorldServices {
   void check_ground_contact(Vessel& v);
   void update_telemetry(Vessel& v, const Vec3& accel_nongrav_N);
   void run_chunk(std::int64_t steps);
+  /// A joint between two vessels, keyed in joints_ by the child's id.
+  struct Joint {
+    int parent = 0;
+    bool docked = false;
+    int parent_index = 0;  // the parent's child point or port
+    int child_index = 0;   // the child's to-parent point or port
+  };
+  void rebuild_children();
+  /// Vessels spawned during a step or key press join the world (announced as `created`).
+  void join_spawned();
+  /// Moves every vessel below `parent` to where its joint holds it.
+  void place_children(Vessel& parent);
+  void place_all_children();
+  /// Docks ports that have met within their capture limits this step.
+  void capture_docks();
+  /// Sets the root of `a`'s tree to the common velocity of it and `b`'s tree (about to join).
+  void merge_momentum(Vessel& a_root, const Vessel& b_root);
+  bool port_free(const Vessel& v, int port) const;
+  /// Two vessels of different trees with free ports are close enough to meet within a chunk.
+  bool free_ports_near() const;
 
   WorldOptions options_;
   mars::MarsFrames frames_;
@@ -121,6 +183,8 @@ class World final : public WorldServices {
   std::vector<WorldEvent> events_;
   std::int64_t step_count_ = 0;
   std::map<std::string, ContactSession> contacts_;  // by vessel name
+  std::map<int, Joint> joints_;                     // by child id
+  int next_id_ = 1;
 };
 
 }  // namespace drm1

@@ -34,7 +34,7 @@ inline std::unique_ptr<World> lander_in_flight(double agl, double speed, double 
   s.q_NB = Quat(m);
   v->set_state(s);
   if (target) static_cast<Drm1Lander&>(*v).set_target(*target);
-  w->add_vessel(std::move(v));
+  w->add_vessel(std::move(v)).populate(*w);  // its MAV and rover aboard
   return w;
 }
 

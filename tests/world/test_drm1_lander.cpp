@@ -41,14 +41,16 @@ TEST(Drm1Budget, EntrySystemsAndLanderTotalsAreTheManuals) {
 }
 
 TEST(Drm1Lander, CargoLanderInAeroshellWeighsTheBudget) {
-  auto v = create_vessel("DRM1_cargo", "c1");
-  ASSERT_TRUE(v);
+  World w(54613.125);
+  Vessel* v = &w.add_vessel(create_vessel("DRM1_cargo", "c1"));
+  v->populate(w);
   EXPECT_DOUBLE_EQ(part_mass(*v, "aeroshell"), 16000);
   EXPECT_DOUBLE_EQ(part_mass(*v, "backplate"), 1000);
   EXPECT_DOUBLE_EQ(part_mass(*v, "parachutes"), 700);
   EXPECT_DOUBLE_EQ(part_mass(*v, "lander"), 4670);
-  EXPECT_DOUBLE_EQ(part_mass(*v, "pressurised rover"), 15500);
-  EXPECT_DOUBLE_EQ(part_mass(*v, "MAV"), 8050);
+  // The rover and the MAV are vessels of their own, attached, and weigh in the lander's mass.
+  EXPECT_DOUBLE_EQ(w.find_vessel("c1_rover")->mass_kg(), 15500);
+  EXPECT_DOUBLE_EQ(w.find_vessel("c1_MAV")->mass_kg(), 8050);
   EXPECT_DOUBLE_EQ(v->tanks()[Drm1Lander::kLanderTank].mass_kg, 44670);
   // Lander + entry systems + the aeroshell's retro propellant.
   EXPECT_DOUBLE_EQ(v->mass_kg(), 72890 + 17700 + budget::kAeroshellPropellantKg);
@@ -86,7 +88,8 @@ TEST(Drm1Lander, SectionSixExampleLoadsVerbatim) {
       "  HEADING 46.31\n  AFCMODE 7\n  PRPLEVEL 0:0.949199\n  NAVFREQ 0 0\n  CARGO 1 0 1 0\nEND\n"
       "cargo_lander3:DRM1_cargo\n  STATUS Landed Mars\n  POS -128.1872067 17.6125798\n"
       "  HEADING 46.31\n  AFCMODE 7\n  PRPLEVEL 0:0.949199\n  NAVFREQ 0 0\n  CARGO 1 1 1 0\nEND\n");
-  ASSERT_EQ(w->vessels().size(), 3u);
+  // The three landers, each MAV aboard, the rovers: two parked beside, one aboard.
+  ASSERT_EQ(w->vessels().size(), 9u);
   auto& c1 = static_cast<Drm1CargoLander&>(*w->find_vessel("cargo_lander1"));
   auto& c3 = static_cast<Drm1CargoLander&>(*w->find_vessel("cargo_lander3"));
   EXPECT_TRUE(c1.landed());

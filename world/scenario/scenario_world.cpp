@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <sstream>
 
 #include "world/mars/sites.hpp"
@@ -81,9 +82,57 @@ Vec3 triple(const Line& line, std::string_view file) {
   return {n[0], n[1], n[2]};
 }
 
+/// An ATTACHED or DOCKINFO line, applied once every ship is loaded.
+struct PendingJoint {
+  Vessel* vessel;
+  Line line;
+  bool dock;
+  int mine;
+  int theirs;
+  std::string other;
+};
+
+// "c:p,name" (ATTACHED: child point, parent point, parent; DOCKINFO: my port, their port, other).
+PendingJoint parse_joint(Vessel& v, const Line& line, bool dock, std::string_view file) {
+  const std::string& t = line.value;
+  const auto colon = t.find(':'), comma = t.find(',');
+  const auto expected = [&] {
+    fail(file, line, std::string(dock ? "DOCKINFO" : "ATTACHED") + ": expected '" +
+                         (dock ? "MYPORT:THEIRPORT,VESSEL" : "CHILDPOINT:PARENTPOINT,PARENT") + "', got '" + t + "'");
+  };
+  if (colon == std::string::npos || comma == std::string::npos || comma < colon) expected();
+  int a = -1, b = -1;
+  const auto num = [&](std::string_view sv, int& out) {
+    auto [ptr, ec] = std::from_chars(sv.data(), sv.data() + sv.size(), out);
+    if (ec != std::errc() || ptr != sv.data() + sv.size() || out < 0) expected();
+  };
+  num(std::string_view(t).substr(0, colon), a);
+  num(std::string_view(t).substr(colon + 1, comma - colon - 1), b);
+  std::string other = t.substr(comma + 1);
+  while (!other.empty() && other.back() == ' ') other.pop_back();
+  if (other.empty()) expected();
+  return {&v, line, dock, a, b, other};
+}
+
+void apply_joint(World& world, const PendingJoint& j, std::string_view file) {
+  Vessel* other = world.find_vessel(j.other);
+  if (!other)
+    fail(file, j.line, std::string(j.dock ? "DOCKINFO" : "ATTACHED") + ": no vessel named '" + j.other +
+                           "' in this scenario");
+  if (j.dock) {
+    for (const auto& d : world.docks_of(*j.vessel))
+      if (d.port == j.mine && d.other == other && d.their_port == j.theirs) return;  // its mate's line
+    const auto r = world.dock(*j.vessel, j.mine, *other, j.theirs, false);
+    if (!r.ok) fail(file, j.line, "DOCKINFO: " + r.message);
+  } else {
+    const auto r = world.attach(*j.vessel, j.mine, *other, j.theirs, false);
+    if (!r.ok) fail(file, j.line, "ATTACHED: " + r.message);
+  }
+}
+
 // Reads one ship block into a new vessel placed in `world`.
 void load_ship(World& world, const ShipBlock& ship, std::string_view file,
-               std::vector<PendingTarget>& targets) {
+               std::vector<PendingTarget>& targets, std::vector<PendingJoint>& joints) {
   if (ship.class_name.empty())
     throw ScenarioError(std::string(file), ship.line_no,
                         "vessel '" + ship.name + "' has no class: expected 'name:class'");
@@ -103,10 +152,13 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
   std::vector<std::pair<int, double>> prplevel, thlevel;
   const Line* target_line = nullptr;
   bool crashed = false;
+  std::vector<PendingJoint> my_joints;
 
   for (const Line& line : ship.lines) {
     const std::string& k = line.key;
-    if (key_equals(k, "STATUS")) {
+    if (key_equals(k, "ATTACHED") || key_equals(k, "DOCKINFO")) {
+      my_joints.push_back(parse_joint(v, line, key_equals(k, "DOCKINFO"), file));
+    } else if (key_equals(k, "STATUS")) {
       status = &line;
     } else if (key_equals(k, "POS")) {
       const auto n = parse_numbers(line, 2, 2, file);
@@ -189,7 +241,11 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
 
   const mars::MarsFrames& frames = world.frames();
   Vessel& added = world.add_vessel(std::move(vessel));
-  if (landed) {
+  const bool attached = std::any_of(my_joints.begin(), my_joints.end(), [](const PendingJoint& j) { return !j.dock; });
+  joints.insert(joints.end(), my_joints.begin(), my_joints.end());
+  if (landed && attached) {
+    // Stands wherever its parent holds it.
+  } else if (landed) {
     if (!pos)
       throw ScenarioError(std::string(file), status->line_no,
                           "vessel '" + ship.name + "' is Landed: expected POS <lon> <lat>");
@@ -239,7 +295,16 @@ std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file
                                    const WorldOptions& options) {
   auto world = std::make_unique<World>(doc.mjd, options);
   std::vector<PendingTarget> targets;
-  for (const ShipBlock& ship : doc.ships) load_ship(*world, ship, file_name, targets);
+  std::vector<PendingJoint> joints;
+  for (const ShipBlock& ship : doc.ships) load_ship(*world, ship, file_name, targets, joints);
+  // Attachments first: a docked vessel may carry children.
+  for (const PendingJoint& j : joints)
+    if (!j.dock) apply_joint(*world, j, file_name);
+  for (const PendingJoint& j : joints)
+    if (j.dock) apply_joint(*world, j, file_name);
+  std::vector<Vessel*> loaded;
+  for (const auto& v : world->vessels()) loaded.push_back(v.get());
+  for (Vessel* v : loaded) v->populate(*world);
   for (const PendingTarget& p : targets) {
     if (!p.lander) continue;
     LandingTarget t = *p.lander->target();
@@ -313,6 +378,10 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
     v.save_state(class_lines);
     for (auto& [k, val] : class_lines) add(k, val);
     for (const auto& [k, val] : v.preserved_lines()) add(k, val);
+    if (const auto a = world.attachment_of(v))
+      add("ATTACHED", std::to_string(a->child_point) + ":" + std::to_string(a->parent_point) + "," + a->parent->name());
+    for (const auto& d : world.docks_of(v))
+      add("DOCKINFO", std::to_string(d.port) + ":" + std::to_string(d.their_port) + "," + d.other->name());
     doc.ships.push_back(std::move(ship));
   }
   return doc;

@@ -10,6 +10,10 @@
 #include "world/physics/biconic_aero.hpp"
 #include "world/scenario/scenario_text.hpp"
 #include "world/vessels/drm1_mass_budget.hpp"
+#include "world/vessels/drm1_surface_vessels.hpp"
+#include "world/vessels/registry.hpp"
+#include "world/mars/constants.hpp"
+#include "world/world.hpp"
 
 namespace drm1 {
 namespace {
@@ -266,17 +270,49 @@ std::span<const KeyBinding> Drm1Lander::class_keys() const { return kLanderKeys;
 void Drm1CargoLander::add_payload_parts() {
   auto& p = parts();
   p.push_back({"lander", budget::kCargoLanderDryKg, Vec3(-1.0, 0, 0), Vec3(2.5, 3.0, 3.0)});
-  p.push_back({"pressurised rover", budget::kPressurisedRoverKg, Vec3(0.8, 0, 0), Vec3(2.0, 2.0, 1.5)});
-  p.push_back({"MAV", budget::kMavKg, Vec3(1.5, 0, 0), Vec3(2.0, 1.2, 1.2)});
   p.push_back({"cargo", 0.0, Vec3(0, 0, 0), Vec3(1.5, 1.5, 1.5)});
+  // The rover and the MAV are vessels of their own, attached here (aeroshell axes, the lander's
+  // vertical along x): the rover level (its z along the lander's down, -x), the MAV nose up.
+  auto& a = attachment_points();
+  a.push_back({std::string(kRoverPointId), Vec3(0.8, 0, 0), -Vec3::UnitX(), Vec3::UnitY(), false});
+  a.push_back({std::string(kMavPointId), Vec3(1.5, 0, 0), Vec3::UnitX(), Vec3::UnitZ(), false});
+}
+
+void Drm1CargoLander::attachment_event(int point, Vessel* child) {
+  if (point == kRoverPoint) rover_stowed_ = child != nullptr;
+  if (point == kMavPoint) mav_stowed_ = child != nullptr;
+}
+
+void Drm1CargoLander::populate(World& world) {
+  const auto held_at = [&](int point) {
+    for (const Child& c : children())
+      if (!c.docked && c.my_index == point) return true;
+    return false;
+  };
+  const auto carry = [&](std::unique_ptr<Vessel> v, int point) {
+    Vessel& added = world.add_vessel(std::move(v));
+    world.attach(added, 0, *this, point, false);
+  };
+  if (mav_stowed_ && !held_at(kMavPoint) && !world.find_vessel(name() + "_MAV"))
+    carry(create_vessel("DRM1_MAV", name() + "_MAV"), kMavPoint);
+  if (rover_stowed_ && !held_at(kRoverPoint) && !world.find_vessel(name() + "_rover")) {
+    carry(create_vessel("DRM1_rover", name() + "_rover"), kRoverPoint);
+  } else if (!rover_stowed_ && landed() && !world.find_vessel(name() + "_rover")) {
+    // Deployed: parked level beside the lander, off its right-hand legs.
+    const SurfaceFix& fix = *surface_fix();
+    const double east = std::sin(fix.heading_rad + kPi / 2) * kRoverParkingM;
+    const double north = std::cos(fix.heading_rad + kPi / 2) * kRoverParkingM;
+    const double r = mars::kReferenceRadiusM;
+    Vessel& rover = world.add_vessel(create_vessel("DRM1_rover", name() + "_rover"));
+    world.land_vessel(rover, fix.lon_rad + east / (r * std::cos(fix.lat_rad)), fix.lat_rad + north / r,
+                      fix.heading_rad);
+  }
 }
 
 void Drm1CargoLander::apply_config(const std::array<int, 4>& v) {
   fuel_flag_ = v[0] == 1;
   rover_stowed_ = v[1] == 1;
   mav_stowed_ = v[2] == 1;
-  find_part(parts(), "pressurised rover")->present = rover_stowed_;
-  find_part(parts(), "MAV")->present = mav_stowed_;
 }
 
 std::array<int, 4> Drm1CargoLander::current_config() const {

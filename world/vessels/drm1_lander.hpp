@@ -190,6 +190,15 @@ class Drm1CargoLander final : public Drm1Lander {
   bool mav_stowed() const { return mav_stowed_; }
   double cargo_kg() const { return cargo_kg_; }
   void finish_load() override;
+  void attachment_event(int point, Vessel* child) override;
+  /// Creates the stowed MAV and rover (attached) or the deployed rover (parked beside), unless
+  /// the scenario holds them already.
+  void populate(World& world) override;
+  /// Child points, in the order the scenario's ATTACHED lines number them.
+  static constexpr int kRoverPoint = 0;
+  static constexpr int kMavPoint = 1;
+  /// How far to the side a deployed rover is parked.
+  static constexpr double kRoverParkingM = 14.0;
   /// CARGO's fuel flag 0 means no fuel, whatever PRPLEVEL says.
   void set_propellant_level(int tank, double level) override;
 

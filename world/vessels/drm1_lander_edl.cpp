@@ -312,6 +312,12 @@ void Drm1Lander::rebase_to_lander_axes(bool rotate_state) {
     p.gyration_radii_m = (Rt * p.gyration_radii_m).cwiseAbs();
   }
   for (auto& t : tanks()) t.position_B = Rt * t.position_B;
+  // What the lander carries keeps its place on it.
+  for (auto& a : attachment_points()) {
+    a.position_B = Rt * a.position_B;
+    a.direction_B = Rt * a.direction_B;
+    a.rotation_B = Rt * a.rotation_B;
+  }
   // The hover engines are defined in lander axes from the start (set_class_caps).
   rcs().moment_arm_m = Vec3(3.0, 3.0, 3.0);
 }

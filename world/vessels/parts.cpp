@@ -47,4 +47,22 @@ MassProperties mass_properties(const std::vector<MassPart>& parts,
   return mp;
 }
 
+MassProperties combine_mass_properties(const std::vector<PlacedMass>& bodies) {
+  MassProperties sum;
+  sum.mass_kg = 0.0;
+  Vec3 moment = Vec3::Zero();
+  for (const auto& b : bodies) {
+    sum.mass_kg += b.mp.mass_kg;
+    moment += b.mp.mass_kg * (b.pose.p_P + b.pose.R_PC * b.mp.com_B);
+  }
+  sum.com_B = moment / sum.mass_kg;
+  Mat3 inertia = Mat3::Zero();
+  for (const auto& b : bodies) {
+    inertia += b.pose.R_PC * b.mp.inertia_B * b.pose.R_PC.transpose();
+    add_point_inertia(inertia, b.mp.mass_kg, b.pose.p_P + b.pose.R_PC * b.mp.com_B - sum.com_B);
+  }
+  sum.inertia_B = inertia;
+  return sum;
+}
+
 }  // namespace drm1

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "world/math.hpp"
+#include "world/vessels/joints.hpp"
 
 namespace drm1 {
 
@@ -67,5 +68,13 @@ struct MassProperties {
 
 MassProperties mass_properties(const std::vector<MassPart>& parts,
                                const std::vector<PropellantTank>& tanks);
+
+/// A body's mass properties in its own frame, and where that frame sits in the sum's frame.
+struct PlacedMass {
+  MassProperties mp;
+  RelativePose pose;
+};
+/// The sum of several bodies (parallel-axis theorem), in the frame of the poses.
+MassProperties combine_mass_properties(const std::vector<PlacedMass>& bodies);
 
 }  // namespace drm1

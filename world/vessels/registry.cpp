@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "world/vessels/drm1_lander.hpp"
+#include "world/vessels/drm1_surface_vessels.hpp"
 #include "world/vessels/jettisoned_part.hpp"
 
 namespace drm1 {
@@ -26,14 +27,17 @@ struct Entry {
   Factory factory;
 };
 
-// The manual's classes; the rest (MAV, ERV, rovers, balloons ...) join with their issues.
-constexpr std::array<Entry, 6> kClasses = {{
+// The manual's classes; the rest (ERV, balloons ...) join with their issues.
+constexpr std::array<Entry, 9> kClasses = {{
     {"DRM1_cargo", &make<Drm1CargoLander>},
     {"DRM1_habitat", &make<Drm1Habitat>},
     {"DRM1_connector", &make_part<JettisonedPart::Kind::Connector>},
     {"DRM1_backplate", &make_part<JettisonedPart::Kind::Backplate>},
     {"DRM1_aeroshell", &make_part<JettisonedPart::Kind::Aeroshell>},
     {"DRM1_parachute", &make_part<JettisonedPart::Kind::Parachute>},
+    {"DRM1_MAV", &make<Drm1Mav>},
+    {"DRM1_rover", &make<Drm1Rover>},
+    {"DRM1_crate", &make<Drm1Crate>},
 }};
 
 }  // namespace

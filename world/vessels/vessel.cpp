@@ -38,6 +38,8 @@ void Vessel::set_propellant_level(int tank, double level) {
 void Vessel::save_state(std::vector<std::pair<std::string, std::string>>&) const {}
 void Vessel::post_step(StepContext&) {}
 void Vessel::dock_event(int, Vessel*) {}
+void Vessel::attachment_event(int, Vessel*) {}
+void Vessel::populate(World&) {}
 void Vessel::on_touchdown(bool, const Telemetry&, StepContext&) {}
 void Vessel::on_ground_contact(StepContext&) {}
 AeroForces Vessel::aerodynamics(const AeroInput&) const { return {}; }
@@ -72,7 +74,29 @@ FlightStatus Vessel::status() const {
   return rp - mars::kReferenceRadiusM > 100e3 ? FlightStatus::Orbiting : FlightStatus::Flying;
 }
 
-MassProperties Vessel::mass_properties() const { return drm1::mass_properties(parts_, tanks_); }
+MassProperties Vessel::own_mass_properties() const { return drm1::mass_properties(parts_, tanks_); }
+
+MassProperties Vessel::mass_properties() const {
+  MassProperties own = own_mass_properties();
+  if (children_.empty()) return own;
+  std::vector<PlacedMass> placed{{own, RelativePose{}}};
+  for (const Child& c : children_) placed.push_back({c.vessel->mass_properties(), pose_of(c)});
+  return combine_mass_properties(placed);
+}
+
+const AttachmentPoint* Vessel::attachment_point(bool to_parent, int index) const {
+  int n = 0;
+  for (const auto& p : attachment_points_)
+    if (p.to_parent == to_parent && n++ == index) return &p;
+  return nullptr;
+}
+
+RelativePose Vessel::pose_of(const Child& c) const {
+  if (c.docked)
+    return dock_pose(docking_ports_.at(static_cast<std::size_t>(c.my_index)),
+                     c.vessel->docking_ports().at(static_cast<std::size_t>(c.their_index)));
+  return attachment_pose(*attachment_point(false, c.my_index), *c.vessel->attachment_point(true, c.their_index));
+}
 
 double Vessel::propellant_kg() const {
   double sum = 0.0;

@@ -14,6 +14,7 @@
 #include "world/mars/frames.hpp"
 #include "world/physics/surface_contact.hpp"
 #include "world/math.hpp"
+#include "world/vessels/joints.hpp"
 #include "world/vessels/keys.hpp"
 #include "world/vessels/parts.hpp"
 
@@ -23,6 +24,7 @@ namespace mars {
 class AtmosphereModel;
 }
 class Vessel;
+class World;
 
 enum class FlightStatus { Landed, Orbiting, Flying, Crashed };
 std::string_view to_string(FlightStatus s);
@@ -81,6 +83,7 @@ struct WorldEvent {
   double alt_m = 0.0;
   double agl_m = 0.0;
   double speed_mps = 0.0;  // relative to the surface
+  std::string other;       // the second vessel of an attach, detach, dock or undock
 };
 
 /// What a vessel may ask of the world while it steps.
@@ -92,6 +95,8 @@ class WorldServices {
   virtual const mars::MarsFrames& frames() const = 0;
   virtual const mars::AtmosphereModel& atmosphere() const = 0;
   virtual void emit_event(const Vessel& v, std::string_view event) = 0;
+  /// Undocks every port of `v` (Orbiter's ctrl+D); returns how many were undocked.
+  virtual int undock_all(Vessel& v) = 0;
   virtual Vessel* find_vessel(std::string_view name) = 0;
   virtual const Vessel* vessel_named(std::string_view name) const = 0;
   /// Adds a vessel (a jettisoned part) at the end of the current step.
@@ -131,7 +136,14 @@ class Vessel {
   virtual void save_state(std::vector<std::pair<std::string, std::string>>& lines) const;
   virtual void pre_step(StepContext& ctx);
   virtual void post_step(StepContext& ctx);
+  /// A port docked (mate set) or undocked (mate null).
   virtual void dock_event(int port, Vessel* mate);
+  /// A child was attached at (child set) or detached from (child null) one of the class's child
+  /// points.
+  virtual void attachment_event(int point, Vessel* child);
+  /// Called once the vessel is in a world with the rest of its scenario: a class creates the
+  /// vessels it carries (a stowed rover) unless the scenario already holds them.
+  virtual void populate(World& world);
   /// Legs or wheels for the Bullet contact model; nothing means the simple touchdown check.
   virtual std::optional<ContactBodyShape> contact_shape() const { return std::nullopt; }
   /// First touch of the ground (a contact light): engines usually stop here.
@@ -155,6 +167,9 @@ class Vessel {
 
   // ---- identity and scenario bookkeeping -------------------------------------------------
   const std::string& name() const { return name_; }
+  /// Stable integer id, given by the world when the vessel joins it (0 before).
+  int id() const { return id_; }
+  void set_id(int id) { id_ = id; }
   /// Lines of the scenario block nobody understood; written back unchanged.
   std::vector<std::pair<std::string, std::string>>& preserved_lines() { return preserved_; }
   const std::vector<std::pair<std::string, std::string>>& preserved_lines() const {
@@ -185,6 +200,9 @@ class Vessel {
   const RcsSystem& rcs() const { return rcs_; }
   Controls& controls() { return controls_; }
   const Controls& controls() const { return controls_; }
+  /// The vessel's own parts and tanks.
+  MassProperties own_mass_properties() const;
+  /// Own parts plus every vessel attached or docked below it: what the vessel weighs and flies as.
   MassProperties mass_properties() const;
   double mass_kg() const { return mass_properties().mass_kg; }
   double propellant_kg() const;
@@ -193,6 +211,25 @@ class Vessel {
   double group_level(ThrusterGroup g) const;
   /// True while any engine or RCS jet is commanded: such a vessel cannot coast.
   bool under_thrust() const;
+
+  // ---- joints ----------------------------------------------------------------------------
+  std::vector<AttachmentPoint>& attachment_points() { return attachment_points_; }
+  const std::vector<AttachmentPoint>& attachment_points() const { return attachment_points_; }
+  std::vector<DockingPort>& docking_ports() { return docking_ports_; }
+  const std::vector<DockingPort>& docking_ports() const { return docking_ports_; }
+  /// The `index`-th point of one kind (to_parent or not), or null.
+  const AttachmentPoint* attachment_point(bool to_parent, int index) const;
+  /// A vessel held below this one, kept by the world from its relations (which it owns).
+  struct Child {
+    Vessel* vessel = nullptr;
+    bool docked = false;
+    int my_index = 0;     // child point or port of this vessel
+    int their_index = 0;  // to-parent point or port of the child
+  };
+  const std::vector<Child>& children() const { return children_; }
+  std::vector<Child>& children() { return children_; }
+  /// Where a child sits in this vessel's body frame, from the joint's points as they are now.
+  RelativePose pose_of(const Child& c) const;
 
   // ---- attitude modes --------------------------------------------------------------------
   NavMode nav_mode() const { return nav_mode_; }
@@ -210,6 +247,10 @@ class Vessel {
 
  private:
   std::string name_;
+  int id_ = 0;
+  std::vector<AttachmentPoint> attachment_points_;
+  std::vector<DockingPort> docking_ports_;
+  std::vector<Child> children_;
   std::optional<SurfaceFix> landed_;
   bool crashed_ = false;
   Telemetry telemetry_;

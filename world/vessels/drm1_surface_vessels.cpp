@@ -1,0 +1,114 @@
+// Mass parts, joints and contact shapes of the MAV, the pressurised rover and the crate.
+#include "world/vessels/drm1_surface_vessels.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "world/scenario/scenario_text.hpp"
+#include "world/vessels/drm1_mass_budget.hpp"
+
+namespace drm1 {
+namespace {
+
+// The rover stands level on its wheels: 6 m by 3.6 m, its centre of mass 1.5 m up.
+constexpr double kRoverWheelbaseHalfM = 2.5;
+constexpr double kRoverTrackHalfM = 1.6;
+constexpr double kRoverComHeightM = 1.5;
+
+Vec3 box_gyration_radii(const Vec3& size) {
+  const Vec3 s2 = size.cwiseProduct(size);
+  return Vec3(std::sqrt((s2.y() + s2.z()) / 12.0), std::sqrt((s2.x() + s2.z()) / 12.0),
+              std::sqrt((s2.x() + s2.y()) / 12.0));
+}
+
+bool positive_numbers(std::string_view text, std::size_t count, std::vector<double>& out) {
+  std::istringstream in{std::string(text)};
+  double v = 0.0;
+  while (in >> v) {
+    if (!std::isfinite(v) || v <= 0.0) return false;
+    out.push_back(v);
+  }
+  return in.eof() && out.size() == count;
+}
+
+}  // namespace
+
+void Drm1Mav::set_class_caps() {
+  parts().push_back({"MAV", budget::kMavKg, Vec3::Zero(), Vec3(2.0, 1.2, 1.2)});
+  // It stands nose up on its lander (body x up); the docking port is at the nose.
+  attachment_points().push_back({std::string(kMavPointId), Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ(), true});
+  docking_ports().push_back({Vec3(4.0, 0, 0), Vec3::UnitX(), Vec3::UnitZ()});
+}
+
+void Drm1Rover::set_class_caps() {
+  parts().push_back({"pressurised rover", budget::kPressurisedRoverKg, Vec3::Zero(), Vec3(1.5, 2.0, 2.0)});
+  // Hangs by its roof (body -z up) from the lander's rover point.
+  attachment_points().push_back({std::string(kRoverPointId), Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitY(), true});
+}
+
+double Drm1Rover::contact_height_m() const { return kRoverComHeightM; }
+
+std::optional<ContactBodyShape> Drm1Rover::contact_shape() const {
+  const MassProperties mp = mass_properties();
+  ContactBodyShape s;
+  s.mass_kg = mp.mass_kg;
+  s.inertia_B = mp.inertia_B;
+  for (double x : {-kRoverWheelbaseHalfM, kRoverWheelbaseHalfM})
+    for (double y : {-kRoverTrackHalfM, kRoverTrackHalfM}) s.feet_B.emplace_back(x, y, kRoverComHeightM);
+  s.foot_radius_m = 0.5;
+  s.hull_half_extents_B = Vec3(3.0, 1.8, 1.1);
+  return s;
+}
+
+void Drm1Crate::set_class_caps() {
+  parts().push_back({"crate", mass_kg_, Vec3::Zero(), box_gyration_radii(size_m_)});
+}
+
+void Drm1Crate::resize() {
+  parts().front().mass_kg = mass_kg_;
+  parts().front().gyration_radii_m = box_gyration_radii(size_m_);
+}
+
+bool Drm1Crate::load_state_line(std::string_view key, std::string_view value,
+                                std::optional<StateLineError>& error) {
+  std::vector<double> v;
+  if (scenario::key_equals(key, "MASS")) {
+    if (!positive_numbers(value, 1, v))
+      error = StateLineError{"MASS: expected one mass in kg > 0, got '" + std::string(value) + "'"};
+    else
+      mass_kg_ = v[0];
+  } else if (scenario::key_equals(key, "SIZE")) {
+    if (!positive_numbers(value, 3, v) || v[0] > 50 || v[1] > 50 || v[2] > 50)
+      error = StateLineError{"SIZE: expected three edges in metres, each > 0 and <= 50, got '" +
+                             std::string(value) + "'"};
+    else
+      size_m_ = Vec3(v[0], v[1], v[2]);
+  } else {
+    return false;
+  }
+  resize();
+  return true;
+}
+
+void Drm1Crate::save_state(std::vector<std::pair<std::string, std::string>>& lines) const {
+  std::ostringstream size;
+  size.precision(9);
+  size << size_m_.x() << ' ' << size_m_.y() << ' ' << size_m_.z();
+  std::ostringstream mass;
+  mass.precision(12);
+  mass << mass_kg_;
+  lines.emplace_back("MASS", mass.str());
+  lines.emplace_back("SIZE", size.str());
+}
+
+std::optional<ContactBodyShape> Drm1Crate::contact_shape() const {
+  const MassProperties mp = mass_properties();
+  ContactBodyShape s;
+  s.mass_kg = mp.mass_kg;
+  s.inertia_B = mp.inertia_B;
+  s.hull_half_extents_B = 0.5 * size_m_;
+  return s;
+}
+
+}  // namespace drm1

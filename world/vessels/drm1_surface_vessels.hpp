@@ -1,0 +1,56 @@
+// The vessels a cargo lander carries and the things a base is built from: the Mars Ascent
+// Vehicle (DRM1_MAV), the pressurised rover (DRM1_rover) with the manual's section 4 masses, and
+// a generic crate (DRM1_crate) whose mass and size its scenario lines give. How the MAV flies
+// and the rover drives come with their own issues; here they exist, weigh, render and save.
+#pragma once
+
+#include <string>
+
+#include "world/vessels/vessel.hpp"
+
+namespace drm1 {
+
+/// Compatibility tags of the points the cargo lander carries its payload on.
+inline constexpr std::string_view kMavPointId = "MAV";
+inline constexpr std::string_view kRoverPointId = "ROVER";
+
+class Drm1Mav final : public Vessel {
+ public:
+  using Vessel::Vessel;
+  std::string_view class_name() const override { return "DRM1_MAV"; }
+  void set_class_caps() override;
+  double contact_height_m() const override { return 4.0; }
+};
+
+class Drm1Rover final : public Vessel {
+ public:
+  using Vessel::Vessel;
+  std::string_view class_name() const override { return "DRM1_rover"; }
+  void set_class_caps() override;
+  std::optional<ContactBodyShape> contact_shape() const override;
+  double contact_height_m() const override;
+};
+
+/// A box of cargo: `MASS kg` and `SIZE x y z` (metres, body axes) in its scenario block.
+class Drm1Crate final : public Vessel {
+ public:
+  using Vessel::Vessel;
+  std::string_view class_name() const override { return "DRM1_crate"; }
+  void set_class_caps() override;
+  bool load_state_line(std::string_view key, std::string_view value,
+                       std::optional<StateLineError>& error) override;
+  void save_state(std::vector<std::pair<std::string, std::string>>& lines) const override;
+  std::optional<ContactBodyShape> contact_shape() const override;
+  double contact_height_m() const override { return 0.5 * size_m_.z(); }
+  /// Cargo only breaks in a fall far harder than a lander's legs take.
+  double crash_speed_mps() const override { return 40.0; }
+  double mass_kg_nominal() const { return mass_kg_; }
+  const Vec3& size_m() const { return size_m_; }
+
+ private:
+  void resize();
+  double mass_kg_ = 500.0;
+  Vec3 size_m_ = Vec3(1.0, 1.0, 1.0);
+};
+
+}  // namespace drm1
