@@ -8,6 +8,7 @@
 
 #include "world/mars/constants.hpp"
 #include "world/mars/terrain.hpp"
+#include "world/physics/effectors.hpp"
 #include "world/physics/gravity.hpp"
 #include "world/physics/propagator.hpp"
 #include "world/physics/rigid_body.hpp"
@@ -15,45 +16,6 @@
 namespace drm1 {
 namespace {
 
-
-World::Firing plan_firing(const Vessel& v, const MassProperties& mp, double h) {
-  World::Firing f;
-  const auto& tanks = v.tanks();
-  f.burn_kg.assign(tanks.size(), 0.0);
-  std::vector<double> demand(tanks.size(), 0.0);
-  auto flow = [](double thrust, double isp) { return isp > 0 ? thrust / (isp * kG0) : 0.0; };
-  for (const auto& t : v.thrusters()) {
-    if (!t.enabled || t.level <= 0.0 || t.tank < 0 || t.tank >= static_cast<int>(tanks.size()))
-      continue;
-    demand[t.tank] += flow(t.level * t.max_thrust_n * t.thrust_scale, t.isp_s * t.isp_scale) * h;
-  }
-  const RcsSystem& rcs = v.rcs();
-  const Controls& c = v.controls();
-  const double rcs_jets = 2.0 * (c.rcs_rotation.cwiseAbs().sum() + c.rcs_translation.cwiseAbs().sum());
-  const bool rcs_on = rcs.present && rcs_jets > 0 && rcs.tank >= 0 && rcs.tank < static_cast<int>(tanks.size());
-  if (rcs_on) demand[rcs.tank] += flow(rcs_jets * rcs.jet_thrust_n, rcs.isp_s) * h;
-
-  // A tank that cannot feed the whole step scales every consumer down alike.
-  std::vector<double> scale(tanks.size(), 1.0);
-  for (std::size_t i = 0; i < tanks.size(); ++i) {
-    const double avail = tanks[i].present ? tanks[i].mass_kg : 0.0;
-    if (demand[i] > avail) scale[i] = demand[i] > 0 ? avail / demand[i] : 0.0;
-    f.burn_kg[i] = demand[i] * scale[i];
-  }
-  for (const auto& t : v.thrusters()) {
-    if (!t.enabled || t.level <= 0.0 || t.tank < 0 || t.tank >= static_cast<int>(tanks.size()))
-      continue;
-    const Vec3 F = t.level * t.max_thrust_n * t.thrust_scale * scale[t.tank] * t.direction_B;
-    f.force_B += F;
-    f.torque_B += (t.position_B - mp.com_B).cross(F);
-  }
-  if (rcs_on) {
-    const double s = scale[rcs.tank];
-    f.torque_B += s * 2.0 * rcs.jet_thrust_n * c.rcs_rotation.cwiseProduct(rcs.moment_arm_m);
-    f.force_B += s * 2.0 * rcs.jet_thrust_n * c.rcs_translation;
-  }
-  return f;
-}
 
 Quat level_attitude_N(const mars::MarsFrames& frames, double mjd, double lon, double lat,
                       double heading) {
@@ -98,6 +60,7 @@ const Vessel* World::vessel_named(std::string_view name) const {
 
 void World::spawn(std::unique_ptr<Vessel> v) {
   v->set_id(next_id_++);
+  install_effectors(*v);
   spawned_.push_back(std::move(v));
 }
 
@@ -113,6 +76,7 @@ Vessel& World::add_vessel(std::unique_ptr<Vessel> v, bool announce) {
   if (!v) throw std::invalid_argument("null vessel");
   if (find_vessel(v->name())) throw std::invalid_argument("a vessel named '" + v->name() + "' exists");
   v->set_id(next_id_++);
+  install_effectors(*v);
   vessels_.push_back(std::move(v));
   Vessel& added = *vessels_.back();
   update_telemetry(added, Vec3::Zero());
@@ -152,6 +116,8 @@ bool World::can_coast(const Vessel& v, double h) const {
   if (v.crashed() || v.landed() || joints_.contains(v.id())) return true;
   if (v.under_thrust()) return false;
   if (v.nav_mode() != NavMode::None) return false;
+  for (const auto& e : v.effectors())
+    if (!e->allows_coast()) return false;
   const RigidState& s = v.state();
   const double r = s.r_N.norm();
   const double vr = s.r_N.dot(s.v_N) / r;
@@ -161,76 +127,71 @@ bool World::can_coast(const Vessel& v, double h) const {
   return alt_min > kDragCeilingM;
 }
 
-World::Loads World::loads_on(const Vessel& v, double h) const {
-  Loads L;
-  L.mp = v.mass_properties();
-  L.firing = plan_firing(v, L.mp, h);
-  const RigidState& s0 = v.state();
-  const double t_mjd = mjd();
-  L.geo0 = mars::geo_from_fixed(frames_.position_N_to_P(s0.r_N, t_mjd));
-  // Wind is sampled once a step, where the step starts: it varies over kilometres, not metres.
-  const double agl0 = L.geo0.alt_m - mars::terrain_elevation_m(L.geo0.lon_rad, L.geo0.lat_rad);
-  L.wind_N = frames_.R_NP(t_mjd) * mars::R_PH(L.geo0.lon_rad, L.geo0.lat_rad) *
-             wind_->wind_H(agl0, L.geo0.lon_rad, L.geo0.lat_rad, mission_time_s());
-  return L;
+EffectorContext World::effector_context(const Vessel& v, const MassProperties& mp, double h) const {
+  return {v, mp, frames_, *atmosphere_, *wind_, mission_time_s(), mjd(), h};
 }
 
-AeroForces World::aero_on(const Vessel& v, const RigidState& s, const Loads& L) const {
-  const double alt = s.r_N.norm() - mars::kReferenceRadiusM;
-  const mars::AtmosphereSample air = atmosphere_->sample(alt, L.geo0.lon_rad, L.geo0.lat_rad);
-  const Vec3 v_air_B = s.q_NB.conjugate() * (mars::velocity_over_ground_N(s.r_N, s.v_N) - L.wind_N);
-  AeroInput in;
-  in.airspeed_B = v_air_B;
-  in.density_kgm3 = air.density_kgm3;
-  in.speed_of_sound_mps = air.speed_of_sound_mps;
-  in.dynamic_pressure_pa = 0.5 * air.density_kgm3 * v_air_B.squaredNorm();
-  in.mach = v_air_B.norm() / std::max(air.speed_of_sound_mps, 1.0);
-  in.w_B = s.w_B;
-  in.up_B = s.q_NB.conjugate() * s.r_N.normalized();
-  in.inertia_B = L.mp.inertia_B;
-  return v.aerodynamics(in);
+void World::prepare_effectors(Vessel& v, const EffectorContext& ctx) {
+  for (auto& e : v.effectors()) e->prepare(ctx);
 }
 
-void World::burn_propellant(Vessel& v, const Loads& L) {
-  for (std::size_t i = 0; i < L.firing.burn_kg.size(); ++i)
-    v.tanks()[i].mass_kg = std::max(0.0, v.tanks()[i].mass_kg - L.firing.burn_kg[i]);
+Wrench World::wrench_on(const Vessel& v, const EffectorContext& ctx, const RigidState& s) {
+  Wrench w;
+  for (const auto& e : v.effectors()) e->accumulate(ctx, s, w);
+  return w;
+}
+
+void World::finish_effectors(Vessel& v) {
+  for (auto& e : v.effectors()) e->finish(v);
+}
+
+void World::install_effectors(Vessel& v) {
+  auto& list = v.effectors();
+  std::vector<std::unique_ptr<Effector>> builtin;
+  builtin.push_back(std::make_unique<GravityEffector>());
+  builtin.push_back(std::make_unique<EngineEffector>());
+  builtin.push_back(std::make_unique<AeroEffector>());
+  list.insert(list.begin(), std::make_move_iterator(builtin.begin()), std::make_move_iterator(builtin.end()));
 }
 
 Vec3 World::step_vessel_fixed(Vessel& v, double h) {
-  const Loads L = loads_on(v, h);
-  const Mat3 I = L.mp.inertia_B;
+  const MassProperties mp = v.mass_properties();
+  const EffectorContext ctx = effector_context(v, mp, h);
+  prepare_effectors(v, ctx);
+  const Mat3 I = mp.inertia_B;
   const Mat3 I_inv = I.inverse();
   const BodyAccelFn accel = [&](const RigidState& s) {
-    const AeroForces aero = aero_on(v, s, L);
+    const Wrench w = wrench_on(v, ctx, s);
     BodyAccel a;
-    a.a_N = gravity_accel(s.r_N) + s.q_NB * (L.firing.force_B + aero.force_B) / L.mp.mass_kg;
-    a.alpha_B = euler_angular_accel(I, I_inv, s.w_B, L.firing.torque_B + aero.torque_B);
+    a.a_N = w.accel_N + s.q_NB * w.force_B / mp.mass_kg;
+    a.alpha_B = euler_angular_accel(I, I_inv, s.w_B, w.torque_B);
     return a;
   };
   const RigidState s1 = rk4_rigid_step(v.state(), h, accel);
   // Non-gravitational acceleration at the end of the step, as an accelerometer would read it.
   const Vec3 nongrav_N = accel(s1).a_N - gravity_accel(s1.r_N);
   v.set_state(s1);
-  burn_propellant(v, L);
+  finish_effectors(v);
   return nongrav_N;
 }
 
 Vec3 World::step_vessel_contact(Vessel& v, ContactSession& c, double h) {
   // The same loads as in flight, integrated by Bullet in the site's frame L, which turns with
   // the planet (its Coriolis and centrifugal terms, under 0.02 m/s^2 here, are left out).
-  const Loads L = loads_on(v, h);
+  const MassProperties mp = v.mass_properties();
+  const EffectorContext ctx = effector_context(v, mp, h);
+  prepare_effectors(v, ctx);
   const RigidState s0 = v.state();
-  const AeroForces aero = aero_on(v, s0, L);
+  const Wrench w = wrench_on(v, ctx, s0);
   const double t0 = mjd(), t1 = t0 + h / 86400.0;
   const Mat3 R_NL0 = frames_.R_NP(t0) * c.site->R_PL();
   const Vec3 spin = mars::MarsFrames::spin_N();
   // Bullet holds the state while in contact (resetting it would restart its rest timer); only
   // the mass and legs are refreshed as propellant burns.
   if (auto shape = v.contact_shape()) c.site->set_body_shape(c.body, *shape);
-  const Vec3 nongrav_B = L.firing.force_B + aero.force_B;
-  const Vec3 force_L = R_NL0.transpose() * (s0.q_NB * nongrav_B + L.mp.mass_kg * gravity_accel(s0.r_N));
+  const Vec3 force_L = R_NL0.transpose() * (s0.q_NB * w.force_B + mp.mass_kg * w.accel_N);
   std::vector<std::pair<Vec3, Vec3>> loads(static_cast<std::size_t>(c.body + 1), {Vec3::Zero(), Vec3::Zero()});
-  loads[static_cast<std::size_t>(c.body)] = {force_L, L.firing.torque_B + aero.torque_B};
+  loads[static_cast<std::size_t>(c.body)] = {force_L, w.torque_B};
   c.site->step(h, loads);
   const ContactBodyState e = c.site->state(c.body);
   const Mat3 R_NL1 = frames_.R_NP(t1) * c.site->R_PL();
@@ -240,7 +201,7 @@ Vec3 World::step_vessel_contact(Vessel& v, ContactSession& c, double h) {
   s1.q_NB = Quat(R_NL1 * e.q_LB.toRotationMatrix()).normalized();
   s1.w_B = e.w_B + s1.q_NB.conjugate() * spin;
   v.set_state(s1);
-  burn_propellant(v, L);
+  finish_effectors(v);
   // The accelerometer: everything but gravity, ground reaction included.
   return (s1.v_N - s0.v_N) / h - gravity_accel(s0.r_N);
 }

@@ -14,6 +14,7 @@
 #include "world/mars/atmosphere.hpp"
 #include "world/mars/frames.hpp"
 #include "world/mars/wind.hpp"
+#include "world/physics/effector.hpp"
 #include "world/physics/surface_contact.hpp"
 #include "world/vessels/vessel.hpp"
 
@@ -112,21 +113,13 @@ class World final : public WorldServices {
   /// Refreshes every vessel's telemetry (after loading, before reporting).
   void update_telemetry();
 
-  /// Engines firing this step, each at the level its tank can still feed for the whole step.
-  struct Firing {
-    Vec3 force_B = Vec3::Zero();
-    Vec3 torque_B = Vec3::Zero();
-    std::vector<double> burn_kg;  // per tank
-  };
-
  private:
-  /// What acts on a vessel over one step apart from gravity and the air.
-  struct Loads {
-    MassProperties mp;
-    Firing firing;
-    mars::Geo geo0;
-    Vec3 wind_N = Vec3::Zero();
-  };
+  /// The world's own effectors (gravity, engines, air) go first on every vessel that joins.
+  static void install_effectors(Vessel& v);
+  EffectorContext effector_context(const Vessel& v, const MassProperties& mp, double h) const;
+  static void prepare_effectors(Vessel& v, const EffectorContext& ctx);
+  static Wrench wrench_on(const Vessel& v, const EffectorContext& ctx, const RigidState& s);
+  static void finish_effectors(Vessel& v);
   /// A vessel near the ground: its Bullet site, and what its first contact looked like.
   struct ContactSession {
     std::unique_ptr<SurfaceContact> site;
@@ -137,9 +130,6 @@ class World final : public WorldServices {
     Telemetry impact;
   };
 
-  Loads loads_on(const Vessel& v, double h) const;
-  AeroForces aero_on(const Vessel& v, const RigidState& s, const Loads& L) const;
-  void burn_propellant(Vessel& v, const Loads& L);
   Vec3 step_vessel_contact(Vessel& v, ContactSession& c, double h);
   ContactSession* contact_session_for(Vessel& v);
   /// A vessel's state in a site's frame (which turns with the planet).

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "world/mars/constants.hpp"
+#include "world/physics/effector.hpp"
 
 namespace drm1 {
 

@@ -25,6 +25,7 @@ class AtmosphereModel;
 }
 class Vessel;
 class World;
+class Effector;
 
 enum class FlightStatus { Landed, Orbiting, Flying, Crashed };
 std::string_view to_string(FlightStatus s);
@@ -212,6 +213,12 @@ class Vessel {
   /// True while any engine or RCS jet is commanded: such a vessel cannot coast.
   bool under_thrust() const;
 
+  // ---- effectors -------------------------------------------------------------------------
+  /// What pushes on the vessel, summed by the world each step: the world puts gravity, the
+  /// engines and the air first; a class adds its own (buoyancy, wheels) in set_class_caps.
+  std::vector<std::unique_ptr<Effector>>& effectors() { return effectors_; }
+  const std::vector<std::unique_ptr<Effector>>& effectors() const { return effectors_; }
+
   // ---- joints ----------------------------------------------------------------------------
   std::vector<AttachmentPoint>& attachment_points() { return attachment_points_; }
   const std::vector<AttachmentPoint>& attachment_points() const { return attachment_points_; }
@@ -251,6 +258,7 @@ class Vessel {
   std::vector<AttachmentPoint> attachment_points_;
   std::vector<DockingPort> docking_ports_;
   std::vector<Child> children_;
+  std::vector<std::unique_ptr<Effector>> effectors_;
   std::optional<SurfaceFix> landed_;
   bool crashed_ = false;
   Telemetry telemetry_;
