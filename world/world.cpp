@@ -90,6 +90,20 @@ void World::land_vessel(Vessel& v, double lon_rad, double lat_rad, double headin
   update_telemetry(v, Vec3::Zero());
 }
 
+void World::place_at_rest(Vessel& v, double lon_rad, double lat_rad, double heading_rad, double agl_m) {
+  v.lift_off();
+  const double t_mjd = mjd();
+  RigidState s;
+  const double ground = mars::terrain_elevation_m(lon_rad, lat_rad);
+  s.r_N = frames_.position_P_to_N(mars::fixed_from_geo({lon_rad, lat_rad, ground + agl_m}), t_mjd);
+  s.v_N = mars::MarsFrames::spin_N().cross(s.r_N);
+  s.q_NB = level_attitude_N(frames_, t_mjd, lon_rad, lat_rad, heading_rad);
+  s.w_B = s.q_NB.conjugate() * mars::MarsFrames::spin_N();
+  v.set_state(s);
+  place_children(v);
+  update_telemetry(v, Vec3::Zero());
+}
+
 KeyResult World::press_key(std::string_view vessel, const KeyPress& key) {
   Vessel* v = find_vessel(vessel);
   if (!v) return KeyResult::refused("no vessel named '" + std::string(vessel) + "'");

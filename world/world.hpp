@@ -58,7 +58,7 @@ class World final : public WorldServices {
   Vessel& add_vessel(std::unique_ptr<Vessel> v, bool announce = false);
   /// Removes a vessel: its children are detached and its docks undocked first (announced), then
   /// `deleted`. False when there is no such vessel.
-  bool delete_vessel(std::string_view name);
+  bool delete_vessel(std::string_view name, bool announce = true);
   Vessel* find_vessel(int id);
   const Vessel* vessel_with_id(int id) const;
 
@@ -94,6 +94,9 @@ class World final : public WorldServices {
   const Vessel& root_of(const Vessel& v) const;
   /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet.
   void land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad);
+  /// Holds a vessel level at rest over the ground, its centre of mass `agl_m` above it, free to
+  /// fall (a crate lowered onto a deck, a spawn in the air).
+  void place_at_rest(Vessel& v, double lon_rad, double lat_rad, double heading_rad, double agl_m);
   void set_atmosphere(std::unique_ptr<mars::AtmosphereModel> atm) { atmosphere_ = std::move(atm); }
   void set_wind(std::unique_ptr<mars::WindModel> wind) { wind_ = std::move(wind); }
   const mars::WindModel& wind() const { return *wind_; }

@@ -291,7 +291,7 @@ bool World::free_ports_near() const {
   return false;
 }
 
-bool World::delete_vessel(std::string_view name) {
+bool World::delete_vessel(std::string_view name, bool announce) {
   Vessel* v = find_vessel(name);
   if (!v) return false;
   undock_all(*v);
@@ -303,7 +303,7 @@ bool World::delete_vessel(std::string_view name) {
       detach(*c);
   }
   if (joints_.contains(v->id())) detach(*v);
-  emit_event(*v, "deleted");
+  if (announce) emit_event(*v, "deleted");
   contacts_.erase(v->name());
   std::erase_if(vessels_, [&](const std::unique_ptr<Vessel>& p) { return p.get() == v; });
   return true;

@@ -130,6 +130,21 @@ void apply_joint(World& world, const PendingJoint& j, std::string_view file) {
   }
 }
 
+void resolve_target(World& world, const PendingTarget& p, std::string_view file_name) {
+  if (!p.lander) return;
+  LandingTarget t = *p.lander->target();
+  if (t.resolved) return;
+  if (const mars::Site* site = mars::find_site(t.name)) {
+    t.lon_rad = site->lon_deg * kDegToRad;
+    t.lat_rad = site->lat_deg * kDegToRad;
+    t.resolved = true;
+    p.lander->set_target(t);
+  } else if (!world.find_vessel(t.name)) {
+    throw ScenarioError(std::string(file_name), p.line_no,
+                        "TARGET: '" + t.name + "' is neither a known base nor a vessel of this scenario");
+  }
+}
+
 // Reads one ship block into a new vessel placed in `world`.
 void load_ship(World& world, const ShipBlock& ship, std::string_view file,
                std::vector<PendingTarget>& targets, std::vector<PendingJoint>& joints) {
@@ -305,22 +320,35 @@ std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file
   std::vector<Vessel*> loaded;
   for (const auto& v : world->vessels()) loaded.push_back(v.get());
   for (Vessel* v : loaded) v->populate(*world);
-  for (const PendingTarget& p : targets) {
-    if (!p.lander) continue;
-    LandingTarget t = *p.lander->target();
-    if (t.resolved) continue;
-    if (const mars::Site* site = mars::find_site(t.name)) {
-      t.lon_rad = site->lon_deg * kDegToRad;
-      t.lat_rad = site->lat_deg * kDegToRad;
-      t.resolved = true;
-      p.lander->set_target(t);
-    } else if (!world->find_vessel(t.name)) {
-      throw ScenarioError(std::string(file_name), p.line_no,
-                          "TARGET: '" + t.name + "' is neither a known base nor a vessel of this scenario");
-    }
-  }
+  for (const PendingTarget& p : targets) resolve_target(*world, p, file_name);
   world->update_telemetry();
   return world;
+}
+
+Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name) {
+  std::vector<PendingTarget> targets;
+  std::vector<PendingJoint> joints;
+  std::vector<const Vessel*> before;
+  for (const auto& v : world.vessels()) before.push_back(v.get());
+  load_ship(world, ship, file_name, targets, joints);
+  Vessel& added = *world.find_vessel(ship.name);
+  try {
+    for (const PendingJoint& j : joints)
+      if (!j.dock) apply_joint(world, j, file_name);
+    for (const PendingJoint& j : joints)
+      if (j.dock) apply_joint(world, j, file_name);
+    for (const PendingTarget& p : targets) resolve_target(world, p, file_name);
+    added.populate(world);
+  } catch (...) {
+    // Nothing half-made stays: what this ship brought with it goes too.
+    std::vector<std::string> made;
+    for (const auto& v : world.vessels())
+      if (std::find(before.begin(), before.end(), v.get()) == before.end()) made.push_back(v->name());
+    for (const auto& n : made) world.delete_vessel(n, false);
+    throw;
+  }
+  world.update_telemetry();
+  return added;
 }
 
 ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {

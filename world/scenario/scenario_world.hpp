@@ -20,6 +20,10 @@ std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file
 /// description and the sections the world does not own (focus, camera, MFDs ...).
 ScenarioDoc capture_world(const World& world, const ScenarioDoc* original = nullptr);
 
+/// Loads one more ship into a running world (its joints, target and what its class carries);
+/// throws ScenarioError as build_world does, leaving the world as it was.
+Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name);
+
 /// parse_scenario + build_world.
 std::unique_ptr<World> load_world(std::string_view text, std::string_view file_name,
                                   const WorldOptions& options = {});
