@@ -1,4 +1,5 @@
-// Headless run loop: advance to each key's time, press it, stop on the goal, report.
+// Headless run loop: advance to each key's time, apply it as a world command, stop on the goal,
+// report.
 #include "server/runner.hpp"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 
 #include "server/report.hpp"
+#include "world/commands.hpp"
 #include "world/scenario/scenario_world.hpp"
 
 namespace drm1::server {
@@ -111,7 +113,8 @@ RunResult run_headless(const RunOptions& options) {
     const double now = world->mission_time_s();
     while (next_key < keys.size() && keys[next_key].at_s <= now + 1e-9) {
       const KeySpec& k = keys[next_key++];
-      const KeyResult r = world->press_key(k.vessel, k.key);
+      // The value a client's `key` message becomes, applied the way the mission applies it.
+      const CommandOutcome r = apply_command(*world, KeyCommand{k.vessel, k.key});
       if (!r.accepted) result.key_errors.push_back(k.vessel + ":" + k.key.key + ": " + r.message);
     }
     if (options.until_landed && goal_vessels_down(*world, goal)) break;

@@ -1,0 +1,57 @@
+// What a client, the headless runner or (later) a journal asks of the world, as plain values:
+// a command is data that can be written down, compared and applied again at a stated tick, never
+// a closure. The server decodes protocol messages into these; the runner builds them from its
+// --key flags; both apply them through apply_command, so both feed the world identical values.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "world/vessels/keys.hpp"
+
+namespace drm1 {
+
+class World;
+// Opaque declaration (defined in world/gnc/nav_modes.hpp): a command needs only the value, and
+// this header is included across the server, where nav_modes.hpp would bring Eigen with it.
+enum class NavMode;
+
+/// A key press on a vessel, as the key handler and the `key` message take it.
+struct KeyCommand {
+  std::string vessel;
+  KeyPress key;
+  friend bool operator==(const KeyCommand& a, const KeyCommand& b) {
+    return a.vessel == b.vessel && a.key.key == b.key.key && a.key.shift == b.key.shift &&
+           a.key.ctrl == b.key.ctrl;
+  }
+};
+
+/// Direct control settings, as the `control` message gives them: only the fields present change.
+struct ControlCommand {
+  std::string vessel;
+  std::optional<double> main, hover, retro;  // thruster group levels, 0..1
+  // Plain arrays rather than Vec3: no Eigen in this header, and exact equality for round trips.
+  std::optional<std::array<double, 3>> rcs_rot, rcs_lin;  // body axes, each -1..1
+  std::optional<int> rcs_mode;                            // 0 off, 1 rotation, 2 translation
+  std::optional<NavMode> nav;
+  friend bool operator==(const ControlCommand&, const ControlCommand&) = default;
+};
+
+/// Every command the world takes. New kinds (spawn, delete, attach, dock, surface actions) are
+/// added as further alternatives, each with its case in apply_command and in the JSON codec.
+using WorldCommand = std::variant<KeyCommand, ControlCommand>;
+
+/// What became of a command; `message` says why when it was refused (a key's KeyResult).
+struct CommandOutcome {
+  bool accepted = false;
+  std::string message;
+  friend bool operator==(const CommandOutcome&, const CommandOutcome&) = default;
+};
+
+/// Applies a command now, at the current step boundary. Never throws for a vessel that is gone:
+/// that is a refusal, because a command may be queued before the vessel was deleted.
+CommandOutcome apply_command(World& world, const WorldCommand& command);
+
+}  // namespace drm1
