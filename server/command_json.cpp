@@ -1,0 +1,103 @@
+// The JSON codec of world commands: one encoder and one decoder per kind.
+#include "server/command_json.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "protocol/wire.hpp"
+#include "world/gnc/nav_modes.hpp"
+
+namespace drm1::server {
+
+using json = nlohmann::json;
+using protocol::ErrorCode;
+using protocol::ProtocolError;
+
+namespace {
+
+json encode(const KeyCommand& c) {
+  return {{"type", "key"},
+          {"vessel", c.vessel},
+          {"key", c.key.key},
+          {"shift", c.key.shift},
+          {"ctrl", c.key.ctrl}};
+}
+
+json encode(const ControlCommand& c) {
+  json j = {{"type", "control"}, {"vessel", c.vessel}};
+  if (c.main) j["main"] = *c.main;
+  if (c.hover) j["hover"] = *c.hover;
+  if (c.retro) j["retro"] = *c.retro;
+  if (c.rcs_rot) j["rcs_rot"] = *c.rcs_rot;
+  if (c.rcs_lin) j["rcs_lin"] = *c.rcs_lin;
+  if (c.rcs_mode) j["rcs_mode"] = *c.rcs_mode;
+  if (c.nav) j["nav"] = std::string(to_string(*c.nav));
+  return j;
+}
+
+std::optional<std::array<double, 3>> optional_axes(const json& m, const char* field) {
+  const auto v = protocol::optional_vector(m, field, 3, -1.0, 1.0);
+  if (!v) return std::nullopt;
+  return std::array<double, 3>{(*v)[0], (*v)[1], (*v)[2]};
+}
+
+}  // namespace
+
+json to_json(const WorldCommand& command) {
+  return std::visit([](const auto& c) { return encode(c); }, command);
+}
+
+std::string not_a_key_name(const std::string& key) {
+  return "'" + key +
+         "' is not a key name (single characters, up/down/left/right, num0..num9, num+ num- num* "
+         "num/ num.)";
+}
+
+KeyCommand key_command_from_json(const json& m) {
+  KeyCommand c;
+  c.vessel = protocol::require_string(m, "vessel", 128);
+  c.key.key = protocol::require_string(m, "key", 16);
+  c.key.shift = protocol::optional_bool(m, "shift", false);
+  c.key.ctrl = protocol::optional_bool(m, "ctrl", false);
+  return c;
+}
+
+ControlCommand control_command_from_json(const json& m) {
+  ControlCommand c;
+  c.vessel = protocol::require_string(m, "vessel", 128);
+  c.main = protocol::optional_number(m, "main", 0.0, 1.0);
+  c.hover = protocol::optional_number(m, "hover", 0.0, 1.0);
+  c.retro = protocol::optional_number(m, "retro", 0.0, 1.0);
+  c.rcs_rot = optional_axes(m, "rcs_rot");
+  c.rcs_lin = optional_axes(m, "rcs_lin");
+  if (m.contains("rcs_mode"))
+    c.rcs_mode = static_cast<int>(protocol::require_integer(m, "rcs_mode", 0, 2));
+  if (auto n = protocol::optional_string(m, "nav", 32)) {
+    c.nav = nav_mode_from_string(*n);
+    if (!c.nav)
+      throw ProtocolError(
+          ErrorCode::BadValue,
+          "field 'nav' must be none, killrot, prograde, retrograde, normal+, normal-, radial+, "
+          "radial- or holdlevel");
+  }
+  if (!c.main && !c.hover && !c.retro && !c.rcs_rot && !c.rcs_lin && !c.rcs_mode && !c.nav)
+    throw ProtocolError(
+        ErrorCode::MissingField,
+        "control needs at least one of main, hover, retro, rcs_rot, rcs_lin, rcs_mode, nav");
+  return c;
+}
+
+WorldCommand world_command_from_json(const json& m) {
+  if (!m.is_object()) throw ProtocolError(ErrorCode::NotObject, "a world command is a JSON object");
+  const std::string type = protocol::require_string(m, "type", 32);
+  if (type == "key") {
+    KeyCommand c = key_command_from_json(m);
+    if (!is_valid_key_name(c.key.key))
+      throw ProtocolError(ErrorCode::UnknownKey, not_a_key_name(c.key.key));
+    return c;
+  }
+  if (type == "control") return control_command_from_json(m);
+  throw ProtocolError(ErrorCode::UnknownType,
+                      "'" + type + "' is not a world command; they are key, control");
+}
+
+}  // namespace drm1::server

@@ -1,0 +1,118 @@
+// World commands as values: every kind survives JSON both ways unchanged, a malformed one is
+// refused with a code and a message, and applying one acts on the world like the message did.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "protocol/wire.hpp"
+#include "server/command_json.hpp"
+#include "server/runner.hpp"
+#include "world/commands.hpp"
+#include "world/gnc/nav_modes.hpp"
+#include "world/scenario/scenario_world.hpp"
+#include "world/world.hpp"
+
+using drm1::ControlCommand;
+using drm1::KeyCommand;
+using drm1::NavMode;
+using drm1::WorldCommand;
+using drm1::protocol::ErrorCode;
+using drm1::protocol::ProtocolError;
+using drm1::server::to_json;
+using drm1::server::world_command_from_json;
+using nlohmann::json;
+
+namespace {
+
+// One of each kind, and each field of a control on its own and all together.
+std::vector<WorldCommand> every_kind() {
+  using Axes = std::array<double, 3>;
+  ControlCommand all{
+      "cargo_lander1",   0.25, 0.5, 1.0, Axes{0.1, -0.2, 0.3}, Axes{-1.0, 0.0, 1.0}, 2,
+      NavMode::HoldLevel};
+  ControlCommand main_only;
+  main_only.vessel = "cargo_lander1";
+  main_only.main = 0.1;
+  ControlCommand nav_only;
+  nav_only.vessel = "x";
+  nav_only.nav = NavMode::None;
+  return {KeyCommand{"cargo_lander1", {"u", false, false}}, KeyCommand{"v", {"num8", true, true}},
+          all, main_only, nav_only};
+}
+
+ErrorCode refusal(const json& j) {
+  try {
+    world_command_from_json(j);
+  } catch (const ProtocolError& e) {
+    EXPECT_FALSE(std::string(e.what()).empty());
+    return e.code;
+  }
+  ADD_FAILURE() << "accepted " << j.dump();
+  return ErrorCode::Internal;
+}
+
+}  // namespace
+
+TEST(CommandJson, EveryKindRoundTrips) {
+  for (const WorldCommand& c : every_kind()) {
+    const json j = to_json(c);
+    EXPECT_EQ(world_command_from_json(j), c) << j.dump();
+    // Through text too, as a journal line would be read back.
+    EXPECT_EQ(world_command_from_json(json::parse(j.dump())), c) << j.dump();
+  }
+}
+
+TEST(CommandJson, UsesTheProtocolsFieldNames) {
+  EXPECT_EQ(
+      to_json(KeyCommand{"l", {"u", true, false}}),
+      json({{"type", "key"}, {"vessel", "l"}, {"key", "u"}, {"shift", true}, {"ctrl", false}}));
+  ControlCommand c;
+  c.vessel = "l";
+  c.hover = 0.5;
+  c.rcs_lin = std::array<double, 3>{0.0, 1.0, 0.0};
+  c.nav = NavMode::Retrograde;
+  EXPECT_EQ(to_json(c), json({{"type", "control"},
+                              {"vessel", "l"},
+                              {"hover", 0.5},
+                              {"rcs_lin", {0.0, 1.0, 0.0}},
+                              {"nav", "retrograde"}}));
+}
+
+TEST(CommandJson, MalformedCommandsAreRefusedWithACode) {
+  EXPECT_EQ(refusal(json::array()), ErrorCode::NotObject);
+  EXPECT_EQ(refusal({{"vessel", "l"}, {"key", "u"}}), ErrorCode::MissingField);
+  EXPECT_EQ(refusal({{"type", "spawn"}, {"vessel", "l"}}), ErrorCode::UnknownType);
+  EXPECT_EQ(refusal({{"type", "key"}, {"key", "u"}}), ErrorCode::MissingField);
+  EXPECT_EQ(refusal({{"type", "key"}, {"vessel", "l"}, {"key", "nosuchkey"}}),
+            ErrorCode::UnknownKey);
+  EXPECT_EQ(refusal({{"type", "key"}, {"vessel", "l"}, {"key", 7}}), ErrorCode::BadType);
+  EXPECT_EQ(refusal({{"type", "control"}, {"vessel", "l"}}), ErrorCode::MissingField);
+  EXPECT_EQ(refusal({{"type", "control"}, {"vessel", "l"}, {"main", 1.5}}), ErrorCode::BadValue);
+  EXPECT_EQ(refusal({{"type", "control"}, {"vessel", "l"}, {"rcs_rot", {0, 1}}}),
+            ErrorCode::BadType);
+  EXPECT_EQ(refusal({{"type", "control"}, {"vessel", "l"}, {"rcs_lin", {0, 2, 0}}}),
+            ErrorCode::BadValue);
+  EXPECT_EQ(refusal({{"type", "control"}, {"vessel", "l"}, {"rcs_mode", 3}}), ErrorCode::BadValue);
+  EXPECT_EQ(refusal({{"type", "control"}, {"vessel", "l"}, {"nav", "sideways"}}),
+            ErrorCode::BadValue);
+}
+
+TEST(WorldCommands, ApplyingActsOnTheVesselOrSaysWhyNot) {
+  const std::string path = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
+  auto world = drm1::scenario::load_world(drm1::server::read_text_file(path), path);
+  ControlCommand c;
+  c.vessel = "cargo_lander1";
+  c.rcs_mode = 2;
+  c.nav = NavMode::KillRotation;
+  EXPECT_TRUE(drm1::apply_command(*world, c).accepted);
+  const drm1::Vessel* v = world->vessel_named("cargo_lander1");
+  ASSERT_NE(v, nullptr);
+  EXPECT_EQ(v->rcs_mode(), 2);
+  EXPECT_EQ(v->nav_mode(), NavMode::KillRotation);
+
+  c.vessel = "nobody";
+  const auto refused = drm1::apply_command(*world, c);
+  EXPECT_FALSE(refused.accepted);
+  EXPECT_NE(refused.message.find("nobody"), std::string::npos);
+  EXPECT_FALSE(drm1::apply_command(*world, KeyCommand{"nobody", {"u", false, false}}).accepted);
+}
