@@ -41,32 +41,6 @@ const protocol::VesselReport* MissionSnapshot::find(std::string_view name) const
   return nullptr;
 }
 
-// ---- MissionControl ----------------------------------------------------------------------
-
-World& MissionControl::world() { return *mission_.world_; }
-
-void MissionControl::set_warp(double factor) {
-  mission_.warp_requested_ = std::clamp(factor, 0.0, mission_.options_.max_warp);
-}
-
-void MissionControl::set_paused(bool paused) {
-  mission_.paused_ = paused;
-  mission_.sim_owed_s_ = 0.0;
-}
-
-void MissionControl::replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc original) {
-  mission_.world_ = std::move(world);
-  mission_.original_ = std::move(original);
-  mission_.world_->update_telemetry();
-  mission_.world_events_seen_ = mission_.world_->events().size();
-  mission_.sim_owed_s_ = 0.0;
-  mission_.cost_per_sim_s_ = kInitialCostPerSimS;
-}
-
-std::filesystem::path MissionControl::save(const std::string& name) { return mission_.write_save(name); }
-
-const MissionOptions& MissionControl::options() const { return mission_.options_; }
-
 // ---- Mission -----------------------------------------------------------------------------
 
 Mission::Mission(std::string name, std::unique_ptr<World> world, scenario::ScenarioDoc original,
@@ -121,7 +95,7 @@ void Mission::stop() {
   }
 }
 
-std::int64_t Mission::submit(Command c) {
+std::int64_t Mission::submit(QueuedCommand c) {
   std::lock_guard lock(queue_mutex_);
   queue_.push_back(std::move(c));
   return next_tick_;
@@ -194,22 +168,34 @@ void Mission::tick_once(double wall_dt_s) {
 }
 
 void Mission::drain_and_apply(std::int64_t& tick_out) {
-  std::vector<Command> batch;
+  std::vector<QueuedCommand> batch;
   {
     std::lock_guard lock(queue_mutex_);
     batch.swap(queue_);
     tick_out = next_tick_++;
   }
-  MissionControl control(*this, tick_out);
   for (auto& c : batch) {
     try {
-      c.apply(control);
+      AppliedCommand applied{tick_out, 0.0, apply(c.command, tick_out)};
+      applied.t_s = world_->mission_time_s();
+      if (c.reply) c.reply(std::move(applied));
     } catch (const std::exception& e) {
       // A command is validated before it is queued; one that still throws is a bug, and it
       // must not take the mission down with it.
-      log(LogLevel::Error, "mission ", name_, ": command failed at tick ", tick_out, ": ", e.what());
+      log(LogLevel::Error, "mission ", name_, ": command from ", c.sender, " failed at tick ",
+          tick_out, ": ", e.what());
     }
   }
+}
+
+void Mission::replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc original) {
+  world_ = std::move(world);
+  original_ = std::move(original);
+  world_->update_telemetry();
+  world_events_seen_ = world_->events().size();
+  sim_owed_s_ = 0.0;
+  cost_per_sim_s_ = kInitialCostPerSimS;
+  capture_.reset();  // a picture of the old world must not stand in for the new one
 }
 
 bool Mission::world_busy() const {

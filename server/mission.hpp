@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "protocol/telemetry.hpp"
+#include "server/mission_commands.hpp"
 #include "world/scenario/scenario_text.hpp"
 
 namespace drm1 {
@@ -85,33 +86,6 @@ struct MissionSnapshot {
   const protocol::VesselReport* find(std::string_view name) const;
 };
 
-class Mission;
-
-/// What a command may do when the tick thread applies it. Only valid inside `apply`.
-class MissionControl {
- public:
-  World& world();
-  std::int64_t tick() const { return tick_; }
-  void set_warp(double factor);
-  void set_paused(bool paused);
-  /// Replaces the world (a load); the original document keeps unknown sections for saves.
-  void replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc original);
-  /// Writes a save now; returns the file written. Throws std::runtime_error on I/O failure.
-  std::filesystem::path save(const std::string& name);
-  const MissionOptions& options() const;
-
- private:
-  friend class Mission;
-  MissionControl(Mission& m, std::int64_t tick) : mission_(m), tick_(tick) {}
-  Mission& mission_;
-  std::int64_t tick_;
-};
-
-struct Command {
-  /// Applied on the tick thread at the start of the tick it was stamped with.
-  std::function<void(MissionControl&)> apply;
-};
-
 class Mission {
  public:
   Mission(std::string name, std::unique_ptr<World> world, scenario::ScenarioDoc original,
@@ -132,7 +106,7 @@ class Mission {
   void stop();
 
   /// Queues a command; returns the tick at which it applies. Any thread.
-  std::int64_t submit(Command c);
+  std::int64_t submit(QueuedCommand c);
   /// The newest snapshot. Any thread.
   std::shared_ptr<const MissionSnapshot> snapshot() const;
   /// Tick durations over the last `window` ticks (at most the kept window, one minute at 50 Hz).
@@ -142,9 +116,19 @@ class Mission {
   void tick_once(double wall_dt_s);
 
  private:
-  friend class MissionControl;
   void run_loop();
   void drain_and_apply(std::int64_t& tick_out);
+  // One per command kind, on the tick thread (server/mission_apply.cpp).
+  CommandResult apply(MissionCommand& c, std::int64_t tick);
+  CommandResult apply(const WorldCommand& c, std::int64_t tick);
+  CommandResult apply(const SetWarp& c, std::int64_t tick);
+  CommandResult apply(const SetPaused& c, std::int64_t tick);
+  CommandResult apply(const SaveMission& c, std::int64_t tick);
+  CommandResult apply(LoadWorld& c, std::int64_t tick);
+  CommandResult apply(const HudRequest& c, std::int64_t tick);
+  CommandResult apply(const RenderRequest& c, std::int64_t tick);
+  /// A load: the new world and its document replace the old; the event log carries on.
+  void replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc original);
   void step_physics(double wall_dt_s, double tick_period_s);
   void publish(std::int64_t tick);
   void record_tick_duration(double ms, double cpu_ms, double period_ms);
@@ -162,7 +146,7 @@ class Mission {
 
   // Commands: stamped and drained under one mutex so that a stamp is the tick that drains it.
   std::mutex queue_mutex_;
-  std::vector<Command> queue_;
+  std::vector<QueuedCommand> queue_;
   std::int64_t next_tick_ = 1;
 
   mutable std::mutex snapshot_mutex_;
@@ -178,6 +162,10 @@ class Mission {
   std::size_t world_events_seen_ = 0;
   std::shared_ptr<std::map<std::string, KeyTable>> keys_by_class_;
   std::chrono::steady_clock::time_point last_autosave_{};
+  // The last scene captured for pictures: the other requests of its tick share it.
+  std::shared_ptr<const render::SceneSnapshot> capture_;
+  std::int64_t capture_tick_ = -1;
+  std::string capture_hud_for_;
 
   mutable std::mutex stats_mutex_;
   std::vector<float> durations_ms_;  // ring of the last kWindow ticks

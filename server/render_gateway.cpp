@@ -1,11 +1,11 @@
-// Render requests: capture on the tick thread (microseconds), draw and encode on the render thread.
+// Render requests: the mission captures the scene on the tick thread (microseconds); this draws
+// and encodes it on the render thread.
 #include "server/render_gateway.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include "protocol/base64.hpp"
 #include "protocol/wire.hpp"
-#include "render/capture_scene.hpp"
 #include "render/render_service.hpp"
 
 namespace drm1::server {
@@ -26,45 +26,24 @@ bool RenderGateway::full() const {
   return service_ && service_->pending() >= service_->capacity();
 }
 
-void RenderGateway::request(const World& world, std::int64_t tick, const render::RenderJob& job,
-                            const std::string& hud_for, const nlohmann::json& id,
-                            std::function<void(nlohmann::json)> reply) {
+void RenderGateway::draw(std::shared_ptr<const render::SceneSnapshot> scene,
+                         const render::RenderJob& job, const nlohmann::json& id,
+                         std::function<void(nlohmann::json)> reply) {
   render::RenderService& svc = service();
-  // Refuse before capturing: a burst costs the tick nothing for the requests that cannot run.
-  bool queued = svc.pending() < svc.capacity();
-  if (queued) {
-    std::shared_ptr<const render::SceneSnapshot> scene;
-    {
-      // Requests of one tick share one capture (the HUD text, when asked, is per vessel).
-      std::lock_guard lock(mutex_);
-      if (cached_ && cached_world_ == &world && cached_tick_ == tick && cached_hud_for_ == hud_for)
-        scene = cached_;
+  const bool queued = svc.submit(std::move(scene), job, [id, reply](render::RenderResult r) {
+    if (!r.ok) {
+      reply(
+          protocol::error_reply(id, protocol::ErrorCode::BadValue, "cannot draw that: " + r.error));
+      return;
     }
-    if (!scene) {
-      auto fresh = std::make_shared<render::SceneSnapshot>(render::capture_scene(world, {hud_for}));
-      fresh->tick = tick;
-      scene = fresh;
-      std::lock_guard lock(mutex_);
-      cached_ = scene;
-      cached_world_ = &world;
-      cached_tick_ = tick;
-      cached_hud_for_ = hud_for;
-    }
-    queued = svc.submit(scene, job, [id, reply](render::RenderResult r) {
-      if (!r.ok) {
-        reply(protocol::error_reply(id, protocol::ErrorCode::BadValue,
-                                    "cannot draw that: " + r.error));
-        return;
-      }
-      nlohmann::json ok = protocol::ok_reply(id);
-      ok["png_base64"] = protocol::base64_encode(r.png);
-      ok["width"] = r.width;
-      ok["height"] = r.height;
-      ok["tick"] = r.tick;
-      ok["t"] = r.t_s;
-      reply(std::move(ok));
-    });
-  }
+    nlohmann::json ok = protocol::ok_reply(id);
+    ok["png_base64"] = protocol::base64_encode(r.png);
+    ok["width"] = r.width;
+    ok["height"] = r.height;
+    ok["tick"] = r.tick;
+    ok["t"] = r.t_s;
+    reply(std::move(ok));
+  });
   if (!queued)
     reply(protocol::error_reply(
         id, protocol::ErrorCode::Busy,

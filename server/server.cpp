@@ -420,7 +420,7 @@ void Server::count_warp_votes(const std::string& mission) {
   if (pilots == 0 || votes < pilots) return;
   Mission* m = find_mission(mission);
   if (!m) return;
-  m->submit({[factor](MissionControl& c) { c.set_warp(factor); }});
+  m->submit({SetWarp{factor}, "every pilot", {}});
   for (auto& [serial, s] : sessions_)
     if (s->mission == mission) s->warp_vote.reset();
   notify(*m, "every pilot voted: warp " + json(factor).dump(), {{"warp", factor}});

@@ -6,12 +6,13 @@
 #include <random>
 
 #include "protocol/wire.hpp"
-#include "server/log.hpp"
-#include "server/render_gateway.hpp"
-#include "server/runner.hpp"
 #include "render/camera.hpp"
 #include "render/image.hpp"
 #include "render/render_service.hpp"
+#include "server/command_json.hpp"
+#include "server/log.hpp"
+#include "server/render_gateway.hpp"
+#include "server/runner.hpp"
 #include "server/server.hpp"
 #include "world/gnc/hud.hpp"
 #include "world/mars/sites.hpp"
@@ -249,15 +250,13 @@ void Server::on_release(Session& s, const json& m, const json& id) {
 }
 
 void Server::on_key(Session& s, const json& m, const json& id) {
-  const std::string vessel = protocol::require_string(m, "vessel", 128);
-  KeyPress key;
-  key.key = protocol::require_string(m, "key", 16);
-  key.shift = protocol::optional_bool(m, "shift", false);
-  key.ctrl = protocol::optional_bool(m, "ctrl", false);
+  const KeyCommand command = key_command_from_json(m);
+  const std::string& vessel = command.vessel;
+  const KeyPress& key = command.key;
   const auto snap = snapshot_of(s);
   const auto& report = vessel_in(*snap, vessel);
   if (!is_valid_key_name(key.key))
-    throw ProtocolError(ErrorCode::UnknownKey, "'" + key.key + "' is not a key name (single characters, up/down/left/right, num0..num9, num+ num- num* num/ num.)");
+    throw ProtocolError(ErrorCode::UnknownKey, not_a_key_name(key.key));
   const auto table = snap->keys_by_class->find(report.class_name);
   if (table == snap->keys_by_class->end() || !find_key(table->second, key)) {
     std::string names;
@@ -268,49 +267,30 @@ void Server::on_key(Session& s, const json& m, const json& id) {
   }
   require_commander(s, vessel);
   auto reply = replier(s);
-  const json ref = id;
-  const std::int64_t tick = mission_of(s).submit({[vessel, key, reply, ref](MissionControl& c) {
-    const KeyResult r = c.world().press_key(vessel, key);
-    reply({{"type", "key_applied"}, {"ref", ref}, {"vessel", vessel}, {"key", key_label({key.key, key.shift, key.ctrl, {}})},
-           {"tick", c.tick()}, {"t", c.world().mission_time_s()}, {"accepted", r.accepted}, {"message", r.message}});
-  }});
+  const std::string label = key_label({key.key, key.shift, key.ctrl, {}});
+  const std::int64_t tick =
+      mission_of(s).submit({command, s.name, [vessel, label, reply, ref = id](AppliedCommand a) {
+                              const auto& r = std::get<CommandOutcome>(a.result);
+                              reply({{"type", "key_applied"},
+                                     {"ref", ref},
+                                     {"vessel", vessel},
+                                     {"key", label},
+                                     {"tick", a.tick},
+                                     {"t", a.t_s},
+                                     {"accepted", r.accepted},
+                                     {"message", r.message}});
+                            }});
   json r = protocol::ok_reply(id);
   r["tick"] = tick;
   s.send(r);
 }
 
 void Server::on_control(Session& s, const json& m, const json& id) {
-  const std::string vessel = protocol::require_string(m, "vessel", 128);
-  const auto main = protocol::optional_number(m, "main", 0.0, 1.0);
-  const auto hover = protocol::optional_number(m, "hover", 0.0, 1.0);
-  const auto retro = protocol::optional_number(m, "retro", 0.0, 1.0);
-  const auto rot = protocol::optional_vector(m, "rcs_rot", 3, -1.0, 1.0);
-  const auto lin = protocol::optional_vector(m, "rcs_lin", 3, -1.0, 1.0);
-  std::optional<int> rcs_mode;
-  if (m.contains("rcs_mode")) rcs_mode = static_cast<int>(protocol::require_integer(m, "rcs_mode", 0, 2));
-  std::optional<NavMode> nav;
-  if (auto n = protocol::optional_string(m, "nav", 32)) {
-    nav = nav_mode_from_string(*n);
-    if (!nav)
-      throw ProtocolError(ErrorCode::BadValue, "field 'nav' must be none, killrot, prograde, retrograde, normal+, normal-, radial+, radial- or holdlevel");
-  }
-  if (!main && !hover && !retro && !rot && !lin && !rcs_mode && !nav)
-    throw ProtocolError(ErrorCode::MissingField, "control needs at least one of main, hover, retro, rcs_rot, rcs_lin, rcs_mode, nav");
-  vessel_in(*snapshot_of(s), vessel);
-  require_commander(s, vessel);
-  const std::int64_t tick = mission_of(s).submit({[=](MissionControl& c) {
-    Vessel* v = c.world().find_vessel(vessel);
-    if (!v) return;
-    if (main) v->set_group_level(ThrusterGroup::Main, *main);
-    if (hover) v->set_group_level(ThrusterGroup::Hover, *hover);
-    if (retro) v->set_group_level(ThrusterGroup::Retro, *retro);
-    if (rot) v->controls().rcs_rotation = Vec3((*rot)[0], (*rot)[1], (*rot)[2]);
-    if (lin) v->controls().rcs_translation = Vec3((*lin)[0], (*lin)[1], (*lin)[2]);
-    if (rcs_mode) v->set_rcs_mode(*rcs_mode);
-    if (nav) v->set_nav_mode(*nav);
-  }});
+  ControlCommand command = control_command_from_json(m);
+  vessel_in(*snapshot_of(s), command.vessel);
+  require_commander(s, command.vessel);
   json r = protocol::ok_reply(id);
-  r["tick"] = tick;
+  r["tick"] = mission_of(s).submit({std::move(command), s.name, {}});
   s.send(r);
 }
 
@@ -349,28 +329,30 @@ void Server::on_hud(Session& s, const json& m, const json& id) {
   const std::string vessel = protocol::require_string(m, "vessel", 128);
   vessel_in(*snapshot_of(s), vessel);
   auto reply = replier(s);
-  mission_of(s).submit({[vessel, reply, id](MissionControl& c) {
-    const Vessel* v = c.world().vessel_named(vessel);
-    const auto* lander = dynamic_cast<const Drm1Lander*>(v);
-    if (!lander) {
-      reply(protocol::error_reply(id, v ? ErrorCode::BadValue : ErrorCode::UnknownVessel,
-                                  v ? "a " + std::string(v->class_name()) + " has no HUD" : "vessel '" + vessel + "' is gone"));
-      return;
-    }
-    json panels = json::array();
-    std::string text;
-    for (const auto& p : lander_hud(*lander, c.world())) {
-      panels.push_back(hud_json(p));
-      text += format_hud(p);
-    }
-    json r = protocol::ok_reply(id);
-    r["vessel"] = vessel;
-    r["tick"] = c.tick();
-    r["t"] = c.world().mission_time_s();
-    r["panels"] = std::move(panels);
-    r["text"] = std::move(text);
-    reply(std::move(r));
-  }});
+  mission_of(s).submit({HudRequest{vessel}, s.name, [vessel, reply, id](AppliedCommand a) {
+                          const auto& hud = std::get<HudResult>(a.result);
+                          if (!hud.has_hud) {
+                            reply(protocol::error_reply(
+                                id,
+                                hud.vessel_found ? ErrorCode::BadValue : ErrorCode::UnknownVessel,
+                                hud.vessel_found ? "a " + hud.class_name + " has no HUD"
+                                                 : "vessel '" + vessel + "' is gone"));
+                            return;
+                          }
+                          json panels = json::array();
+                          std::string text;
+                          for (const auto& p : hud.panels) {
+                            panels.push_back(hud_json(p));
+                            text += format_hud(p);
+                          }
+                          json r = protocol::ok_reply(id);
+                          r["vessel"] = vessel;
+                          r["tick"] = a.tick;
+                          r["t"] = a.t_s;
+                          r["panels"] = std::move(panels);
+                          r["text"] = std::move(text);
+                          reply(std::move(r));
+                        }});
 }
 
 void Server::on_help(Session& s, const json& m, const json& id) {
@@ -394,7 +376,7 @@ void Server::on_warp(Session& s, const json& m, const json& id) {
   json r = protocol::ok_reply(id);
   r["requested"] = factor;
   if (s.role == Role::Admin) {
-    mission.submit({[factor](MissionControl& c) { c.set_warp(factor); }});
+    mission.submit({SetWarp{factor}, s.name, {}});
     r["effective"] = mission.snapshot()->warp;
     s.send(r);
     notify(mission, s.name + " set warp " + json(factor).dump(), {{"warp", factor}});
@@ -421,7 +403,7 @@ void Server::set_paused(Session& s, const json& id, bool paused) {
   require_admin(s, paused ? "pause" : "resume");
   Mission& mission = mission_of(s);
   json r = protocol::ok_reply(id);
-  r["tick"] = mission.submit({[paused](MissionControl& c) { c.set_paused(paused); }});
+  r["tick"] = mission.submit({SetPaused{paused}, s.name, {}});
   r["paused"] = paused;
   s.send(r);
   notify(mission, s.name + (paused ? " paused the mission" : " resumed the mission"), {{"paused", paused}});
@@ -437,18 +419,19 @@ void Server::on_save(Session& s, const json& m, const json& id) {
   if (!protocol::is_safe_name(name)) throw ProtocolError(ErrorCode::BadName, "save names are 1-64 of A-Z a-z 0-9 _ -");
   if (options_.state_dir.empty()) throw ProtocolError(ErrorCode::Forbidden, "this server runs without --state-dir");
   auto reply = replier(s);
-  mission_of(s).submit({[name, reply, id](MissionControl& c) {
-    try {
-      const auto path = c.save(name);
-      json r = protocol::ok_reply(id);
-      r["name"] = name;
-      r["file"] = path.filename().string();
-      r["tick"] = c.tick();
-      reply(std::move(r));
-    } catch (const std::exception& e) {
-      reply(protocol::error_reply(id, ErrorCode::Internal, std::string("save failed: ") + e.what()));
-    }
-  }});
+  mission_of(s).submit(
+      {SaveMission{name}, s.name, [name, reply, id](AppliedCommand a) {
+         const auto& saved = std::get<SaveResult>(a.result);
+         if (!saved.error.empty()) {
+           reply(protocol::error_reply(id, ErrorCode::Internal, "save failed: " + saved.error));
+           return;
+         }
+         json r = protocol::ok_reply(id);
+         r["name"] = name;
+         r["file"] = saved.file.filename().string();
+         r["tick"] = a.tick;
+         reply(std::move(r));
+       }});
 }
 
 void Server::on_load(Session& s, const json& m, const json& id) {
@@ -468,13 +451,9 @@ void Server::on_load(Session& s, const json& m, const json& id) {
   } catch (const scenario::ScenarioError& e) {
     throw ProtocolError(ErrorCode::ScenarioError, e.what());
   }
-  auto shared_world = std::make_shared<std::unique_ptr<World>>(std::move(world));
-  auto shared_doc = std::make_shared<scenario::ScenarioDoc>(std::move(doc));
   json r = protocol::ok_reply(id);
   r["name"] = name;
-  r["tick"] = mission.submit({[shared_world, shared_doc](MissionControl& c) {
-    c.replace_world(std::move(*shared_world), std::move(*shared_doc));
-  }});
+  r["tick"] = mission.submit({LoadWorld{name, std::move(world), std::move(doc)}, s.name, {}});
   s.send(r);
   notify(mission, s.name + " loaded save " + name, {{"tick", r["tick"]}});
 }
@@ -559,10 +538,14 @@ void Server::on_render(Session& s, const json& m, const json& id) {
                                              " pictures to draw: ask again shortly");
   auto reply = replier(s);
   RenderGateway* gateway = render_.get();
-  const std::string hud_for = job.hud ? cam.vessel : std::string();
-  mission_of(s).submit({[gateway, job, hud_for, id, reply](MissionControl& c) {
-    gateway->request(c.world(), c.tick(), job, hud_for, id, reply);
-  }});
+  std::string hud_for = job.hud ? cam.vessel : std::string();
+  auto shared_job = std::make_shared<const render::RenderJob>(std::move(job));
+  // The tick thread captures the scene; the sink only hands it to the render thread.
+  mission_of(s).submit({RenderRequest{std::move(shared_job), std::move(hud_for)}, s.name,
+                        [gateway, id, reply](AppliedCommand a) {
+                          auto& capture = std::get<RenderCapture>(a.result);
+                          gateway->draw(std::move(capture.scene), *capture.job, id, reply);
+                        }});
 }
 
 }  // namespace drm1::server

@@ -1,0 +1,100 @@
+// What a session asks of a mission, as values the tick thread dispatches on (std::visit), and
+// what applying each gave back. The world's own commands travel inside as WorldCommand; the rest
+// act on the mission around the world (warp, pause, saves) or read it (HUD, pictures).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "world/commands.hpp"
+#include "world/gnc/hud.hpp"
+#include "world/scenario/scenario_text.hpp"
+
+namespace drm1::render {
+struct RenderJob;
+struct SceneSnapshot;
+}  // namespace drm1::render
+
+namespace drm1::server {
+
+struct SetWarp {
+  double factor = 1.0;  // requested; the mission clamps it to its max_warp
+};
+
+struct SetPaused {
+  bool paused = false;
+};
+
+/// Writes a save named `name` (a safe name, checked by the sender) in the mission's folder.
+struct SaveMission {
+  std::string name;
+};
+
+/// Replaces the world with one already parsed and built off the tick thread (a bad file is
+/// refused before it gets here); `original` keeps the file's unknown sections for later saves.
+struct LoadWorld {
+  std::string name;
+  std::unique_ptr<World> world;
+  scenario::ScenarioDoc original;
+};
+
+/// The HUD panels of one lander, now.
+struct HudRequest {
+  std::string vessel;
+};
+
+/// A picture of the world now: the tick thread captures the scene; drawing happens elsewhere.
+/// The job is held by pointer so that this header does not pull in the renderer's.
+struct RenderRequest {
+  std::shared_ptr<const render::RenderJob> job;
+  std::string hud_for;  // the lander whose HUD text the picture shows; empty for none
+};
+
+using MissionCommand = std::variant<WorldCommand, SetWarp, SetPaused, SaveMission, LoadWorld,
+                                    HudRequest, RenderRequest>;
+
+// ---- what applying gave ----------------------------------------------------------------------
+
+struct SaveResult {
+  std::filesystem::path file;  // when written
+  std::string error;           // when not
+};
+
+struct HudResult {
+  bool vessel_found = false;
+  bool has_hud = false;    // false for a class without one
+  std::string class_name;  // of the vessel, when found
+  std::vector<HudPanel> panels;
+};
+
+struct RenderCapture {
+  std::shared_ptr<const render::SceneSnapshot> scene;
+  std::shared_ptr<const render::RenderJob> job;
+};
+
+/// Nothing for warp, pause and load; a CommandOutcome for world commands.
+using CommandResult =
+    std::variant<std::monostate, CommandOutcome, SaveResult, HudResult, RenderCapture>;
+
+/// A command as the tick thread applied it: the tick, the mission time after it, the result.
+struct AppliedCommand {
+  std::int64_t tick = 0;
+  double t_s = 0.0;
+  CommandResult result;
+};
+
+/// A command on a mission's queue. The reply sink concerns the sender's session, not the world:
+/// it runs on the tick thread after the command was applied (empty: no reply), and must only
+/// hand the result on (post it to the io thread, queue a picture), never touch the world.
+struct QueuedCommand {
+  MissionCommand command;
+  std::string sender;  // the client's name, for the log and the journal
+  std::function<void(AppliedCommand)> reply;
+};
+
+}  // namespace drm1::server
