@@ -35,6 +35,10 @@ constexpr std::array kCodes = {
     std::pair{ErrorCode::Busy, "busy"},
     std::pair{ErrorCode::ServerFull, "server_full"},
     std::pair{ErrorCode::ScenarioError, "scenario_error"},
+    std::pair{ErrorCode::UnknownClass, "unknown_class"},
+    std::pair{ErrorCode::NameTaken, "name_taken"},
+    std::pair{ErrorCode::BadConfig, "bad_config"},
+    std::pair{ErrorCode::BadPlace, "bad_place"},
     std::pair{ErrorCode::Internal, "internal"},
 };
 

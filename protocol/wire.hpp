@@ -44,6 +44,10 @@ enum class ErrorCode {
   Busy,
   ServerFull,
   ScenarioError,
+  UnknownClass,
+  NameTaken,
+  BadConfig,
+  BadPlace,
   Internal,
 };
 

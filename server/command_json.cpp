@@ -34,6 +34,19 @@ json encode(const ControlCommand& c) {
   return j;
 }
 
+json encode(const SpawnCommand& c) {
+  json j = {{"type", "spawn"}, {"class", c.class_name}, {"name", c.name}};
+  if (!c.config.empty()) j["config"] = c.config;
+  if (c.at) {
+    j["at"] = {{"lon_deg", c.at->lon_deg}, {"lat_deg", c.at->lat_deg}, {"heading_deg", c.at->heading_deg}};
+    if (c.at->agl_m) j["at"]["agl_m"] = *c.at->agl_m;
+  }
+  if (c.near) j["near"] = {{"vessel", c.near->vessel}, {"offset_m", c.near->offset_m}};
+  return j;
+}
+
+json encode(const DeleteCommand& c) { return {{"type", "delete"}, {"vessel", c.vessel}}; }
+
 std::optional<std::array<double, 3>> optional_axes(const json& m, const char* field) {
   const auto v = protocol::optional_vector(m, field, 3, -1.0, 1.0);
   if (!v) return std::nullopt;
@@ -86,6 +99,38 @@ ControlCommand control_command_from_json(const json& m) {
   return c;
 }
 
+SpawnCommand spawn_command_from_json(const json& m) {
+  SpawnCommand c;
+  c.class_name = protocol::require_string(m, "class", 64);
+  c.name = protocol::require_string(m, "name", 64);
+  if (auto config = protocol::optional_string(m, "config", 16384)) c.config = *config;
+  if (m.contains("at")) {
+    const json& a = m["at"];
+    if (!a.is_object()) throw ProtocolError(ErrorCode::BadType, "field 'at' must be an object {lon_deg, lat_deg, heading_deg, agl_m?}");
+    SpawnCommand::At at;
+    at.lon_deg = protocol::require_number(a, "lon_deg", -360.0, 360.0);
+    at.lat_deg = protocol::require_number(a, "lat_deg", -90.0, 90.0);
+    at.heading_deg = protocol::optional_number(a, "heading_deg", -360.0, 360.0).value_or(0.0);
+    at.agl_m = protocol::optional_number(a, "agl_m", 0.0, 100e3);
+    c.at = at;
+  }
+  if (m.contains("near")) {
+    const json& n = m["near"];
+    if (!n.is_object()) throw ProtocolError(ErrorCode::BadType, "field 'near' must be an object {vessel, offset_m [east, north, up]}");
+    SpawnCommand::Near near;
+    near.vessel = protocol::require_string(n, "vessel", 128);
+    const auto off = protocol::optional_vector(n, "offset_m", 3, -10e3, 10e3);
+    if (off) near.offset_m = {(*off)[0], (*off)[1], (*off)[2]};
+    c.near = near;
+  }
+  if (c.at.has_value() == c.near.has_value())
+    throw ProtocolError(ErrorCode::BadPlace, "spawn needs exactly one of 'at' {lon_deg, lat_deg, heading_deg, agl_m?} "
+                                             "or 'near' {vessel, offset_m [east, north, up]}");
+  return c;
+}
+
+DeleteCommand delete_command_from_json(const json& m) { return {protocol::require_string(m, "vessel", 128)}; }
+
 WorldCommand world_command_from_json(const json& m) {
   if (!m.is_object()) throw ProtocolError(ErrorCode::NotObject, "a world command is a JSON object");
   const std::string type = protocol::require_string(m, "type", 32);
@@ -96,8 +141,10 @@ WorldCommand world_command_from_json(const json& m) {
     return c;
   }
   if (type == "control") return control_command_from_json(m);
+  if (type == "spawn") return spawn_command_from_json(m);
+  if (type == "delete") return delete_command_from_json(m);
   throw ProtocolError(ErrorCode::UnknownType,
-                      "'" + type + "' is not a world command; they are key, control");
+                      "'" + type + "' is not a world command; they are key, control, spawn, delete");
 }
 
 }  // namespace drm1::server

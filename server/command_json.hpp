@@ -20,6 +20,9 @@ nlohmann::json to_json(const WorldCommand& command);
 KeyCommand key_command_from_json(const nlohmann::json& m);
 /// The fields of a `control` message, every one checked (range, nav name, at least one set).
 ControlCommand control_command_from_json(const nlohmann::json& m);
+/// `spawn` {class, name, config?, at? | near?}: exactly one place.
+SpawnCommand spawn_command_from_json(const nlohmann::json& m);
+DeleteCommand delete_command_from_json(const nlohmann::json& m);
 /// The refusal of a key name that no keyboard has.
 std::string not_a_key_name(const std::string& key);
 /// Any world command, by its "type"; a key must also be a key name. Throws

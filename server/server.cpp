@@ -290,7 +290,8 @@ const std::map<std::string, Server::Handler, std::less<>>& Server::handlers() {
       {"pause", &Server::on_pause},         {"resume", &Server::on_resume},
       {"save", &Server::on_save},           {"load", &Server::on_load},
       {"open", &Server::on_open},           {"stats", &Server::on_stats},
-      {"render", &Server::on_render},
+      {"render", &Server::on_render},       {"spawn", &Server::on_spawn},
+      {"delete", &Server::on_delete},
   };
   return kHandlers;
 }

@@ -122,6 +122,8 @@ class Server {
   void on_open(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_stats(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_render(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_spawn(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_delete(Session&, const nlohmann::json&, const nlohmann::json&);
 
   // Checks shared by handlers; each throws ProtocolError.
   Mission& mission_of(const Session& s);

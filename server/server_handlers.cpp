@@ -196,8 +196,16 @@ void Server::on_list(Session& s, const json&, const json& id) {
   const auto snap = snapshot_of(s);
   json vessels = json::array();
   for (const auto& v : snap->vessels) {
-    vessels.push_back({{"name", v.name}, {"class", v.class_name}, {"status", v.status},
-                       {"owner", owner_json(s.mission, v.name)}});
+    // The relations as the state record has them (one encoding of them, in protocol).
+    const json full = v;
+    vessels.push_back({{"name", v.name},
+                       {"id", v.id},
+                       {"class", v.class_name},
+                       {"status", v.status},
+                       {"owner", owner_json(s.mission, v.name)},
+                       {"attached_to", full["attached_to"]},
+                       {"docked", full["docked"]},
+                       {"site", full["site"]}});
   }
   json bases = json::array();
   for (const auto& site : mars::known_sites())
@@ -292,6 +300,63 @@ void Server::on_control(Session& s, const json& m, const json& id) {
   json r = protocol::ok_reply(id);
   r["tick"] = mission_of(s).submit({std::move(command), s.name, {}});
   s.send(r);
+}
+
+namespace {
+
+ErrorCode error_code_of(Refusal r) {
+  switch (r) {
+    case Refusal::UnknownVessel: return ErrorCode::UnknownVessel;
+    case Refusal::UnknownClass: return ErrorCode::UnknownClass;
+    case Refusal::BadName: return ErrorCode::BadName;
+    case Refusal::NameTaken: return ErrorCode::NameTaken;
+    case Refusal::BadConfig: return ErrorCode::BadConfig;
+    case Refusal::BadPlace: return ErrorCode::BadPlace;
+    case Refusal::Refused: break;
+  }
+  return ErrorCode::BadValue;
+}
+
+}  // namespace
+
+void Server::on_spawn(Session& s, const json& m, const json& id) {
+  require_admin(s, "spawn");
+  SpawnCommand command = spawn_command_from_json(m);
+  const std::string name = command.name;
+  auto reply = replier(s);
+  mission_of(s).submit({std::move(command), s.name, [name, reply, id](AppliedCommand a) {
+                          const auto& r = std::get<CommandOutcome>(a.result);
+                          if (!r.accepted) {
+                            reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
+                            return;
+                          }
+                          json ok = protocol::ok_reply(id);
+                          ok["vessel"] = name;
+                          ok["id"] = r.vessel_id;
+                          ok["tick"] = a.tick;
+                          reply(std::move(ok));
+                        }});
+}
+
+void Server::on_delete(Session& s, const json& m, const json& id) {
+  require_admin(s, "delete");
+  DeleteCommand command = delete_command_from_json(m);
+  vessel_in(*snapshot_of(s), command.vessel);
+  // Claims on it end with it: a later vessel of the same name starts unclaimed.
+  claims_[s.mission].erase(command.vessel);
+  const std::string name = command.vessel;
+  auto reply = replier(s);
+  mission_of(s).submit({std::move(command), s.name, [name, reply, id](AppliedCommand a) {
+                          const auto& r = std::get<CommandOutcome>(a.result);
+                          if (!r.accepted) {
+                            reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
+                            return;
+                          }
+                          json ok = protocol::ok_reply(id);
+                          ok["vessel"] = name;
+                          ok["tick"] = a.tick;
+                          reply(std::move(ok));
+                        }});
 }
 
 void Server::on_subscribe(Session& s, const json& m, const json& id) {

@@ -39,14 +39,45 @@ struct ControlCommand {
   friend bool operator==(const ControlCommand&, const ControlCommand&) = default;
 };
 
-/// Every command the world takes. New kinds (spawn, delete, attach, dock, surface actions) are
-/// added as further alternatives, each with its case in apply_command and in the JSON codec.
-using WorldCommand = std::variant<KeyCommand, ControlCommand>;
+/// A new vessel (an admin's `spawn`): its class, name, scenario lines, and one place.
+struct SpawnCommand {
+  std::string class_name;
+  std::string name;
+  std::string config;  // the class's scenario lines, newline-separated
+  struct At {
+    double lon_deg = 0.0, lat_deg = 0.0, heading_deg = 0.0;
+    std::optional<double> agl_m;
+    friend bool operator==(const At&, const At&) = default;
+  };
+  struct Near {
+    std::string vessel;
+    std::array<double, 3> offset_m{};  // east, north, up
+    friend bool operator==(const Near&, const Near&) = default;
+  };
+  std::optional<At> at;
+  std::optional<Near> near;
+  friend bool operator==(const SpawnCommand&, const SpawnCommand&) = default;
+};
+
+/// Removes a vessel (its children are let go first).
+struct DeleteCommand {
+  std::string vessel;
+  friend bool operator==(const DeleteCommand&, const DeleteCommand&) = default;
+};
+
+/// Every command the world takes. New kinds (attach, dock, surface actions) are added as
+/// further alternatives, each with its case in apply_command and in the JSON codec.
+using WorldCommand = std::variant<KeyCommand, ControlCommand, SpawnCommand, DeleteCommand>;
+
+/// Why a command was refused, where a caller may want to tell kinds apart.
+enum class Refusal { Refused, UnknownVessel, UnknownClass, BadName, NameTaken, BadConfig, BadPlace };
 
 /// What became of a command; `message` says why when it was refused (a key's KeyResult).
 struct CommandOutcome {
   bool accepted = false;
   std::string message;
+  Refusal refusal = Refusal::Refused;  // when not accepted
+  int vessel_id = 0;                   // the vessel a spawn made
   friend bool operator==(const CommandOutcome&, const CommandOutcome&) = default;
 };
 
