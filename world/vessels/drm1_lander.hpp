@@ -8,6 +8,7 @@
 #include <string>
 
 #include "world/gnc/nav_state.hpp"
+#include "world/vessels/dispersible.hpp"
 #include "world/vessels/vessel.hpp"
 
 namespace drm1 {
@@ -29,25 +30,7 @@ struct LandingTarget {
 enum class ArrowFunction { Camera, CentreOfMass, ChuteAltitude, DescentRate, TargetBase, TargetVessel };
 std::string_view to_string(ArrowFunction f);
 
-/// Where the lander stands when it reaches the ground, for the run report.
-struct TouchdownRecord {
-  double miss_m = 0.0;
-  double v_vertical_mps = 0.0;
-  double v_horizontal_mps = 0.0;
-  bool crashed = false;
-};
-
-/// Truth-model dispersions for Monte Carlo runs: the flight software is not told them.
-struct VehicleDispersion {
-  double lift_scale = 1.0;
-  double drag_scale = 1.0;
-  double chute_drag_scale = 1.0;
-  double mass_scale = 1.0;    // dry parts
-  double thrust_scale = 1.0;  // every engine
-  double isp_scale = 1.0;
-};
-
-class Drm1Lander : public Vessel {
+class Drm1Lander : public Vessel, public Dispersible {
  public:
   // Tank indices, as PRPLEVEL numbers them.
   static constexpr int kLanderTank = 0;
@@ -110,9 +93,22 @@ class Drm1Lander : public Vessel {
   /// Target as the flight software sees it: coordinates and the ground elevation there.
   std::optional<GroundTarget> ground_target(const WorldServices& world) const;
 
-  /// Applies Monte Carlo dispersions to the truth vehicle (call once, after loading).
-  void apply_dispersion(const VehicleDispersion& d);
-  const VehicleDispersion& dispersion() const { return dispersion_; }
+  // ---- Dispersible: Monte Carlo's handle on the truth vehicle -------------------------------
+  void apply_dispersion(const VehicleDispersion& d) override;
+  const VehicleDispersion& dispersion() const override { return dispersion_; }
+  bool in_guided_entry() const override;
+  double chute_agl_m() const override;
+  double landing_propellant_kg() const override { return tanks()[kLanderTank].mass_kg; }
+  Dispersible* dispersible() override { return this; }
+
+  // ---- how the lander describes itself (drm1_lander_describe.cpp) --------------------------
+  std::vector<HudPanel> hud_panels(const WorldServices& world) const override;
+  LandingReport landing_report(const WorldServices& world) const override;
+  std::vector<ReportExtra> report_extras() const override;
+  std::vector<RenderPart> render_parts(const WorldServices& world) const override;
+  /// A TARGET naming a base gets its coordinates; one naming neither a base nor a vessel of
+  /// the scenario is refused.
+  std::optional<ReferenceError> resolve_references(WorldServices& world) override;
 
   // ---- what the run report adds for a lander -----------------------------------------------
   std::optional<double> release_miss_m() const { return release_miss_m_; }
@@ -192,6 +188,8 @@ class Drm1CargoLander final : public Drm1Lander {
   void finish_load() override;
   /// CARGO's fuel flag 0 means no fuel, whatever PRPLEVEL says.
   void set_propellant_level(int tank, double level) override;
+  std::vector<ReportExtra> report_extras() const override;
+  std::vector<RenderPart> render_parts(const WorldServices& world) const override;
 
  protected:
   int config_value_count() const override { return 4; }
@@ -213,6 +211,8 @@ class Drm1Habitat final : public Drm1Lander {
   std::string_view class_name() const override { return "DRM1_habitat"; }
   bool wheels_stowed() const { return wheels_stowed_; }
   bool passage_stowed() const { return passage_stowed_; }
+  std::vector<ReportExtra> report_extras() const override;
+  std::vector<RenderPart> render_parts(const WorldServices& world) const override;
 
  protected:
   int config_value_count() const override { return 3; }

@@ -1,11 +1,21 @@
 // Masses from the manual's section 4; drag areas from each part's size.
 #include "world/vessels/jettisoned_part.hpp"
 
+#include <algorithm>
+
 #include "world/mars/constants.hpp"
 #include "world/vessels/drm1_edl_figures.hpp"
 #include "world/vessels/drm1_mass_budget.hpp"
 
 namespace drm1 {
+
+RenderPart parachutes_render_part(double deployed_s, double now_s) {
+  RenderPart chutes = RenderPart::named("DRM1_parachutes");
+  chutes.states = {
+      {"deployed_s", deployed_s},
+      {"inflation", std::clamp((now_s - deployed_s) / edl::kChuteInflationS, 0.0, 1.0)}};
+  return chutes;
+}
 
 JettisonedPart::JettisonedPart(std::string name, Kind kind) : Vessel(std::move(name)), kind_(kind) {}
 
@@ -58,6 +68,13 @@ AeroForces JettisonedPart::aerodynamics(const AeroInput& in) const {
   if (chutes_deployed_s_ >= 0.0) area += edl::chute_drag_area_m2(now_s_ - chutes_deployed_s_);
   if (speed > 1e-9) f.force_B = -in.dynamic_pressure_pa * area * in.airspeed_B / speed;
   return f;
+}
+
+std::vector<RenderPart> JettisonedPart::render_parts(const WorldServices& world) const {
+  std::vector<RenderPart> parts = Vessel::render_parts(world);
+  if (chutes_deployed_s_ >= 0.0 && !landed() && !crashed())
+    parts.push_back(parachutes_render_part(chutes_deployed_s_, world.mission_time_s()));
+  return parts;
 }
 
 void JettisonedPart::pre_step(StepContext& ctx) { now_s_ = ctx.world.mission_time_s(); }

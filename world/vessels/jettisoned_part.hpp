@@ -8,6 +8,10 @@
 
 namespace drm1 {
 
+/// The four canopies opened at `deployed_s` as the renderer draws them at `now_s` (on the lander,
+/// then on the aeroshell that takes them along).
+RenderPart parachutes_render_part(double deployed_s, double now_s);
+
 class JettisonedPart final : public Vessel {
  public:
   enum class Kind { Connector, Backplate, Aeroshell, Parachute };
@@ -28,6 +32,8 @@ class JettisonedPart final : public Vessel {
     owner_ = std::move(owner);
   }
   void pre_step(StepContext& ctx) override;
+  /// The part's mesh, and the lander's canopies while they still fly on the aeroshell.
+  std::vector<RenderPart> render_parts(const WorldServices& world) const override;
   void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx) override;
 
  private:

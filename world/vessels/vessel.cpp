@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "world/gnc/hud.hpp"
 #include "world/mars/constants.hpp"
 
 namespace drm1 {
@@ -33,6 +34,19 @@ void Vessel::set_propellant_level(int tank, double level) {
   if (tank < 0 || tank >= static_cast<int>(tanks_.size())) return;
   auto& t = tanks_[static_cast<std::size_t>(tank)];
   t.mass_kg = std::clamp(level, 0.0, 1.0) * t.capacity_kg;
+}
+
+std::vector<HudPanel> Vessel::hud_panels(const WorldServices&) const {
+  return {};
+}
+LandingReport Vessel::landing_report(const WorldServices&) const {
+  return {};
+}
+std::vector<RenderPart> Vessel::render_parts(const WorldServices&) const {
+  return {RenderPart::named(std::string(class_name()))};
+}
+std::optional<Vessel::ReferenceError> Vessel::resolve_references(WorldServices&) {
+  return std::nullopt;
 }
 
 void Vessel::save_state(std::vector<std::pair<std::string, std::string>>&) const {}

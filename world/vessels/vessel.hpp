@@ -14,6 +14,7 @@
 #include "world/mars/frames.hpp"
 #include "world/physics/surface_contact.hpp"
 #include "world/math.hpp"
+#include "world/vessels/description.hpp"
 #include "world/vessels/keys.hpp"
 #include "world/vessels/parts.hpp"
 
@@ -23,6 +24,8 @@ namespace mars {
 class AtmosphereModel;
 }
 class Vessel;
+class Dispersible;
+struct HudPanel;
 
 enum class FlightStatus { Landed, Orbiting, Flying, Crashed };
 std::string_view to_string(FlightStatus s);
@@ -147,6 +150,28 @@ class Vessel {
   virtual double crash_speed_mps() const { return 5.0; }
   /// Longest step the vessel's own logic tolerates while coasting.
   virtual double max_coast_step_s() const { return 10.0; }
+
+  // ---- how the class describes itself to server, renderer and scenario loader ------------
+  // (world/vessels/description.hpp): they never name a concrete class.
+  /// The HUD panels the class shows now; none: the class has no HUD.
+  virtual std::vector<HudPanel> hud_panels(const WorldServices& world) const;
+  /// The vessel record's landing figures (target, release miss, touchdown); empty by default.
+  virtual LandingReport landing_report(const WorldServices& world) const;
+  /// The vessel record's class-specific `extras`, in the order the class lists them.
+  virtual std::vector<ReportExtra> report_extras() const { return {}; }
+  /// What the renderer draws now; by default the mesh it knows under the class name (or its
+  /// generic box when it knows none).
+  virtual std::vector<RenderPart> render_parts(const WorldServices& world) const;
+  /// A refusal by `resolve_references`: `key` names the scenario line it is about.
+  struct ReferenceError {
+    std::string key;
+    std::string message;
+  };
+  /// Called once every vessel of a scenario is in the world: names of other vessels or of
+  /// sites (a landing target) can be resolved now.
+  virtual std::optional<ReferenceError> resolve_references(WorldServices& world);
+  /// The truth-model dispersions Monte Carlo may apply; null when the class takes none.
+  virtual Dispersible* dispersible() { return nullptr; }
 
   // ---- keys ------------------------------------------------------------------------------
   /// Orbiter's buffered-key callback: class keys first, then the default flight keys.
