@@ -143,8 +143,12 @@ TEST(ScenarioWorld, MalformedFilesAreRefusedWholeWithLineAndExpectation) {
       {"a:DRM1_cargo\n  STATUS Orbiting Mars\nEND\n", 7, "expected RPOS and RVEL, or ELEMENTS"},
       {"a:DRM1_unicorn\n  STATUS Landed Mars\n  POS 1 2\nEND\n", 6, "unknown vessel class"},
       {"a:DRM1_cargo\n  STATUS Landed Mars\n  POS 1 2\n  PRPLEVEL 7:0.5\nEND\n", 9, "PRPLEVEL"},
-      {"ok:DRM1_cargo\n  STATUS Landed Mars\n  POS 1 2\nEND\nb:DRM1_cargo\n  STATUS Landed Mars\n  POS x 2\nEND\n",
+      {"ok:DRM1_cargo\n  STATUS Landed Mars\n  POS 1 2\nEND\nb:DRM1_cargo\n  STATUS Landed Mars\n  "
+       "POS x 2\nEND\n",
        12, "POS"},
+      // Resolved once every vessel is in (the class's hook), reported at the TARGET line.
+      {"a:DRM1_cargo\n  STATUS Landed Mars\n  POS 1 2\n  TARGET nowhere\nEND\n", 9,
+       "'nowhere' is neither a known base nor a vessel"},
   };
   for (const Case& c : cases) {
     const std::string text = std::string("BEGIN_ENVIRONMENT\n  System Sol\n  Date MJD 54613.125\nEND_ENVIRONMENT\n") +

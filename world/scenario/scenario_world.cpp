@@ -10,7 +10,6 @@
 
 #include "world/mars/sites.hpp"
 #include "world/physics/orbit.hpp"
-#include "world/vessels/drm1_lander.hpp"
 #include "world/vessels/registry.hpp"
 
 namespace drm1::scenario {
@@ -53,9 +52,10 @@ std::string fmt3(const Vec3& v, int precision = 12) {
   return fmt(v.x(), precision) + " " + fmt(v.y(), precision) + " " + fmt(v.z(), precision);
 }
 
-struct PendingTarget {
-  Drm1Lander* lander;
-  int line_no;
+// A loaded vessel and its block, for the references resolved once every vessel is in.
+struct LoadedShip {
+  Vessel* vessel;
+  const ShipBlock* block;
 };
 
 constexpr std::array<std::pair<int, NavMode>, 8> kOrbiterNavIds = {{
@@ -82,8 +82,7 @@ Vec3 triple(const Line& line, std::string_view file) {
 }
 
 // Reads one ship block into a new vessel placed in `world`.
-void load_ship(World& world, const ShipBlock& ship, std::string_view file,
-               std::vector<PendingTarget>& targets) {
+Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file) {
   if (ship.class_name.empty())
     throw ScenarioError(std::string(file), ship.line_no,
                         "vessel '" + ship.name + "' has no class: expected 'name:class'");
@@ -101,7 +100,6 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
   std::optional<Vec3> rpos, rvel, arot, vrot;
   std::optional<std::vector<double>> elements;
   std::vector<std::pair<int, double>> prplevel, thlevel;
-  const Line* target_line = nullptr;
   bool crashed = false;
 
   for (const Line& line : ship.lines) {
@@ -164,11 +162,7 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
       std::optional<StateLineError> err;
       const bool consumed = v.load_state_line(k, line.value, err);
       if (err) fail(file, line, err->message);
-      if (consumed) {
-        if (key_equals(k, "TARGET")) target_line = &line;
-      } else {
-        v.preserved_lines().emplace_back(k, line.value);
-      }
+      if (!consumed) v.preserved_lines().emplace_back(k, line.value);
     }
   }
   v.finish_load();
@@ -230,7 +224,15 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
     added.set_state(s);
   }
   if (crashed) added.set_crashed();
-  if (target_line) targets.push_back({dynamic_cast<Drm1Lander*>(&added), target_line->line_no});
+  return added;
+}
+
+// The line a class's reference error is about: the last with its key, else the block's head.
+int line_of(const ShipBlock& ship, std::string_view key) {
+  int at = ship.line_no;
+  for (const Line& line : ship.lines)
+    if (key_equals(line.key, key)) at = line.line_no;
+  return at;
 }
 
 }  // namespace
@@ -238,22 +240,12 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
 std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file_name,
                                    const WorldOptions& options) {
   auto world = std::make_unique<World>(doc.mjd, options);
-  std::vector<PendingTarget> targets;
-  for (const ShipBlock& ship : doc.ships) load_ship(*world, ship, file_name, targets);
-  for (const PendingTarget& p : targets) {
-    if (!p.lander) continue;
-    LandingTarget t = *p.lander->target();
-    if (t.resolved) continue;
-    if (const mars::Site* site = mars::find_site(t.name)) {
-      t.lon_rad = site->lon_deg * kDegToRad;
-      t.lat_rad = site->lat_deg * kDegToRad;
-      t.resolved = true;
-      p.lander->set_target(t);
-    } else if (!world->find_vessel(t.name)) {
-      throw ScenarioError(std::string(file_name), p.line_no,
-                          "TARGET: '" + t.name + "' is neither a known base nor a vessel of this scenario");
-    }
-  }
+  std::vector<LoadedShip> loaded;
+  for (const ShipBlock& ship : doc.ships)
+    loaded.push_back({&load_ship(*world, ship, file_name), &ship});
+  for (const LoadedShip& l : loaded)
+    if (auto err = l.vessel->resolve_references(*world))
+      throw ScenarioError(std::string(file_name), line_of(*l.block, err->key), err->message);
   world->update_telemetry();
   return world;
 }
