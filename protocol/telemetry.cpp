@@ -7,9 +7,10 @@ namespace drm1::protocol {
 
 const std::vector<std::string>& vessel_field_names() {
   static const std::vector<std::string> kNames = {
-      "name", "class", "status", "owner", "lon_deg", "lat_deg", "alt_m", "agl_m",
-      "v_vertical_mps", "v_horizontal_mps", "mass_kg", "propellant_kg", "peak_g", "events",
-      "elements", "target", "release_miss_m", "touchdown"};
+      "name",    "class",          "status",    "owner",          "lon_deg",
+      "lat_deg", "alt_m",          "agl_m",     "v_vertical_mps", "v_horizontal_mps",
+      "mass_kg", "propellant_kg",  "peak_g",    "events",         "elements",
+      "target",  "release_miss_m", "touchdown", "extras"};
   return kNames;
 }
 
@@ -47,6 +48,12 @@ void to_json(nlohmann::json& j, const VesselReport& r) {
   if (r.target) j["target"] = *r.target;
   if (r.release_miss_m) j["release_miss_m"] = *r.release_miss_m;
   if (r.touchdown) j["touchdown"] = *r.touchdown;
+  if (!r.extras.empty()) {
+    nlohmann::json extras = nlohmann::json::object();
+    for (const auto& [name, value] : r.extras)
+      std::visit([&](const auto& x) { extras[name] = x; }, value);
+    j["extras"] = std::move(extras);
+  }
 }
 
 void to_json(nlohmann::json& j, const RunReport& r) {

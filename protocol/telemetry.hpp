@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -41,6 +43,9 @@ struct TouchdownReport {
   double v_horizontal_mps = 0.0;
 };
 
+/// One value of a vessel record's class-specific `extras` object.
+using ExtraValue = std::variant<double, std::string, bool>;
+
 struct VesselReport {
   std::string name;
   std::string class_name;  // "class" in JSON
@@ -60,6 +65,8 @@ struct VesselReport {
   std::optional<TargetReport> target;
   std::optional<double> release_miss_m;
   std::optional<TouchdownReport> touchdown;
+  /// The class's own configuration (`extras`), in the order the class lists it; none: omitted.
+  std::vector<std::pair<std::string, ExtraValue>> extras;
 };
 
 struct RunReport {

@@ -15,11 +15,10 @@
 #include <thread>
 
 #include "server/runner.hpp"
+#include "world/gnc/entry_predictor.hpp"
 #include "world/mars/constants.hpp"
 #include "world/scenario/scenario_world.hpp"
-#include "world/gnc/edl_autopilot.hpp"
-#include "world/gnc/entry_predictor.hpp"
-#include "world/vessels/drm1_lander.hpp"
+#include "world/vessels/dispersible.hpp"
 
 namespace drm1::server {
 namespace {
@@ -100,8 +99,11 @@ MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::stri
     world->set_wind(std::move(wind));
   }
 
-  auto* lander = dynamic_cast<Drm1Lander*>(world->find_vessel(options.vessel));
-  if (!lander) throw std::runtime_error("montecarlo: '" + options.vessel + "' is not a DRM1 lander in the scenario");
+  Vessel* lander = world->find_vessel(options.vessel);
+  Dispersible* truth = lander ? lander->dispersible() : nullptr;
+  if (!truth)
+    throw std::runtime_error("montecarlo: '" + options.vessel +
+                             "' is not a vessel of the scenario that takes dispersions");
   VehicleDispersion d;
   d.lift_scale = out.lift_scale = 1.0 + three_sigma(0.10, "lift");
   d.drag_scale = out.drag_scale = 1.0 + three_sigma(0.10, "drag");
@@ -110,7 +112,7 @@ MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::stri
   d.thrust_scale = out.thrust_scale = 1.0 + three_sigma(0.03, "thrust");
   d.isp_scale = out.isp_scale = 1.0 + three_sigma(0.01, "isp");
   out.fpa_offset_deg = three_sigma(0.25, "fpa");
-  lander->apply_dispersion(d);
+  truth->apply_dispersion(d);
 
   for (const auto& k : options.keys) world->press_key(options.vessel, {k});
   bool fpa_applied = false;
@@ -124,30 +126,32 @@ MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::stri
           fpa_applied = true;
         }
     }
-    if (!approach_from && lander->autopilot().phase() == EdlAutopilot::Phase::GuidedEntry)
-      approach_from = lander->telemetry().geo;
+    if (!approach_from && truth->in_guided_entry()) approach_from = lander->telemetry().geo;
   }
-  if (const auto& rg = lander->release_geo(); rg && approach_from) {
-    if (auto t = lander->ground_target(*world)) {
-      const RangeSplit split = split_range(*approach_from, *t, *rg);
-      out.release_downrange_m = split.downrange_m;
-      out.release_crossrange_m = split.crossrange_m;
-    }
+  const LandingReport landing = lander->landing_report(*world);
+  // The target as the flight software sees it; absent for a vessel target no longer there.
+  const LandingAim* aim = landing.target && landing.target->lon_rad ? &*landing.target : nullptr;
+  if (landing.release_geo && approach_from && aim) {
+    const GroundTarget t{*aim->lon_rad, *aim->lat_rad, aim->elevation_m};
+    const RangeSplit split = split_range(*approach_from, t, *landing.release_geo);
+    out.release_downrange_m = split.downrange_m;
+    out.release_crossrange_m = split.crossrange_m;
   }
-  out.chute_agl_m = lander->autopilot().chute_agl_m();
+  out.chute_agl_m = truth->chute_agl_m();
   out.landed = lander->landed() && !lander->crashed();
   out.crashed = lander->crashed();
   out.peak_g = lander->telemetry().peak_g;
-  out.release_miss_m = lander->release_miss_m().value_or(std::nan(""));
-  out.propellant_left_kg = lander->tanks()[Drm1Lander::kLanderTank].mass_kg;
-  if (const auto& td = lander->touchdown_record()) {
+  out.release_miss_m = landing.release_miss_m.value_or(std::nan(""));
+  out.propellant_left_kg = truth->landing_propellant_kg();
+  if (const auto& td = landing.touchdown) {
     out.touchdown_miss_m = td->miss_m;
     out.touchdown_v_vertical_mps = td->v_vertical_mps;
     out.touchdown_v_horizontal_mps = td->v_horizontal_mps;
-    if (auto t = lander->ground_target(*world)) {
+    if (aim) {
       const auto& g = lander->telemetry().geo;
-      out.touchdown_east_m = wrap_pi(g.lon_rad - t->lon_rad) * std::cos(t->lat_rad) * mars::kReferenceRadiusM;
-      out.touchdown_north_m = (g.lat_rad - t->lat_rad) * mars::kReferenceRadiusM;
+      out.touchdown_east_m =
+          wrap_pi(g.lon_rad - *aim->lon_rad) * std::cos(*aim->lat_rad) * mars::kReferenceRadiusM;
+      out.touchdown_north_m = (g.lat_rad - *aim->lat_rad) * mars::kReferenceRadiusM;
     }
   } else {
     out.touchdown_miss_m = std::nan("");

@@ -1,8 +1,9 @@
 // World -> telemetry: the one place that decides what a vessel's report says.
 #include "server/report.hpp"
 
+#include <variant>
+
 #include "world/physics/orbit.hpp"
-#include "world/vessels/drm1_lander.hpp"
 
 namespace drm1::server {
 
@@ -29,20 +30,23 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
   for (const WorldEvent& e : world.events())
     if (e.vessel == v.name()) r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps});
   r.peak_g = t.peak_g;
-  if (const auto* lander = dynamic_cast<const Drm1Lander*>(&v)) {
-    if (const auto& tgt = lander->target()) {
-      protocol::TargetReport tr;
-      tr.name = tgt->name;
-      if (auto g = lander->ground_target(world)) {
-        tr.lon_deg = g->lon_rad * kRadToDeg;
-        tr.lat_deg = g->lat_rad * kRadToDeg;
-      }
-      r.target = tr;
+  // What only some classes have, as each class describes it.
+  const LandingReport landing = v.landing_report(world);
+  if (landing.target) {
+    protocol::TargetReport tr;
+    tr.name = landing.target->name;
+    if (landing.target->lon_rad && landing.target->lat_rad) {
+      tr.lon_deg = *landing.target->lon_rad * kRadToDeg;
+      tr.lat_deg = *landing.target->lat_rad * kRadToDeg;
     }
-    r.release_miss_m = lander->release_miss_m();
-    if (const auto& td = lander->touchdown_record())
-      r.touchdown = protocol::TouchdownReport{td->miss_m, td->v_vertical_mps, td->v_horizontal_mps};
+    r.target = tr;
   }
+  r.release_miss_m = landing.release_miss_m;
+  if (const auto& td = landing.touchdown)
+    r.touchdown = protocol::TouchdownReport{td->miss_m, td->v_vertical_mps, td->v_horizontal_mps};
+  for (const ReportExtra& e : v.report_extras())
+    r.extras.emplace_back(
+        e.name, std::visit([](const auto& x) { return protocol::ExtraValue(x); }, e.value));
   return r;
 }
 

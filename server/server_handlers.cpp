@@ -16,7 +16,6 @@
 #include "world/gnc/hud.hpp"
 #include "world/mars/sites.hpp"
 #include "world/scenario/scenario_world.hpp"
-#include "world/vessels/drm1_lander.hpp"
 #include "world/world.hpp"
 
 namespace drm1::server {
@@ -351,15 +350,15 @@ void Server::on_hud(Session& s, const json& m, const json& id) {
   auto reply = replier(s);
   mission_of(s).submit({[vessel, reply, id](MissionControl& c) {
     const Vessel* v = c.world().vessel_named(vessel);
-    const auto* lander = dynamic_cast<const Drm1Lander*>(v);
-    if (!lander) {
+    const std::vector<HudPanel> hud = v ? v->hud_panels(c.world()) : std::vector<HudPanel>{};
+    if (hud.empty()) {
       reply(protocol::error_reply(id, v ? ErrorCode::BadValue : ErrorCode::UnknownVessel,
                                   v ? "a " + std::string(v->class_name()) + " has no HUD" : "vessel '" + vessel + "' is gone"));
       return;
     }
     json panels = json::array();
     std::string text;
-    for (const auto& p : lander_hud(*lander, c.world())) {
+    for (const auto& p : hud) {
       panels.push_back(hud_json(p));
       text += format_hud(p);
     }

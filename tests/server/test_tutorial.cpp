@@ -60,6 +60,12 @@ void expect_tutorial_landing(const json& report, const std::string& name) {
   EXPECT_LE(td["v_horizontal_mps"].get<double>(), 0.3);
   EXPECT_LT((*v)["release_miss_m"].get<double>(), 1000.0);
   EXPECT_EQ((*v)["target"]["name"], "Isidis Highlands DRM1 base");
+  // The class's own configuration, as the lander describes it.
+  const json& extras = (*v)["extras"];
+  EXPECT_EQ(extras["aeroshell"], "released");
+  EXPECT_EQ(extras["legs_deployed"], true);
+  EXPECT_EQ(extras["mav_stowed"], true);
+  EXPECT_TRUE(extras["com_offset_m"].is_number());
   const json& events = (*v)["events"];
   ASSERT_EQ(events.size(), std::size(kSequence)) << events.dump(1);
   double last_t = -1;
