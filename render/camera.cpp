@@ -43,7 +43,9 @@ Vec3 above_ground(const Vec3& p, double clearance) {
   return r < ground + clearance ? Vec3(p / r * (ground + clearance)) : p;
 }
 
-double view_radius(const VesselSnapshot& v) { return MeshRegistry::instance().find(v.class_name).radius(v); }
+double view_radius(const VesselSnapshot& v) {
+  return vessel_radius(v);
+}
 
 CameraPose chase(const VesselSnapshot& v, const CameraRequest& req) {
   const Vec3 up = v.r_P.normalized();
@@ -58,7 +60,7 @@ CameraPose chase(const VesselSnapshot& v, const CameraRequest& req) {
   const Vec3 h = horizontal(d, up, heading);
   d = std::cos(elev) * h + std::sin(elev) * up;
   CameraPose pose;
-  if (v.chutes.deployed) {
+  if (v.under_chutes()) {
     // Under canopies, from the side and level: behind, they would fill the view; from the
     // side they stand above the vessel on their risers, trailing back.
     const Vec3 side = h.cross(up).normalized();

@@ -8,8 +8,6 @@
 #include "world/mars/constants.hpp"
 #include "world/mars/mars_time.hpp"
 #include "world/mars/sites.hpp"
-#include "world/vessels/drm1_edl_figures.hpp"
-#include "world/vessels/drm1_lander.hpp"
 #include "world/world.hpp"
 
 namespace drm1::render {
@@ -41,68 +39,23 @@ ThrusterSnapshot::Group group_of(ThrusterGroup g) {
   return ThrusterSnapshot::Group::Main;
 }
 
-// The world keeps no public deploy or flip times, but it logs both as events; the newest one
-// of a vessel is the one that counts. Events are few (a dozen per lander), so a scan is cheap.
-const WorldEvent* last_event(const World& world, std::string_view vessel, std::string_view event) {
-  const auto& ev = world.events();
-  for (auto it = ev.rbegin(); it != ev.rend(); ++it)
-    if (it->event == event && it->vessel == vessel) return &*it;
-  return nullptr;
-}
-
-ParachuteState chutes_since(const World& world, const WorldEvent* deploy) {
-  ParachuteState c;
-  if (!deploy) return c;
-  c.deployed = true;
-  c.deployed_s = deploy->t_s;
-  c.inflation = std::clamp((world.mission_time_s() - deploy->t_s) / edl::kChuteInflationS, 0.0, 1.0);
-  return c;
-}
-
-// A released aeroshell is named after its lander ("cargo_lander1_aeroshell", maybe with a
-// number when the name was taken) and keeps the lander's chutes until it reaches the ground.
-std::string_view owner_of_aeroshell(std::string_view name) {
-  const std::size_t at = name.rfind("_aeroshell");
-  return at == std::string_view::npos ? std::string_view{} : name.substr(0, at);
-}
-
-void capture_lander(const World& world, const Drm1Lander& l, VesselSnapshot& s,
-                    const CaptureOptions& options) {
-  LanderConfig c;
-  c.aeroshell = static_cast<int>(l.aeroshell());
-  c.backplate_attached = l.aeroshell() != AeroshellState::Released && l.backplate_attached();
-  c.flipping = l.flipping();
-  c.flipped = l.flipped();
-  if (c.flipped) {
-    c.flip_fraction = 1.0;
-  } else if (c.flipping) {
-    if (const WorldEvent* e = last_event(world, l.name(), "backflip_start"))
-      c.flip_fraction =
-          std::clamp((world.mission_time_s() - e->t_s) / edl::kBackflipDurationS, 0.0, 1.0);
-  }
-  c.legs_deployed = l.legs_deployed();
-  c.engine_doors_open = l.engine_doors_open();
-  if (const auto* cargo = dynamic_cast<const Drm1CargoLander*>(&l)) {
-    c.rover_stowed = cargo->rover_stowed();
-    c.mav_stowed = cargo->mav_stowed();
-  } else if (const auto* hab = dynamic_cast<const Drm1Habitat*>(&l)) {
-    c.habitat = true;
-    c.wheels_stowed = hab->wheels_stowed();
-    c.passage_stowed = hab->passage_stowed();
-  }
-  s.lander = c;
-  if (l.chutes_deployed()) s.chutes = chutes_since(world, last_event(world, l.name(), "parachutes_deploy"));
-  if (auto t = l.ground_target(world)) {
+// What only some classes have (a landing target, HUD pages), as each class describes it.
+void capture_description(const World& world, const Vessel& v, VesselSnapshot& s,
+                         const CaptureOptions& options) {
+  s.parts = v.render_parts(world);
+  const LandingReport landing = v.landing_report(world);
+  if (landing.target && landing.target->lon_rad && landing.target->lat_rad) {
+    const LandingAim& aim = *landing.target;
     TargetSnapshot ts;
-    if (l.target()) ts.name = l.target()->name;
-    ts.lon_rad = t->lon_rad;
-    ts.lat_rad = t->lat_rad;
-    ts.elevation_m = t->elevation_m;
-    ts.r_P = mars::fixed_from_geo({t->lon_rad, t->lat_rad, t->elevation_m});
+    ts.name = aim.name;
+    ts.lon_rad = *aim.lon_rad;
+    ts.lat_rad = *aim.lat_rad;
+    ts.elevation_m = aim.elevation_m;
+    ts.r_P = mars::fixed_from_geo({ts.lon_rad, ts.lat_rad, ts.elevation_m});
     s.target = std::move(ts);
   }
-  if (!options.hud_for.empty() && options.hud_for == l.name()) {
-    for (const HudPanel& p : lander_hud(l, world)) {
+  if (!options.hud_for.empty() && options.hud_for == v.name()) {
+    for (const HudPanel& p : v.hud_panels(world)) {
       if (!s.hud_text.empty()) s.hud_text += "\n";
       s.hud_text += format_hud(p);
     }
@@ -194,12 +147,7 @@ SceneSnapshot capture_scene(const World& world, const CaptureOptions& options) {
       group_max = std::max(group_max, ts.level);
       s.thrusters.push_back(ts);
     }
-    if (const auto* lander = dynamic_cast<const Drm1Lander*>(&v)) {
-      capture_lander(world, *lander, s, options);
-    } else if (s.class_name == "DRM1_aeroshell" && !v.landed() && !v.crashed()) {
-      const std::string_view owner = owner_of_aeroshell(s.name);
-      if (!owner.empty()) s.chutes = chutes_since(world, last_event(world, owner, "parachutes_deploy"));
-    }
+    capture_description(world, v, s, options);
   }
 
   for (const mars::Site& site : mars::known_sites()) {

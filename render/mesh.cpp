@@ -1,4 +1,4 @@
-// Mesh primitives and the class-name registry of vessel meshes.
+// Mesh primitives, the registry of named vessel meshes, and a vessel drawn from its render parts.
 #include "render/mesh.hpp"
 
 #include <algorithm>
@@ -255,10 +255,10 @@ Vec3 flow_direction_B(const VesselSnapshot& v) {
 // ---- registry -------------------------------------------------------------------------------
 
 MeshRegistry::MeshRegistry() {
-  fallback_.build = [](const VesselSnapshot&, VesselMesh& m) {
+  fallback_.build = [](const VesselSnapshot&, const RenderPart&, VesselMesh& m) {
     Shapes(m.solid).box(Vec3::Zero(), Vec3(1.5, 1.5, 1.5), {0.6, 0.6, 0.62});
   };
-  fallback_.radius = [](const VesselSnapshot&) { return 2.6; };
+  fallback_.radius = [](const VesselSnapshot&, const RenderPart&) { return 2.6; };
 }
 
 MeshRegistry& MeshRegistry::instance() {
@@ -270,27 +270,110 @@ MeshRegistry& MeshRegistry::instance() {
   return *registry;
 }
 
-void MeshRegistry::add(std::string class_name, VesselMeshFunction build, VesselRadiusFunction radius) {
+void MeshRegistry::add(std::string mesh_name, VesselMeshFunction build,
+                       VesselRadiusFunction radius) {
   std::lock_guard lock(mutex_);
-  entries_[std::move(class_name)] = Entry{std::move(build), std::move(radius)};
+  entries_[std::move(mesh_name)] = Entry{std::move(build), std::move(radius)};
 }
 
-bool MeshRegistry::has(std::string_view class_name) const {
+bool MeshRegistry::has(std::string_view mesh_name) const {
   std::lock_guard lock(mutex_);
-  return entries_.find(class_name) != entries_.end();
+  return entries_.find(mesh_name) != entries_.end();
 }
 
-MeshRegistry::Entry MeshRegistry::find(std::string_view class_name) const {
+MeshRegistry::Entry MeshRegistry::find(std::string_view mesh_name) const {
   std::lock_guard lock(mutex_);
-  const auto it = entries_.find(class_name);
+  const auto it = entries_.find(mesh_name);
   return it == entries_.end() ? fallback_ : it->second;
 }
 
-std::vector<std::string> MeshRegistry::classes() const {
+std::vector<std::string> MeshRegistry::names() const {
   std::lock_guard lock(mutex_);
   std::vector<std::string> out;
   for (const auto& [name, e] : entries_) out.push_back(name);
   return out;
+}
+
+// ---- a vessel's parts -----------------------------------------------------------------------
+namespace {
+
+// The parts to draw: a snapshot nobody described draws the mesh named after its class.
+std::vector<RenderPart> parts_of(const VesselSnapshot& v) {
+  if (!v.parts.empty()) return v.parts;
+  return {RenderPart::named(v.class_name)};
+}
+
+bool placed(const RenderPart& p) {
+  return !p.position_B.isZero() || !p.q_BP.isApprox(Quat::Identity());
+}
+
+void place(Mesh& m, const Mat3& R, const Vec3& t) {
+  for (MeshVertex& mv : m.vertices) {
+    const Vec3 p = R * Vec3(mv.p[0], mv.p[1], mv.p[2]) + t;
+    const Vec3 n = R * Vec3(mv.n[0], mv.n[1], mv.n[2]);
+    for (int i = 0; i < 3; ++i) {
+      mv.p[i] = static_cast<float>(p[i]);
+      mv.n[i] = static_cast<float>(n[i]);
+    }
+  }
+}
+
+void primitive(const RenderPart& p, VesselMesh& out) {
+  Shapes s(out.solid, p.q_BP.toRotationMatrix(), p.position_B);
+  const Rgb c{p.r, p.g, p.b};
+  const double rad = 0.5 * p.size_m.x(), half = 0.5 * p.size_m.z();
+  switch (p.shape) {
+    case RenderPart::Shape::Box:
+      s.box(Vec3::Zero(), 0.5 * p.size_m, c);
+      break;
+    case RenderPart::Shape::Cylinder:
+      s.cylinder(Vec3(0, 0, -half), Vec3(0, 0, half), rad, c, 24);
+      break;
+    case RenderPart::Shape::Cone:
+      s.frustum(Vec3(0, 0, -half), Vec3(0, 0, half), rad, 0.0, c, 24, true);
+      break;
+    case RenderPart::Shape::Mesh:
+      break;
+  }
+}
+
+double primitive_radius(const RenderPart& p) {
+  const double half_extent = p.shape == RenderPart::Shape::Box
+                                 ? (0.5 * p.size_m).norm()
+                                 : std::hypot(0.5 * p.size_m.x(), 0.5 * p.size_m.z());
+  return p.position_B.norm() + half_extent;
+}
+
+}  // namespace
+
+void build_vessel_mesh(const VesselSnapshot& v, VesselMesh& out) {
+  const MeshRegistry& registry = MeshRegistry::instance();
+  for (const RenderPart& p : parts_of(v)) {
+    if (p.shape != RenderPart::Shape::Mesh) {
+      primitive(p, out);
+    } else if (!placed(p)) {
+      registry.find(p.mesh).build(v, p, out);
+    } else {
+      // Built in its own axes, then moved: the named meshes draw about the body origin.
+      VesselMesh m;
+      registry.find(p.mesh).build(v, p, m);
+      const Mat3 R = p.q_BP.toRotationMatrix();
+      for (Mesh* part : {&m.solid, &m.glow, &m.lines}) place(*part, R, p.position_B);
+      out.solid.append(m.solid);
+      out.glow.append(m.glow);
+      out.lines.append(m.lines);
+    }
+  }
+}
+
+double vessel_radius(const VesselSnapshot& v) {
+  const MeshRegistry& registry = MeshRegistry::instance();
+  double r = 0.0;
+  for (const RenderPart& p : parts_of(v))
+    r = std::max(r, p.shape == RenderPart::Shape::Mesh
+                        ? p.position_B.norm() + registry.find(p.mesh).radius(v, p)
+                        : primitive_radius(p));
+  return r;
 }
 
 }  // namespace drm1::render

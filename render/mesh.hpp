@@ -1,5 +1,5 @@
-// Triangle meshes for vessels and structures, the shapes they are made of, and the registry that
-// maps a vessel class name to the function drawing it (a class added later registers its own).
+// Triangle meshes for vessels and structures, the shapes they are made of, and the registry of
+// named meshes a vessel's render parts may ask for (primitive parts need no registration).
 #pragma once
 
 #include <cstdint>
@@ -106,12 +106,15 @@ class Shapes {
   Vec3 t_ = Vec3::Zero();
 };
 
-/// Draws a vessel class from its snapshot, in body axes.
-using VesselMeshFunction = std::function<void(const VesselSnapshot&, VesselMesh&)>;
+/// Draws one named mesh of a vessel from its snapshot and the part's states, in body axes.
+using VesselMeshFunction =
+    std::function<void(const VesselSnapshot&, const RenderPart&, VesselMesh&)>;
 /// Radius of a sphere around the body origin that holds everything the function draws now
 /// (cameras frame the vessel with it).
-using VesselRadiusFunction = std::function<double(const VesselSnapshot&)>;
+using VesselRadiusFunction = std::function<double(const VesselSnapshot&, const RenderPart&)>;
 
+/// The meshes the renderer knows by name (RenderPart::mesh). Primitive parts need none of it:
+/// a vessel class made of boxes, cylinders and cones draws without registering anything.
 class MeshRegistry {
  public:
   struct Entry {
@@ -119,15 +122,15 @@ class MeshRegistry {
     VesselRadiusFunction radius;
   };
 
-  /// The process-wide registry, with the DRM1 classes already in it.
+  /// The process-wide registry, with the DRM1 meshes already in it.
   static MeshRegistry& instance();
 
-  /// Registers (or replaces) the mesh of a vessel class.
-  void add(std::string class_name, VesselMeshFunction build, VesselRadiusFunction radius);
-  bool has(std::string_view class_name) const;
-  /// The class's entry, or the generic one (a grey box) for a class nobody registered.
-  Entry find(std::string_view class_name) const;
-  std::vector<std::string> classes() const;
+  /// Registers (or replaces) a named mesh.
+  void add(std::string mesh_name, VesselMeshFunction build, VesselRadiusFunction radius);
+  bool has(std::string_view mesh_name) const;
+  /// The mesh's entry, or the generic one (a grey box) for a name nobody registered.
+  Entry find(std::string_view mesh_name) const;
+  std::vector<std::string> names() const;
 
  private:
   MeshRegistry();
@@ -136,10 +139,17 @@ class MeshRegistry {
   Entry fallback_;
 };
 
-/// Registers the built-in classes: DRM1_cargo, DRM1_habitat, DRM1_connector, DRM1_backplate,
+/// Registers the built-in meshes: DRM1_cargo, DRM1_habitat (the landers, in or out of their
+/// shells), DRM1_parachutes (four canopies in flight), DRM1_connector, DRM1_backplate,
 /// DRM1_aeroshell, DRM1_parachute, and the classes still to come (DRM1_rover, DRM1_telerover,
 /// DRM1_MAV, DRM1_solar_balloon, DRM1_gas_balloon, DRM1_ERV). Called by instance().
 void register_builtin_meshes(MeshRegistry& registry);
+
+/// Everything a vessel's parts draw, in body axes (a snapshot with no parts: the mesh named
+/// after its class).
+void build_vessel_mesh(const VesselSnapshot& v, VesselMesh& out);
+/// Radius of a sphere around the body origin holding all of the vessel's parts.
+double vessel_radius(const VesselSnapshot& v);
 
 /// A base's structures (habitat drums, inflatable, solar field, mast, landing pad) in the
 /// site's local frame: x north, y east, z down, origin on the ground at the site.

@@ -584,18 +584,16 @@ Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& re
   };
   std::vector<Marker> markers;
   std::vector<std::pair<Mesh, Mat4f>> glows;
-  const MeshRegistry& registry = MeshRegistry::instance();
   glUniform1f(lit.loc("u_bounce"), 1.f);
   for (const VesselSnapshot& v : scene.vessels) {
-    const MeshRegistry::Entry entry = registry.find(v.class_name);
-    const double radius = entry.radius(v);
+    const double radius = vessel_radius(v);
     const double dist = (v.r_P - eye).norm();
     if (radius / std::max(dist, 1e-3) * focal_px < 2.5) {
       markers.push_back({v.r_P, v.name});
       if (radius / std::max(dist, 1e-3) * focal_px < 0.3) continue;
     }
     scratch.clear();
-    entry.build(v, scratch);
+    build_vessel_mesh(v, scratch);
     const Mat4f model = model_matrix(v.q_PB.toRotationMatrix(), v.r_P, eye);
     draw_dynamic(scratch.solid, GL_TRIANGLES, model);
     glUniform1i(lit.loc("u_mode"), 2);

@@ -9,6 +9,7 @@
 
 #include "world/mars/frames.hpp"
 #include "world/math.hpp"
+#include "world/vessels/description.hpp"
 
 namespace drm1::render {
 
@@ -23,29 +24,6 @@ struct ThrusterSnapshot {
   Vec3 position_B = Vec3::Zero();
   Vec3 direction_B = Vec3::UnitX();  // thrust direction; the plume leaves the other way
   double level = 0.0;                // 0..1, zero when the engine is disabled (doors, staging)
-};
-
-/// The four main parachutes of a lander (or of the aeroshell that carries them after release).
-struct ParachuteState {
-  bool deployed = false;
-  double deployed_s = 0.0;
-  double inflation = 0.0;  // 0 just out of the pack .. 1 fully open (manual: ~4 s)
-};
-
-/// The visible configuration of a DRM1 lander in or out of its aeroshell.
-struct LanderConfig {
-  int aeroshell = 1;  // 0 released, 1 attached, 2 attached with the connector ring
-  bool backplate_attached = true;
-  bool flipping = false;
-  bool flipped = false;
-  double flip_fraction = 0.0;  // 0 trimmed .. 1 flipped, through the 25 s back-flip
-  bool legs_deployed = false;
-  bool engine_doors_open = false;
-  bool habitat = false;  // DRM1_habitat rather than DRM1_cargo
-  bool rover_stowed = true;
-  bool mav_stowed = true;
-  bool wheels_stowed = true;
-  bool passage_stowed = true;
 };
 
 struct TargetSnapshot {
@@ -82,10 +60,20 @@ struct VesselSnapshot {
   double main_level = 0.0;  // the largest level in each group
   double retro_level = 0.0;
   double hover_level = 0.0;
-  std::optional<LanderConfig> lander;  // DRM1 landers only
-  ParachuteState chutes;               // a lander's, or a released aeroshell's
+  /// What the vessel's class says to draw (world/vessels/description.hpp): meshes the
+  /// renderer knows, with their states, and primitives.
+  std::vector<RenderPart> parts;
   std::optional<TargetSnapshot> target;
   std::string hud_text;  // only when capture_scene was asked for it
+
+  /// The first part drawn with the named mesh, or null.
+  const RenderPart* part(std::string_view mesh) const {
+    for (const RenderPart& p : parts)
+      if (p.shape == RenderPart::Shape::Mesh && p.mesh == mesh) return &p;
+    return nullptr;
+  }
+  /// Under open (or opening) canopies: cameras frame them with the vessel.
+  bool under_chutes() const { return part("DRM1_parachutes") != nullptr; }
 };
 
 /// A surface site with its structures (world/mars/sites.hpp).

@@ -19,6 +19,32 @@ const Rgb kChuteWhite{0.96, 0.94, 0.90};
 const Rgb kPanel{0.10, 0.14, 0.32};
 const Rgb kFlame{1.00, 0.62, 0.32};
 
+// The lander's visible configuration, from the states its part carries (world/vessels/
+// drm1_lander_describe.cpp names them); the defaults are a lander in its shell, all stowed.
+struct LanderConfig {
+  int aeroshell = 1;  // 0 released, 1 attached, 2 attached with the connector ring
+  bool backplate_attached = true;
+  bool legs_deployed = false;
+  bool habitat = false;  // DRM1_habitat rather than DRM1_cargo
+  bool rover_stowed = true;
+  bool mav_stowed = true;
+  bool wheels_stowed = true;
+  bool passage_stowed = true;
+};
+
+LanderConfig lander_config(const RenderPart& p) {
+  LanderConfig c;
+  c.aeroshell = static_cast<int>(p.state("aeroshell", 1.0));
+  c.backplate_attached = p.state("backplate", 1.0) != 0.0;
+  c.legs_deployed = p.state("legs") != 0.0;
+  c.habitat = p.mesh == "DRM1_habitat" || p.state("habitat") != 0.0;
+  c.rover_stowed = p.state("rover_stowed", 1.0) != 0.0;
+  c.mav_stowed = p.state("mav_stowed", 1.0) != 0.0;
+  c.wheels_stowed = p.state("wheels_stowed", 1.0) != 0.0;
+  c.passage_stowed = p.state("passage_stowed", 1.0) != 0.0;
+  return c;
+}
+
 // Composite (aeroshell) axes, as world/vessels/drm1_lander.cpp: x toward the nose, z toward the
 // heat shield. The biconic is 10 m across its base and ~12 m long (the manual's 110 m^2 side
 // area); the backplate closes the base, the connector ring sits behind it.
@@ -86,11 +112,10 @@ double chute_reach(double inflation) {
   return 7.0 + lines + 0.6 * r + 20.0 * (1.0 - inflation) + 1.5 * r;
 }
 
-void chutes(const VesselSnapshot& v, VesselMesh& m) {
-  if (!v.chutes.deployed) return;
+void chutes(const VesselSnapshot& v, const RenderPart& part, VesselMesh& m) {
   Vec3 down = -flow_direction_B(v);  // downstream
   if (down.isZero()) down = v.q_PB.conjugate() * v.r_P.normalized();
-  const double inf = v.chutes.inflation;
+  const double inf = part.state("inflation", 1.0);
   const double r = kChuteRadius * (0.15 + 0.85 * inf);
   const double depth = 0.6 * r + 20.0 * (1.0 - inf);  // a streamer before it fills
   const double lines = 30.0 + 40.0 * inf;
@@ -173,9 +198,8 @@ Mat3 lander_in_composite() {
   return M;
 }
 
-void drm1_lander(const VesselSnapshot& v, VesselMesh& m) {
-  LanderConfig c = v.lander.value_or(LanderConfig{});
-  if (v.class_name == "DRM1_habitat") c.habitat = true;
+void drm1_lander(const VesselSnapshot& v, const RenderPart& part, VesselMesh& m) {
+  const LanderConfig c = lander_config(part);
   if (c.aeroshell == 0) {
     Shapes s(m.solid);
     lander_body(v, c, s, m, true);
@@ -195,13 +219,10 @@ void drm1_lander(const VesselSnapshot& v, VesselMesh& m) {
       if (t.group == ThrusterSnapshot::Group::Main && t.level > 0.01)
         Shapes(m.glow).plume(t.position_B, -t.direction_B, 3.0 + 10.0 * t.level, 0.3, 1.4, kFlame, t.level);
   entry_glow(v, m, 7.0);
-  chutes(v, m);
 }
 
-double lander_radius(const VesselSnapshot& v) {
-  double r = v.lander && v.lander->aeroshell == 0 ? 7.5 : 8.5;
-  if (v.chutes.deployed) r = std::max(r, chute_reach(v.chutes.inflation));
-  return r;
+double lander_radius(const VesselSnapshot&, const RenderPart& part) {
+  return lander_config(part).aeroshell == 0 ? 7.5 : 8.5;
 }
 
 // ---- surface and orbital vehicles of the manual that the world does not fly yet -------------
@@ -251,6 +272,13 @@ void balloon(const VesselSnapshot&, VesselMesh& m, const Rgb& envelope) {
   }
 }
 
+void solar_balloon(const VesselSnapshot& v, VesselMesh& m) {
+  balloon(v, m, {0.12, 0.11, 0.10});
+}
+void gas_balloon(const VesselSnapshot& v, VesselMesh& m) {
+  balloon(v, m, {0.85, 0.86, 0.9});
+}
+
 void erv(const VesselSnapshot& v, VesselMesh& m) {
   // Earth Return Vehicle: propulsion stage, habitat, and its deployable solar panel.
   Shapes s(m.solid);
@@ -277,7 +305,6 @@ void jettisoned_backplate(const VesselSnapshot&, VesselMesh& m) {
 void jettisoned_aeroshell(const VesselSnapshot& v, VesselMesh& m) {
   aeroshell_shell(v, m);
   entry_glow(v, m, 7.0);
-  chutes(v, m);
 }
 
 void spent_parachute(const VesselSnapshot&, VesselMesh& m) {
@@ -288,22 +315,29 @@ void spent_parachute(const VesselSnapshot&, VesselMesh& m) {
 }  // namespace
 
 void register_builtin_meshes(MeshRegistry& r) {
+  // Meshes that read no part states take the snapshot alone.
+  const auto plain = [&r](std::string name, void (*build)(const VesselSnapshot&, VesselMesh&),
+                          double radius) {
+    r.add(
+        std::move(name),
+        [build](const VesselSnapshot& v, const RenderPart&, VesselMesh& m) { build(v, m); },
+        [radius](const VesselSnapshot&, const RenderPart&) { return radius; });
+  };
   r.add("DRM1_cargo", drm1_lander, lander_radius);
   r.add("DRM1_habitat", drm1_lander, lander_radius);
-  r.add("DRM1_connector", jettisoned_connector, [](const VesselSnapshot&) { return 8.0; });
-  r.add("DRM1_backplate", jettisoned_backplate, [](const VesselSnapshot&) { return 7.0; });
-  r.add("DRM1_aeroshell", jettisoned_aeroshell, [](const VesselSnapshot& v) {
-    return v.chutes.deployed ? chute_reach(v.chutes.inflation) : 7.5;
+  r.add("DRM1_parachutes", chutes, [](const VesselSnapshot&, const RenderPart& p) {
+    return chute_reach(p.state("inflation", 1.0));
   });
-  r.add("DRM1_parachute", spent_parachute, [](const VesselSnapshot&) { return 14.0; });
-  r.add("DRM1_rover", pressurised_rover, [](const VesselSnapshot&) { return 3.8; });
-  r.add("DRM1_telerover", telerover, [](const VesselSnapshot&) { return 1.8; });
-  r.add("DRM1_MAV", mav, [](const VesselSnapshot&) { return 6.8; });
-  r.add("DRM1_solar_balloon", [](const VesselSnapshot& v, VesselMesh& m) { balloon(v, m, {0.12, 0.11, 0.10}); },
-        [](const VesselSnapshot&) { return 30.0; });
-  r.add("DRM1_gas_balloon", [](const VesselSnapshot& v, VesselMesh& m) { balloon(v, m, {0.85, 0.86, 0.9}); },
-        [](const VesselSnapshot&) { return 30.0; });
-  r.add("DRM1_ERV", erv, [](const VesselSnapshot&) { return 22.0; });
+  plain("DRM1_connector", jettisoned_connector, 8.0);
+  plain("DRM1_backplate", jettisoned_backplate, 7.0);
+  plain("DRM1_aeroshell", jettisoned_aeroshell, 7.5);
+  plain("DRM1_parachute", spent_parachute, 14.0);
+  plain("DRM1_rover", pressurised_rover, 3.8);
+  plain("DRM1_telerover", telerover, 1.8);
+  plain("DRM1_MAV", mav, 6.8);
+  plain("DRM1_solar_balloon", solar_balloon, 30.0);
+  plain("DRM1_gas_balloon", gas_balloon, 30.0);
+  plain("DRM1_ERV", erv, 22.0);
 }
 
 void build_base_mesh(const BaseSnapshot&, Mesh& out) {

@@ -15,10 +15,11 @@ TEST(CaptureScene, LanderConfigurationThroughTheTutorial) {
   ASSERT_NE(v, nullptr);
   EXPECT_EQ(v->class_name, "DRM1_cargo");
   EXPECT_EQ(v->status, VesselStatus::Orbiting);
-  ASSERT_TRUE(v->lander);
-  EXPECT_EQ(v->lander->aeroshell, 1);
-  EXPECT_TRUE(v->lander->backplate_attached);
-  EXPECT_FALSE(v->chutes.deployed);
+  const RenderPart* body = v->part("DRM1_cargo");
+  ASSERT_NE(body, nullptr);
+  EXPECT_EQ(body->state("aeroshell"), 1.0);
+  EXPECT_EQ(body->state("backplate"), 1.0);
+  EXPECT_FALSE(v->under_chutes());
   ASSERT_TRUE(v->target);
   EXPECT_EQ(v->target->name, "Isidis Highlands DRM1 base");
   EXPECT_TRUE(v->hud_text.empty());
@@ -33,21 +34,24 @@ TEST(CaptureScene, LanderConfigurationThroughTheTutorial) {
   while (!has_event(*w, "backplate_jettison")) w->advance(1.0);
   s = capture_scene(*w);
   v = s.find(kLander);
-  EXPECT_TRUE(v->lander->flipped);
-  EXPECT_DOUBLE_EQ(v->lander->flip_fraction, 1.0);
-  EXPECT_TRUE(v->chutes.deployed);
-  EXPECT_FALSE(v->lander->backplate_attached);
+  body = v->part("DRM1_cargo");
+  EXPECT_EQ(body->state("flipped"), 1.0);
+  EXPECT_DOUBLE_EQ(body->state("flip_fraction"), 1.0);
+  EXPECT_TRUE(v->under_chutes());
+  EXPECT_EQ(body->state("backplate"), 0.0);
   EXPECT_NE(s.find("cargo_lander1_backplate"), nullptr);
 
   while (!has_event(*w, "engines_ignite")) w->advance(1.0);
   s = capture_scene(*w);
   v = s.find(kLander);
-  EXPECT_EQ(v->lander->aeroshell, 0);
-  EXPECT_TRUE(v->lander->legs_deployed);
-  EXPECT_FALSE(v->chutes.deployed);  // they went with the aeroshell
+  body = v->part("DRM1_cargo");
+  EXPECT_EQ(body->state("aeroshell"), 0.0);
+  EXPECT_EQ(body->state("legs"), 1.0);
+  EXPECT_FALSE(v->under_chutes());  // they went with the aeroshell
   const VesselSnapshot* shell = s.find("cargo_lander1_aeroshell");
   ASSERT_NE(shell, nullptr);
-  EXPECT_TRUE(shell->chutes.deployed);
+  EXPECT_NE(shell->part("DRM1_aeroshell"), nullptr);
+  EXPECT_TRUE(shell->under_chutes());
 }
 
 TEST(CaptureScene, EntryHeatingMakesTheGlow) {

@@ -119,11 +119,12 @@ TEST(Pictures, DeployedParachutesAppearAboveTheLander) {
   const SceneSnapshot scene = capture_scene(*w);
   const VesselSnapshot* lander = scene.find(kLander);
   ASSERT_NE(lander, nullptr);
-  ASSERT_TRUE(lander->chutes.deployed);
-  EXPECT_DOUBLE_EQ(lander->chutes.inflation, 1.0);
+  ASSERT_TRUE(lander->under_chutes());
+  EXPECT_DOUBLE_EQ(lander->part("DRM1_parachutes")->state("inflation"), 1.0);
   SceneSnapshot packed = scene;
   for (auto& v : packed.vessels)
-    if (v.name == kLander) v.chutes = ParachuteState{};
+    if (v.name == kLander)
+      std::erase_if(v.parts, [](const RenderPart& p) { return p.mesh == "DRM1_parachutes"; });
   Renderer r;
   // The chase camera, and a level free camera 250 m to the north of the lander.
   CameraRequest chase;
@@ -222,18 +223,18 @@ TEST(Pictures, RefusalsSayWhatWasWrong) {
   EXPECT_EQ(r.profile(), "core");  // Mesa 22's llvmpipe offers one
 }
 
-TEST(Pictures, AClassAddedLaterBringsItsOwnMesh) {
+TEST(Pictures, AMeshAddedLaterIsDrawnByName) {
   int built = 0;
   MeshRegistry::instance().add(
       "TEST_cube",
-      [&built](const VesselSnapshot&, VesselMesh& m) {
+      [&built](const VesselSnapshot&, const RenderPart&, VesselMesh& m) {
         ++built;
         Shapes(m.solid).box(Vec3::Zero(), Vec3(5, 5, 5), {0.1, 0.9, 0.1});
       },
-      [](const VesselSnapshot&) { return 9.0; });
+      [](const VesselSnapshot&, const RenderPart&) { return 9.0; });
   auto w = tutorial_until([](const World& world) { return world.mission_time_s() >= 10.0; });
   SceneSnapshot scene = capture_scene(*w);
-  scene.vessels[0].class_name = "TEST_cube";
+  scene.vessels[0].parts = {RenderPart::named("TEST_cube")};
   Renderer r;
   CameraRequest chase;
   chase.vessel = kLander;
