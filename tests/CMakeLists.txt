@@ -24,3 +24,9 @@ foreach(suite client render docker)
     add_subdirectory(${suite})
   endif()
 endforeach()
+
+# Layering: no code above the world names a concrete vessel class.
+add_test(NAME Layering.NoConcreteVesselClassAboveTheWorld
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/no_concrete_vessels.cmake)
+set_tests_properties(Layering.NoConcreteVesselClassAboveTheWorld PROPERTIES LABELS layering)
