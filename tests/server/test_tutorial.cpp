@@ -64,7 +64,8 @@ void expect_tutorial_landing(const json& report, const std::string& name) {
   const json& extras = (*v)["extras"];
   EXPECT_EQ(extras["aeroshell"], "released");
   EXPECT_EQ(extras["legs_deployed"], true);
-  EXPECT_EQ(extras["mav_stowed"], true);
+  const char* stowed = (*v)["class"] == "DRM1_habitat" ? "wheels_stowed" : "mav_stowed";
+  EXPECT_EQ(extras[stowed], true) << extras.dump();
   EXPECT_TRUE(extras["com_offset_m"].is_number());
   const json& events = (*v)["events"];
   ASSERT_EQ(events.size(), std::size(kSequence)) << events.dump(1);
