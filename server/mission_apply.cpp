@@ -4,7 +4,6 @@
 
 #include "render/capture_scene.hpp"
 #include "server/mission.hpp"
-#include "world/vessels/drm1_lander.hpp"
 #include "world/world.hpp"
 
 namespace drm1::server {
@@ -48,10 +47,8 @@ CommandResult Mission::apply(const HudRequest& c, std::int64_t) {
   if (!v) return r;
   r.vessel_found = true;
   r.class_name = std::string(v->class_name());
-  if (const auto* lander = dynamic_cast<const Drm1Lander*>(v)) {
-    r.has_hud = true;
-    r.panels = lander_hud(*lander, *world_);
-  }
+  r.panels = v->hud_panels(*world_);
+  r.has_hud = !r.panels.empty();
   return r;
 }
 

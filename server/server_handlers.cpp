@@ -17,7 +17,6 @@
 #include "world/gnc/hud.hpp"
 #include "world/mars/sites.hpp"
 #include "world/scenario/scenario_world.hpp"
-#include "world/vessels/drm1_lander.hpp"
 #include "world/world.hpp"
 
 namespace drm1::server {

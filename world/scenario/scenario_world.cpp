@@ -11,7 +11,6 @@
 
 #include "world/mars/sites.hpp"
 #include "world/physics/orbit.hpp"
-#include "world/vessels/drm1_lander.hpp"
 #include "world/vessels/registry.hpp"
 
 namespace drm1::scenario {
@@ -54,9 +53,10 @@ std::string fmt3(const Vec3& v, int precision = 12) {
   return fmt(v.x(), precision) + " " + fmt(v.y(), precision) + " " + fmt(v.z(), precision);
 }
 
-struct PendingTarget {
-  Drm1Lander* lander;
-  int line_no;
+// A loaded vessel and its block, for the references resolved once every vessel is in.
+struct LoadedShip {
+  Vessel* vessel;
+  const ShipBlock* block;
 };
 
 constexpr std::array<std::pair<int, NavMode>, 8> kOrbiterNavIds = {{
@@ -130,24 +130,8 @@ void apply_joint(World& world, const PendingJoint& j, std::string_view file) {
   }
 }
 
-void resolve_target(World& world, const PendingTarget& p, std::string_view file_name) {
-  if (!p.lander) return;
-  LandingTarget t = *p.lander->target();
-  if (t.resolved) return;
-  if (const mars::Site* site = mars::find_site(t.name)) {
-    t.lon_rad = site->lon_deg * kDegToRad;
-    t.lat_rad = site->lat_deg * kDegToRad;
-    t.resolved = true;
-    p.lander->set_target(t);
-  } else if (!world.find_vessel(t.name)) {
-    throw ScenarioError(std::string(file_name), p.line_no,
-                        "TARGET: '" + t.name + "' is neither a known base nor a vessel of this scenario");
-  }
-}
-
 // Reads one ship block into a new vessel placed in `world`.
-void load_ship(World& world, const ShipBlock& ship, std::string_view file,
-               std::vector<PendingTarget>& targets, std::vector<PendingJoint>& joints) {
+Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file, std::vector<PendingJoint>& joints) {
   if (ship.class_name.empty())
     throw ScenarioError(std::string(file), ship.line_no,
                         "vessel '" + ship.name + "' has no class: expected 'name:class'");
@@ -165,7 +149,6 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
   std::optional<Vec3> rpos, rvel, arot, vrot;
   std::optional<std::vector<double>> elements;
   std::vector<std::pair<int, double>> prplevel, thlevel;
-  const Line* target_line = nullptr;
   bool crashed = false;
   std::vector<PendingJoint> my_joints;
 
@@ -231,11 +214,7 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
       std::optional<StateLineError> err;
       const bool consumed = v.load_state_line(k, line.value, err);
       if (err) fail(file, line, err->message);
-      if (consumed) {
-        if (key_equals(k, "TARGET")) target_line = &line;
-      } else {
-        v.preserved_lines().emplace_back(k, line.value);
-      }
+      if (!consumed) v.preserved_lines().emplace_back(k, line.value);
     }
   }
   v.finish_load();
@@ -301,7 +280,15 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
     added.set_state(s);
   }
   if (crashed) added.set_crashed();
-  if (target_line) targets.push_back({dynamic_cast<Drm1Lander*>(&added), target_line->line_no});
+  return added;
+}
+
+// The line a class's reference error is about: the last with its key, else the block's head.
+int line_of(const ShipBlock& ship, std::string_view key) {
+  int at = ship.line_no;
+  for (const Line& line : ship.lines)
+    if (key_equals(line.key, key)) at = line.line_no;
+  return at;
 }
 
 }  // namespace
@@ -309,36 +296,35 @@ void load_ship(World& world, const ShipBlock& ship, std::string_view file,
 std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file_name,
                                    const WorldOptions& options) {
   auto world = std::make_unique<World>(doc.mjd, options);
-  std::vector<PendingTarget> targets;
+  std::vector<LoadedShip> loaded;
   std::vector<PendingJoint> joints;
-  for (const ShipBlock& ship : doc.ships) load_ship(*world, ship, file_name, targets, joints);
+  for (const ShipBlock& ship : doc.ships) loaded.push_back({&load_ship(*world, ship, file_name, joints), &ship});
   // Attachments first: a docked vessel may carry children.
   for (const PendingJoint& j : joints)
     if (!j.dock) apply_joint(*world, j, file_name);
   for (const PendingJoint& j : joints)
     if (j.dock) apply_joint(*world, j, file_name);
-  std::vector<Vessel*> loaded;
-  for (const auto& v : world->vessels()) loaded.push_back(v.get());
-  for (Vessel* v : loaded) v->populate(*world);
-  for (const PendingTarget& p : targets) resolve_target(*world, p, file_name);
+  for (const LoadedShip& l : loaded) l.vessel->populate(*world);
+  for (const LoadedShip& l : loaded)
+    if (auto err = l.vessel->resolve_references(*world))
+      throw ScenarioError(std::string(file_name), line_of(*l.block, err->key), err->message);
   world->update_telemetry();
   return world;
 }
 
 Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name) {
-  std::vector<PendingTarget> targets;
   std::vector<PendingJoint> joints;
   std::vector<const Vessel*> before;
   for (const auto& v : world.vessels()) before.push_back(v.get());
-  load_ship(world, ship, file_name, targets, joints);
-  Vessel& added = *world.find_vessel(ship.name);
+  Vessel& added = load_ship(world, ship, file_name, joints);
   try {
     for (const PendingJoint& j : joints)
       if (!j.dock) apply_joint(world, j, file_name);
     for (const PendingJoint& j : joints)
       if (j.dock) apply_joint(world, j, file_name);
-    for (const PendingTarget& p : targets) resolve_target(world, p, file_name);
     added.populate(world);
+    if (auto err = added.resolve_references(world))
+      throw ScenarioError(std::string(file_name), line_of(ship, err->key), err->message);
   } catch (...) {
     // Nothing half-made stays: what this ship brought with it goes too.
     std::vector<std::string> made;

@@ -111,4 +111,47 @@ std::optional<ContactBodyShape> Drm1Crate::contact_shape() const {
   return s;
 }
 
+namespace {
+
+RenderPart primitive(RenderPart::Shape shape, const Vec3& size, const Vec3& at, const Vec3& rgb,
+                     const Quat& q_BP = Quat::Identity()) {
+  RenderPart p;
+  p.shape = shape;
+  p.size_m = size;
+  p.position_B = at;
+  p.q_BP = q_BP;
+  p.r = rgb.x();
+  p.g = rgb.y();
+  p.b = rgb.z();
+  return p;
+}
+
+}  // namespace
+
+std::vector<RenderPart> Drm1Mav::render_parts(const WorldServices&) const {
+  // Nose up along body x: a white ascent stage under a grey conical capsule.
+  const Quat along_x(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()));
+  return {primitive(RenderPart::Shape::Cylinder, Vec3(4.0, 4.0, 5.0), Vec3(-1.0, 0, 0), Vec3(0.9, 0.9, 0.88), along_x),
+          primitive(RenderPart::Shape::Cone, Vec3(4.0, 4.0, 3.0), Vec3(3.0, 0, 0), Vec3(0.55, 0.55, 0.6), along_x)};
+}
+
+std::vector<RenderPart> Drm1Rover::render_parts(const WorldServices&) const {
+  std::vector<RenderPart> parts = {
+      primitive(RenderPart::Shape::Box, Vec3(6.0, 3.4, 2.2), Vec3(0, 0, -0.1), Vec3(0.85, 0.85, 0.8))};
+  const Quat axle(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()));
+  for (double x : {-kRoverWheelbaseHalfM, kRoverWheelbaseHalfM})
+    for (double y : {-kRoverTrackHalfM, kRoverTrackHalfM})
+      parts.push_back(primitive(RenderPart::Shape::Cylinder, Vec3(1.0, 1.0, 0.4),
+                                Vec3(x, y, kRoverComHeightM - 0.5), Vec3(0.2, 0.2, 0.2), axle));
+  return parts;
+}
+
+std::vector<RenderPart> Drm1Crate::render_parts(const WorldServices&) const {
+  return {primitive(RenderPart::Shape::Box, size_m_, Vec3::Zero(), Vec3(0.75, 0.55, 0.3))};
+}
+
+std::vector<ReportExtra> Drm1Crate::report_extras() const {
+  return {{"size_x_m", size_m_.x()}, {"size_y_m", size_m_.y()}, {"size_z_m", size_m_.z()}};
+}
+
 }  // namespace drm1

@@ -19,6 +19,7 @@ class Drm1Mav final : public Vessel {
   using Vessel::Vessel;
   std::string_view class_name() const override { return "DRM1_MAV"; }
   void set_class_caps() override;
+  std::vector<RenderPart> render_parts(const WorldServices& world) const override;
   double contact_height_m() const override { return 4.0; }
 };
 
@@ -27,6 +28,7 @@ class Drm1Rover final : public Vessel {
   using Vessel::Vessel;
   std::string_view class_name() const override { return "DRM1_rover"; }
   void set_class_caps() override;
+  std::vector<RenderPart> render_parts(const WorldServices& world) const override;
   std::optional<ContactBodyShape> contact_shape() const override;
   double contact_height_m() const override;
 };
@@ -37,6 +39,8 @@ class Drm1Crate final : public Vessel {
   using Vessel::Vessel;
   std::string_view class_name() const override { return "DRM1_crate"; }
   void set_class_caps() override;
+  std::vector<RenderPart> render_parts(const WorldServices& world) const override;
+  std::vector<ReportExtra> report_extras() const override;
   bool load_state_line(std::string_view key, std::string_view value,
                        std::optional<StateLineError>& error) override;
   void save_state(std::vector<std::pair<std::string, std::string>>& lines) const override;
