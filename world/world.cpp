@@ -11,6 +11,7 @@
 #include "world/physics/gravity.hpp"
 #include "world/physics/propagator.hpp"
 #include "world/physics/rigid_body.hpp"
+#include "world/surface_site.hpp"
 
 namespace drm1 {
 namespace {
@@ -55,25 +56,14 @@ World::Firing plan_firing(const Vessel& v, const MassProperties& mp, double h) {
   return f;
 }
 
-Quat level_attitude_N(const mars::MarsFrames& frames, double mjd, double lon, double lat,
-                      double heading) {
-  const Mat3 H = mars::R_PH(lon, lat);  // columns north, east, up (a basis, not a rotation)
-  const Vec3 nose = std::cos(heading) * H.col(0) + std::sin(heading) * H.col(1);
-  const Vec3 down = -H.col(2);
-  Mat3 m;
-  m.col(0) = nose;
-  m.col(1) = down.cross(nose);
-  m.col(2) = down;
-  return Quat(frames.R_NP(mjd) * m).normalized();
-}
-
 }  // namespace
 
 World::World(double epoch_mjd, WorldOptions options)
     : options_(options),
       frames_(epoch_mjd),
       atmosphere_(std::make_unique<mars::OrbiterMarsAtmosphere>(options.atmosphere)),
-      wind_(std::make_unique<mars::CalmWind>()) {
+      wind_(std::make_unique<mars::CalmWind>()),
+      sites_(std::make_unique<SurfaceSites>()) {
   if (!(options_.dt_s > 0.0)) throw std::invalid_argument("world step must be positive");
 }
 
@@ -107,12 +97,6 @@ Vessel& World::add_vessel(std::unique_ptr<Vessel> v) {
   return added;
 }
 
-void World::land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad) {
-  v.set_landed({lon_rad, lat_rad, heading_rad});
-  hold_landed(v);
-  update_telemetry(v, Vec3::Zero());
-}
-
 KeyResult World::press_key(std::string_view vessel, const KeyPress& key) {
   Vessel* v = find_vessel(vessel);
   if (!v) return KeyResult::refused("no vessel named '" + std::string(vessel) + "'");
@@ -121,19 +105,6 @@ KeyResult World::press_key(std::string_view vessel, const KeyPress& key) {
   for (auto& s : spawned_) vessels_.push_back(std::move(s));
   spawned_.clear();
   return r;
-}
-
-void World::hold_landed(Vessel& v) {
-  const SurfaceFix& fix = *v.surface_fix();
-  const double ground = mars::terrain_elevation_m(fix.lon_rad, fix.lat_rad);
-  RigidState s;
-  const Vec3 r_P = mars::fixed_from_geo({fix.lon_rad, fix.lat_rad, ground + v.contact_height_m()});
-  const double t_mjd = mjd();
-  s.r_N = frames_.position_P_to_N(r_P, t_mjd);
-  s.v_N = mars::MarsFrames::spin_N().cross(s.r_N);
-  s.q_NB = level_attitude_N(frames_, t_mjd, fix.lon_rad, fix.lat_rad, fix.heading_rad);
-  s.w_B = s.q_NB.conjugate() * mars::MarsFrames::spin_N();
-  v.set_state(s);
 }
 
 bool World::can_coast(const Vessel& v, double h) const {
@@ -203,36 +174,6 @@ Vec3 World::step_vessel_fixed(Vessel& v, double h) {
   return nongrav_N;
 }
 
-Vec3 World::step_vessel_contact(Vessel& v, ContactSession& c, double h) {
-  // The same loads as in flight, integrated by Bullet in the site's frame L, which turns with
-  // the planet (its Coriolis and centrifugal terms, under 0.02 m/s^2 here, are left out).
-  const Loads L = loads_on(v, h);
-  const RigidState s0 = v.state();
-  const AeroForces aero = aero_on(v, s0, L);
-  const double t0 = mjd(), t1 = t0 + h / 86400.0;
-  const Mat3 R_NL0 = frames_.R_NP(t0) * c.site->R_PL();
-  const Vec3 spin = mars::MarsFrames::spin_N();
-  // Bullet holds the state while in contact (resetting it would restart its rest timer); only
-  // the mass and legs are refreshed as propellant burns.
-  if (auto shape = v.contact_shape()) c.site->set_body_shape(c.body, *shape);
-  const Vec3 nongrav_B = L.firing.force_B + aero.force_B;
-  const Vec3 force_L = R_NL0.transpose() * (s0.q_NB * nongrav_B + L.mp.mass_kg * gravity_accel(s0.r_N));
-  std::vector<std::pair<Vec3, Vec3>> loads(static_cast<std::size_t>(c.body + 1), {Vec3::Zero(), Vec3::Zero()});
-  loads[static_cast<std::size_t>(c.body)] = {force_L, L.firing.torque_B + aero.torque_B};
-  c.site->step(h, loads);
-  const ContactBodyState e = c.site->state(c.body);
-  const Mat3 R_NL1 = frames_.R_NP(t1) * c.site->R_PL();
-  RigidState s1;
-  s1.r_N = frames_.position_P_to_N(c.site->local_to_fixed(e.r_L), t1);
-  s1.v_N = R_NL1 * e.v_L + spin.cross(s1.r_N);
-  s1.q_NB = Quat(R_NL1 * e.q_LB.toRotationMatrix()).normalized();
-  s1.w_B = e.w_B + s1.q_NB.conjugate() * spin;
-  v.set_state(s1);
-  burn_propellant(v, L);
-  // The accelerometer: everything but gravity, ground reaction included.
-  return (s1.v_N - s0.v_N) / h - gravity_accel(s0.r_N);
-}
-
 void World::coast_vessel(Vessel& v, double h) {
   RigidState s = v.state();
   const KeplerState k = propagate_coast(s.r_N, s.v_N, h);
@@ -240,106 +181,6 @@ void World::coast_vessel(Vessel& v, double h) {
   s.v_N = k.v;
   propagate_free_rotation(s.q_NB, s.w_B, v.mass_properties().inertia_B, h);
   v.set_state(s);
-}
-
-ContactBodyState World::to_site(const RigidState& s, const SurfaceContact& site) const {
-  const double t = mjd();
-  const Mat3 R_NL = frames_.R_NP(t) * site.R_PL();
-  const Vec3 spin = mars::MarsFrames::spin_N();
-  ContactBodyState b;
-  b.r_L = site.fixed_to_local(frames_.position_N_to_P(s.r_N, t));
-  b.v_L = R_NL.transpose() * (s.v_N - spin.cross(s.r_N));
-  b.q_LB = Quat(R_NL.transpose() * s.q_NB.toRotationMatrix()).normalized();
-  b.w_B = s.w_B - s.q_NB.conjugate() * spin;
-  return b;
-}
-
-World::ContactSession* World::contact_session_for(Vessel& v) {
-  if (v.landed() || v.crashed()) return nullptr;
-  const auto shape = v.contact_shape();
-  auto it = contacts_.find(v.name());
-  if (!shape) return nullptr;
-  const Telemetry& t = v.telemetry();
-  constexpr double kBuildBelowM = 300.0, kEnterBelowM = 25.0, kLeaveAboveM = 60.0, kDropAboveM = 600.0;
-  if (it == contacts_.end()) {
-    if (t.agl_m > kBuildBelowM) return nullptr;
-    // Built early: a site's heightfield takes tens of milliseconds, too long for one tick.
-    ContactSession c;
-    c.site = std::make_unique<SurfaceContact>(t.geo.lon_rad, t.geo.lat_rad);
-    it = contacts_.emplace(v.name(), std::move(c)).first;
-  }
-  ContactSession& c = it->second;
-  const double over_contact = t.agl_m - v.contact_height_m();
-  if (!c.active && over_contact < kEnterBelowM) {
-    const Vec3 r_L = c.site->fixed_to_local(frames_.position_N_to_P(v.state().r_N, mjd()));
-    if (c.site->covers(r_L)) {
-      c.body = c.site->add_body(*shape, to_site(v.state(), *c.site));
-      c.active = true;
-    }
-  } else if (c.active && over_contact > kLeaveAboveM) {
-    c.site->remove_body(c.body);
-    c.active = false;
-  }
-  if (!c.active && t.agl_m > kDropAboveM) c.done = true;
-  return &c;
-}
-
-void World::settle_contact(Vessel& v, ContactSession& c) {
-  const ContactReport rep = c.site->report(c.body);
-  StepContext ctx{*this, options_.dt_s};
-  if (!c.touched && (rep.feet_in_contact > 0 || rep.hull_in_contact)) {
-    c.touched = true;
-    c.impact = v.telemetry();
-    c.impact.v_vertical_mps = -rep.max_impact_speed_mps;
-    v.on_ground_contact(ctx);
-  }
-  if (!c.touched) return;
-  const bool crashed = rep.hull_touched || rep.max_impact_speed_mps > v.crash_speed_mps();
-  if (!crashed && !rep.resting) return;
-  const Telemetry& t = v.telemetry();
-  const Mat3 H_N = frames_.R_NP(mjd()) * mars::R_PH(t.geo.lon_rad, t.geo.lat_rad);
-  const Vec3 nose_N = v.state().q_NB * Vec3::UnitX();
-  v.set_group_level(ThrusterGroup::Hover, 0.0);
-  v.set_group_level(ThrusterGroup::Main, 0.0);
-  v.controls() = {};
-  v.set_nav_mode(NavMode::None);
-  if (crashed) {
-    v.set_crashed();
-  } else {
-    v.set_landed({t.geo.lon_rad, t.geo.lat_rad, std::atan2(nose_N.dot(H_N.col(1)), nose_N.dot(H_N.col(0)))});
-    hold_landed(v);
-    update_telemetry(v, Vec3::Zero());
-  }
-  emit_event(v, crashed ? "crash" : "touchdown");
-  v.on_touchdown(crashed, c.impact, ctx);
-  c.done = true;
-}
-
-void World::check_ground_contact(Vessel& v) {
-  if (v.landed() || v.crashed()) return;
-  const Telemetry& t = v.telemetry();
-  if (t.agl_m > v.contact_height_m()) return;
-  const double speed = t.v_surface_H.norm();
-  const Mat3 H_N = frames_.R_NP(mjd()) * mars::R_PH(t.geo.lon_rad, t.geo.lat_rad);
-  const Vec3 nose_N = v.state().q_NB * Vec3::UnitX();
-  const double heading = std::atan2(nose_N.dot(H_N.col(1)), nose_N.dot(H_N.col(0)));
-  v.set_landed({t.geo.lon_rad, t.geo.lat_rad, heading});
-  hold_landed(v);
-  v.set_group_level(ThrusterGroup::Main, 0.0);
-  v.set_group_level(ThrusterGroup::Retro, 0.0);
-  v.set_group_level(ThrusterGroup::Hover, 0.0);
-  v.set_nav_mode(NavMode::None);
-  v.controls() = {};
-  const Telemetry impact = t;
-  update_telemetry(v, Vec3::Zero());
-  // Report the touchdown speeds the vessel hit the ground with, not the resting ones.
-  v.telemetry().v_vertical_mps = impact.v_vertical_mps;
-  v.telemetry().v_horizontal_mps = impact.v_horizontal_mps;
-  const bool crashed = speed > v.crash_speed_mps();
-  if (crashed) v.set_crashed();
-  emit_event(v, crashed ? "crash" : "touchdown");
-  StepContext ctx{*this, options_.dt_s};
-  v.on_touchdown(crashed, impact, ctx);
 }
 
 void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
@@ -368,7 +209,8 @@ void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
 
 void World::update_telemetry() {
   for (auto& v : vessels_) {
-    if (v->landed()) hold_landed(*v);
+    // A vessel standing in a site is where its body is; a pinned one is put back on its pin.
+    if (v->landed() && !sites_->find(*v)) hold_landed(*v);
     update_telemetry(*v, Vec3::Zero());
   }
 }
@@ -386,10 +228,8 @@ void World::run_chunk(std::int64_t steps) {
   for (std::size_t i = 0; i < n; ++i) {
     Vessel& v = *vessels_[i];
     if (v.crashed() || v.landed()) continue;
-    ContactSession* contact = contact_session_for(v);
-    if (contact && contact->active) {
-      for (std::int64_t k = 0; k < steps; ++k) nongrav[i] = step_vessel_contact(v, *contact, options_.dt_s);
-    } else if (can_coast(v, h)) {
+    if (const SiteMember* m = site_member_for(v); m && m->body >= 0) continue;  // its site steps it
+    if (can_coast(v, h)) {
       coast_vessel(v, h);
     } else {
       // Flight software that lit an engine inside a long chunk gets fixed steps for the rest of
@@ -402,18 +242,29 @@ void World::run_chunk(std::int64_t steps) {
       step_count_ = saved;
     }
   }
+  step_sites(steps);
   step_count_ += steps;
   for (std::size_t i = 0; i < n; ++i) {
     Vessel& v = *vessels_[i];
+    const SurfaceSites::Place p = sites_->find(v);
+    if (p && p.member->body >= 0) {
+      if (v.landed()) {
+        // A body that slept has moved with nothing but the planet: the telemetry stands.
+        if (!p.member->moved) continue;
+        update_telemetry(v, Vec3::Zero());
+        rest_in_site(v, *p.site, *p.member);
+        continue;
+      }
+      nongrav[i] = p.member->accel_N;
+    }
     if (v.landed()) hold_landed(v);
     update_telemetry(v, nongrav[i]);
-    if (ContactSession* c = contact_session_for(v); c && c->active)
-      settle_contact(v, *c);
+    if (SiteMember* m = site_member_for(v); m && m->body >= 0)
+      settle_contact(v, *sites_->find(v).site, *m);
     else
       check_ground_contact(v);
   }
-  for (auto it = contacts_.begin(); it != contacts_.end();)
-    it = it->second.done ? contacts_.erase(it) : std::next(it);
+  sites_->drop_leavers();
   for (std::size_t i = 0; i < n; ++i) {
     StepContext ctx{*this, h};
     vessels_[i]->post_step(ctx);

@@ -3,8 +3,8 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -31,6 +31,10 @@ inline constexpr double kDragCeilingM = 150e3;
 /// Longest coast chunk; short enough for events keyed to mission time and for flight software.
 inline constexpr double kMaxCoastChunkS = 10.0;
 
+class SurfaceSites;
+class SurfaceSite;
+struct SiteMember;
+
 class World final : public WorldServices {
  public:
   explicit World(double epoch_mjd, WorldOptions options = {});
@@ -49,7 +53,9 @@ class World final : public WorldServices {
   // ---- building --------------------------------------------------------------------------
   /// Adds a vessel; throws std::invalid_argument when the name is taken.
   Vessel& add_vessel(std::unique_ptr<Vessel> v);
-  /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet.
+  /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet: one with a
+  /// contact shape stands at rest on its contacts in a surface site (made there if none covers
+  /// the place), one without is pinned there.
   void land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad);
   void set_atmosphere(std::unique_ptr<mars::AtmosphereModel> atm) { atmosphere_ = std::move(atm); }
   void set_wind(std::unique_ptr<mars::WindModel> wind) { wind_ = std::move(wind); }
@@ -67,6 +73,11 @@ class World final : public WorldServices {
   std::int64_t step_count() const { return step_count_; }
   std::span<const std::unique_ptr<Vessel>> vessels() const { return vessels_; }
   const std::vector<WorldEvent>& events() const { return events_; }
+  /// The surface site a vessel is a body of (it stands there, or is about to touch down), by
+  /// name; nothing for a vessel in flight or one pinned to the ground without contact shape.
+  std::optional<std::string> site_of(const Vessel& v) const;
+  /// How many surface sites there are (each a Bullet world).
+  std::size_t site_count() const;
   /// Refreshes every vessel's telemetry (after loading, before reporting).
   void update_telemetry();
 
@@ -85,28 +96,33 @@ class World final : public WorldServices {
     mars::Geo geo0;
     Vec3 wind_N = Vec3::Zero();
   };
-  /// A vessel near the ground: its Bullet site, and what its first contact looked like.
-  struct ContactSession {
-    std::unique_ptr<SurfaceContact> site;
-    int body = -1;
-    bool active = false;   // Bullet integrates the vessel (hysteresis on height)
-    bool touched = false;
-    bool done = false;
-    Telemetry impact;
-  };
-
   Loads loads_on(const Vessel& v, double h) const;
   AeroForces aero_on(const Vessel& v, const RigidState& s, const Loads& L) const;
   void burn_propellant(Vessel& v, const Loads& L);
-  Vec3 step_vessel_contact(Vessel& v, ContactSession& c, double h);
-  ContactSession* contact_session_for(Vessel& v);
-  /// A vessel's state in a site's frame (which turns with the planet).
-  ContactBodyState to_site(const RigidState& s, const SurfaceContact& site) const;
-  void settle_contact(Vessel& v, ContactSession& c);
   bool can_coast(const Vessel& v, double h) const;
   /// Returns the non-gravitational acceleration at the end of the step (accelerometer).
   Vec3 step_vessel_fixed(Vessel& v, double h);
   void coast_vessel(Vessel& v, double h);
+
+  // ---- surface sites (world_surface.cpp) ---------------------------------------------------
+  /// A vessel in flight with a contact shape: joins a site low down, gets a body there lower
+  /// still, and gives it back (then leaves) higher up, with hysteresis. Null for the others.
+  SiteMember* site_member_for(Vessel& v);
+  /// Steps every site through the chunk: Bullet for one with a body awake, the planet's rotation
+  /// alone for one whose bodies all sleep.
+  void step_sites(std::int64_t steps);
+  void step_site(SurfaceSite& site, double h);
+  /// After a chunk: a member in flight touches down or crashes; a landed one refreshes its fix,
+  /// or lifts off.
+  void settle_contact(Vessel& v, SurfaceSite& site, SiteMember& m);
+  void rest_in_site(Vessel& v, SurfaceSite& site, SiteMember& m);
+  void place_in_site(Vessel& v, const ContactBodyShape& shape);
+  /// A vessel's state in a site's frame (which turns with the planet), and back (R_NP: the
+  /// planet's attitude at the time).
+  ContactBodyState to_site(const RigidState& s, const SurfaceContact& site) const;
+  RigidState from_site(const ContactBodyState& e, const SurfaceContact& site,
+                       const Mat3& R_NP) const;
+  /// The simple touchdown of a vessel without contact shape, and its pin to the ground.
   void hold_landed(Vessel& v);
   void check_ground_contact(Vessel& v);
   void update_telemetry(Vessel& v, const Vec3& accel_nongrav_N);
@@ -120,7 +136,7 @@ class World final : public WorldServices {
   std::vector<std::unique_ptr<Vessel>> spawned_;
   std::vector<WorldEvent> events_;
   std::int64_t step_count_ = 0;
-  std::map<std::string, ContactSession> contacts_;  // by vessel name
+  std::unique_ptr<SurfaceSites> sites_;
 };
 
 }  // namespace drm1

@@ -66,8 +66,10 @@ TEST(World, LandedVesselsRideThePlanet) {
   const Vec3 r0 = v.state().r_N;
   w->advance(3600.0);
   EXPECT_NEAR(v.telemetry().geo.lon_rad * kRadToDeg, 85.891, 1e-9);
-  EXPECT_NEAR(v.telemetry().agl_m, v.contact_height_m(), 1e-6);
-  EXPECT_NEAR(v.telemetry().geo.alt_m, mars::terrain_elevation_m(85.891 * kDegToRad, 2.59 * kDegToRad) + 3.0, 1e-6);
+  // It stands on its legs, their springs pressed 2.3 cm by its weight (g / (2 pi 2 Hz)^2).
+  EXPECT_NEAR(v.telemetry().agl_m, v.contact_height_m() - 0.023, 0.01);
+  EXPECT_NEAR(v.telemetry().geo.alt_m,
+              mars::terrain_elevation_m(85.891 * kDegToRad, 2.59 * kDegToRad) + 3.0, 0.05);
   // It moved in N by the planet's rotation, about 0.0709 deg/s * 3600 s = 14.6 deg.
   const double angle = std::acos(r0.normalized().dot(v.state().r_N.normalized())) * kRadToDeg;
   EXPECT_NEAR(angle, mars::kSiderealRateRadS * 3600 * kRadToDeg * std::cos(2.59 * kDegToRad), 0.05);

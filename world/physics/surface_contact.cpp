@@ -127,6 +127,27 @@ bool is_terrain(const btCollisionObjectWrapper* w) {
   return w->getCollisionObject()->getCollisionShape()->getShapeType() == TERRAIN_SHAPE_PROXYTYPE;
 }
 
+// A body that is nothing but a box (a crate) standing flat gets one contact point per triangle
+// under it, anywhere on its bottom face, and a new set every substep: it rocks and never comes to
+// rest. Its corners are where it stands (the ground is smooth at its scale), so each point moves
+// to the corner nearest it: the manifold keeps the four bottom corners from substep to substep.
+// Bodies with feet keep Bullet's points for their hull, the crash and tip-over contact.
+bool is_lone_box(const btCollisionObjectWrapper* w) {
+  if (w->getCollisionShape()->getShapeType() != BOX_SHAPE_PROXYTYPE) return false;
+  const btCollisionShape* whole = w->getCollisionObject()->getCollisionShape();
+  return whole->isCompound() &&
+         static_cast<const btCompoundShape*>(whole)->getNumChildShapes() == 1;
+}
+
+btVector3 nearest_corner(const btCollisionObjectWrapper* w, const btVector3& p_world) {
+  const auto* box = static_cast<const btBoxShape*>(w->getCollisionShape());
+  const btTransform& t = w->getWorldTransform();
+  const btVector3 p = t.invXform(p_world);
+  const btVector3 e = box->getHalfExtentsWithMargin();
+  return t * btVector3(p.x() < 0.0 ? -e.x() : e.x(), p.y() < 0.0 ? -e.y() : e.y(),
+                       p.z() < 0.0 ? -e.z() : e.z());
+}
+
 // A foot meets the edges and corners of the triangles around the one it stands on as ridges
 // whose normals lean against its motion; sunk a few cm into its spring it meets them at every
 // step across a cell, and it would trip over ground that is smooth. The terrain is smooth at the
@@ -152,6 +173,8 @@ bool on_ground_contact(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, 
   if (w0->getCollisionShape()->getShapeType() == SPHERE_SHAPE_PROXYTYPE) {
     const auto* pad = static_cast<const btSphereShape*>(w0->getCollisionShape());
     on_body = w0->getWorldTransform().getOrigin() - n * pad->getRadius();
+  } else if (is_lone_box(w0)) {
+    on_body = nearest_corner(w0, on_body);
   }
   const btScalar depth = n.dot(on_body - v0);  // negative: below the face
   cp.m_normalWorldOnB = n;
@@ -336,10 +359,9 @@ struct SurfaceContact::Impl {
     info.m_restitution = 0.0;
     info.m_linearDamping = 0.0;
     info.m_angularDamping = 0.0;
-    info.m_linearSleepingThreshold = 0.0;
-    info.m_angularSleepingThreshold = 0.0;
+    info.m_linearSleepingThreshold = SurfaceContact::kSleepSpeedMps;
+    info.m_angularSleepingThreshold = SurfaceContact::kSleepRateRadS;
     b.rb = std::make_unique<btRigidBody>(info);
-    b.rb->setActivationState(DISABLE_DEACTIVATION);
     apply_mass(b);
     put_state(b, s);
   }
@@ -500,6 +522,12 @@ void SurfaceContact::set_body_shape(int id, const ContactBodyShape& shape) {
   Vec3 moments;
   principal_axes(shape.inertia_B, R_BC, moments);
   if (same_geometry(b.shape, shape) && R_BC == b.R_BC) {
+    // Only a real change wakes a sleeping body: the world refreshes every shape every step.
+    if (shape.mass_kg != b.shape.mass_kg || shape.inertia_B != b.shape.inertia_B ||
+        shape.friction != b.shape.friction || shape.leg_frequency_hz != b.shape.leg_frequency_hz ||
+        shape.leg_damping_ratio != b.shape.leg_damping_ratio) {
+      b.rb->activate(true);
+    }
     b.shape = shape;
     Impl::apply_mass(b);
     return;
@@ -515,6 +543,7 @@ void SurfaceContact::set_body_shape(int id, const ContactBodyShape& shape) {
   Impl::apply_mass(b);
   Impl::put_state(b, s);
   b.rest_time_s = 0.0;
+  b.rb->activate(true);
   m.world->addRigidBody(b.rb.get());
 }
 
@@ -523,6 +552,31 @@ void SurfaceContact::set_body_state(int id, const ContactBodyState& s) {
   validate(s);
   Impl::put_state(b, s);
   b.rest_time_s = 0.0;
+  b.rb->activate(true);
+}
+
+bool SurfaceContact::awake(int id) const {
+  return impl_->body(id).rb->isActive();
+}
+
+void SurfaceContact::wake(int id) {
+  impl_->body(id).rb->activate(true);
+}
+
+void SurfaceContact::sleep(int id) {
+  btRigidBody& rb = *impl_->body(id).rb;
+  rb.setLinearVelocity(btVector3(0.0, 0.0, 0.0));
+  rb.setAngularVelocity(btVector3(0.0, 0.0, 0.0));
+  rb.setActivationState(ISLAND_SLEEPING);
+}
+
+bool SurfaceContact::any_awake() const {
+  return std::any_of(impl_->bodies.begin(), impl_->bodies.end(),
+                     [](const auto& b) { return b && b->rb->isActive(); });
+}
+
+int SurfaceContact::body_ids() const {
+  return static_cast<int>(impl_->bodies.size());
 }
 
 void SurfaceContact::step(double dt,

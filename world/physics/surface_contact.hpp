@@ -116,8 +116,24 @@ class SurfaceContact {
   /// the contacts (and the report's contact history); new geometry or principal axes rebuild the
   /// body in place, so the contacts start afresh (a resting foot then reports a ~0 impact).
   void set_body_shape(int id, const ContactBodyShape& shape);
-  /// Puts a body at a new state (a hand-over from the world's own integrator).
+  /// Puts a body at a new state (a hand-over from the world's own integrator); wakes it.
   void set_body_state(int id, const ContactBodyState& s);
+
+  /// A body still for kSleepAfterS (speed under kSleepSpeedMps, rate under kSleepRateRadS) falls
+  /// asleep: Bullet no longer integrates it, and an island of sleeping bodies costs nothing but
+  /// its place in the broadphase. An awake body touching a sleeping one wakes it; so does wake(),
+  /// which the caller uses for a force of its own (engines).
+  static constexpr double kSleepSpeedMps = 0.01;
+  static constexpr double kSleepRateRadS = 0.1 * kDegToRad;
+  static constexpr double kSleepAfterS = 2.0;  // Bullet's deactivation time
+  bool awake(int id) const;
+  void wake(int id);
+  /// Sends a body to sleep now, at rest (one placed where it stands).
+  void sleep(int id);
+  /// True while any body is awake: only then does step() move anything.
+  bool any_awake() const;
+  /// How many ids have been handed out (removed ones included): the size step() wants.
+  int body_ids() const;
 
   /// Advances every body by dt, in equal substeps of at most kMaxSubstepS, under the given
   /// external force (L axes, at the CoM; gravity included: the caller passes m*g_L) and torque
