@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -34,6 +35,10 @@ inline constexpr double kDragCeilingM = 150e3;
 inline constexpr double kMaxCoastChunkS = 10.0;
 /// Separation speed of two vessels undocking (Orbiter's default push is of this order).
 inline constexpr double kUndockSpeedMps = 0.1;
+
+class SurfaceSites;
+class SurfaceSite;
+struct SiteMember;
 
 class World final : public WorldServices {
  public:
@@ -92,7 +97,9 @@ class World final : public WorldServices {
   std::vector<DockInfo> docks_of(const Vessel& v) const;
   /// The vessel at the top of v's tree of joints (v itself when it is free).
   const Vessel& root_of(const Vessel& v) const;
-  /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet.
+  /// Places a vessel on the ground at (lon, lat) facing `heading`, riding the planet: one with a
+  /// contact shape stands at rest on its contacts in a surface site (made there if none covers
+  /// the place), one without is pinned there.
   void land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad);
   /// Holds a vessel level at rest over the ground, its centre of mass `agl_m` above it, free to
   /// fall (a crate lowered onto a deck, a spawn in the air).
@@ -113,6 +120,11 @@ class World final : public WorldServices {
   std::int64_t step_count() const { return step_count_; }
   std::span<const std::unique_ptr<Vessel>> vessels() const { return vessels_; }
   const std::vector<WorldEvent>& events() const { return events_; }
+  /// The surface site a vessel is a body of (it stands there, or is about to touch down), by
+  /// name; nothing for a vessel in flight or one pinned to the ground without contact shape.
+  std::optional<std::string> site_of(const Vessel& v) const;
+  /// How many surface sites there are (each a Bullet world).
+  std::size_t site_count() const;
   /// Refreshes every vessel's telemetry (after loading, before reporting).
   void update_telemetry();
 
@@ -123,25 +135,30 @@ class World final : public WorldServices {
   static void prepare_effectors(Vessel& v, const EffectorContext& ctx);
   static Wrench wrench_on(const Vessel& v, const EffectorContext& ctx, const RigidState& s);
   static void finish_effectors(Vessel& v);
-  /// A vessel near the ground: its Bullet site, and what its first contact looked like.
-  struct ContactSession {
-    std::unique_ptr<SurfaceContact> site;
-    int body = -1;
-    bool active = false;   // Bullet integrates the vessel (hysteresis on height)
-    bool touched = false;
-    bool done = false;
-    Telemetry impact;
-  };
-
-  Vec3 step_vessel_contact(Vessel& v, ContactSession& c, double h);
-  ContactSession* contact_session_for(Vessel& v);
-  /// A vessel's state in a site's frame (which turns with the planet).
-  ContactBodyState to_site(const RigidState& s, const SurfaceContact& site) const;
-  void settle_contact(Vessel& v, ContactSession& c);
   bool can_coast(const Vessel& v, double h) const;
   /// Returns the non-gravitational acceleration at the end of the step (accelerometer).
   Vec3 step_vessel_fixed(Vessel& v, double h);
   void coast_vessel(Vessel& v, double h);
+
+  // ---- surface sites (world_surface.cpp) ---------------------------------------------------
+  /// A vessel in flight with a contact shape: joins a site low down, gets a body there lower
+  /// still, and gives it back (then leaves) higher up, with hysteresis. Null for the others.
+  SiteMember* site_member_for(Vessel& v);
+  /// Steps every site through the chunk: Bullet for one with a body awake, the planet's rotation
+  /// alone for one whose bodies all sleep.
+  void step_sites(std::int64_t steps);
+  void step_site(SurfaceSite& site, double h);
+  /// After a chunk: a member in flight touches down or crashes; a landed one refreshes its fix,
+  /// or lifts off.
+  void settle_contact(Vessel& v, SurfaceSite& site, SiteMember& m);
+  void rest_in_site(Vessel& v, SurfaceSite& site, SiteMember& m);
+  void place_in_site(Vessel& v, const ContactBodyShape& shape);
+  /// A vessel's state in a site's frame (which turns with the planet), and back (R_NP: the
+  /// planet's attitude at the time).
+  ContactBodyState to_site(const RigidState& s, const SurfaceContact& site) const;
+  RigidState from_site(const ContactBodyState& e, const SurfaceContact& site,
+                       const Mat3& R_NP) const;
+  /// The simple touchdown of a vessel without contact shape, and its pin to the ground.
   void hold_landed(Vessel& v);
   void check_ground_contact(Vessel& v);
   void update_telemetry(Vessel& v, const Vec3& accel_nongrav_N);
@@ -153,6 +170,8 @@ class World final : public WorldServices {
     int parent_index = 0;  // the parent's child point or port
     int child_index = 0;   // the child's to-parent point or port
   };
+  /// Takes a vessel's body out of its site (it is moved by hand, or deleted).
+  void leave_site(const Vessel& v);
   void rebuild_children();
   /// Vessels spawned during a step or key press join the world (announced as `created`).
   void join_spawned();
@@ -175,9 +194,9 @@ class World final : public WorldServices {
   std::vector<std::unique_ptr<Vessel>> spawned_;
   std::vector<WorldEvent> events_;
   std::int64_t step_count_ = 0;
-  std::map<std::string, ContactSession> contacts_;  // by vessel name
   std::map<int, Joint> joints_;                     // by child id
   int next_id_ = 1;
+  std::unique_ptr<SurfaceSites> sites_;
 };
 
 }  // namespace drm1

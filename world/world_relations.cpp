@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "world/mars/frames.hpp"
+#include "world/surface_site.hpp"
 #include "world/world.hpp"
 
 namespace drm1 {
@@ -304,7 +305,8 @@ bool World::delete_vessel(std::string_view name, bool announce) {
   }
   if (joints_.contains(v->id())) detach(*v);
   if (announce) emit_event(*v, "deleted");
-  contacts_.erase(v->name());
+  leave_site(*v);
+  sites_->drop_leavers();
   std::erase_if(vessels_, [&](const std::unique_ptr<Vessel>& p) { return p.get() == v; });
   return true;
 }
