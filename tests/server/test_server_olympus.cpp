@@ -60,13 +60,7 @@ std::map<std::string, Quat> attitudes_P(server::Mission& mission) {
   return f.get();
 }
 
-// DISABLED: over TCP the habitat does not land from this orbit. Its deorbit burn comes out ~1.4 m/s
-// short when the world is advanced in 10 s coast slices (as the server's ticks and
-// `drm1-server run --until SECONDS` do) but lands within 0.1 m in 1 s slices (`--until
-// landed`); the tutorial's orbits land either way. Enable once the burn no longer depends on
-// how the world is sliced. What it asserts of the base already holds (landers still to < 1 cm
-// and < 0.1 deg after the landing and a sol).
-TEST(ServerOlympus, DISABLED_TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
+TEST(ServerOlympus, TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
   TestServer server(test_options(), source_path("scenarios/olympus-base.scn"));
   LineClient pilot(server.port());
   pilot.hello("pilot", {{"token", kAdminToken}});
