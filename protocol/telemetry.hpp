@@ -31,6 +31,14 @@ struct EventReport {
   std::string other;       // the second vessel of attached/detached/docked/undocked; "" if none
 };
 
+/// Which way a vessel points against its local horizon: the nose's heading from north (east
+/// positive) and pitch above the horizon, and the bank about the nose (right side down positive).
+struct AttitudeReport {
+  double heading_deg = 0.0;
+  double pitch_deg = 0.0;
+  double bank_deg = 0.0;
+};
+
 /// Where a vessel hangs: its parent and the parent's attachment point.
 struct AttachedReport {
   std::string vessel;
@@ -76,6 +84,7 @@ struct VesselReport {
   std::optional<ElementsReport> elements;  // while orbiting
   std::vector<EventReport> events;
   double peak_g = 0.0;  // largest non-gravitational acceleration so far
+  AttitudeReport attitude;
   std::optional<AttachedReport> attached_to;
   std::vector<DockedReport> docked;
   std::optional<std::string> site;  // the surface site the vessel is in

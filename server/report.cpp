@@ -1,6 +1,9 @@
 // World -> telemetry: the one place that decides what a vessel's report says.
 #include "server/report.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <variant>
 
 #include "world/physics/orbit.hpp"
@@ -12,6 +15,15 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
   const Telemetry& t = v.telemetry();
   r.name = v.name();
   r.id = v.id();
+  {
+    // Body axes (x nose, y right, z down) in the local north/east/up frame.
+    const Mat3 R_HB = mars::R_PH(t.geo.lon_rad, t.geo.lat_rad).transpose() *
+                      world.frames().R_NP(world.mjd()).transpose() * v.state().q_NB.toRotationMatrix();
+    const Vec3 x = R_HB.col(0), y = R_HB.col(1), z = R_HB.col(2);
+    r.attitude.heading_deg = wrap_two_pi(std::atan2(x.y(), x.x())) * kRadToDeg;
+    r.attitude.pitch_deg = std::asin(std::clamp(x.z(), -1.0, 1.0)) * kRadToDeg;
+    r.attitude.bank_deg = std::atan2(-y.z(), -z.z()) * kRadToDeg;
+  }
   if (const auto a = world.attachment_of(v)) r.attached_to = protocol::AttachedReport{a->parent->name(), a->parent_point};
   for (const auto& d : world.docks_of(v)) r.docked.push_back({d.port, d.other->name(), d.their_port});
   r.class_name = std::string(v.class_name());

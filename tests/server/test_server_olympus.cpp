@@ -42,22 +42,17 @@ double moved_m(const Where& a, const Where& b) {
                     b.alt_m - a.alt_m);
 }
 
-/// The cargo landers' attitudes in the planet-fixed frame, read on the tick thread (the vessel
-/// records carry no attitude).
-std::map<std::string, Quat> attitudes_P(server::Mission& mission) {
-  std::promise<std::map<std::string, Quat>> got;
-  mission.submit({[&](server::MissionControl& mc) {
-    World& w = mc.world();
-    const Mat3 R_PN = w.frames().R_NP(w.mjd()).transpose();
-    std::map<std::string, Quat> out;
-    for (const auto& n : kCargo)
-      out[n] = Quat(R_PN * w.find_vessel(n)->state().q_NB.toRotationMatrix());
-    got.set_value(out);
-  }});
-  auto f = got.get_future();
-  if (f.wait_for(10s) != std::future_status::ready)
-    throw std::runtime_error("the tick thread did not answer");
-  return f.get();
+/// The cargo landers' attitudes against their local horizon, from the vessel records.
+std::map<std::string, Quat> attitudes_H(LineClient& c) {
+  const json snap = c.request({{"type", "snapshot"}, {"vessels", kCargo}});
+  std::map<std::string, Quat> out;
+  for (const json& v : snap["vessels"]) {
+    const json& a = v["attitude"];
+    out[v["name"]] = Quat(Eigen::AngleAxisd(a["heading_deg"].get<double>() * kDegToRad, Vec3::UnitZ()) *
+                          Eigen::AngleAxisd(a["pitch_deg"].get<double>() * kDegToRad, Vec3::UnitY()) *
+                          Eigen::AngleAxisd(a["bank_deg"].get<double>() * kDegToRad, Vec3::UnitX()));
+  }
+  return out;
 }
 
 TEST(ServerOlympus, TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
@@ -65,7 +60,7 @@ TEST(ServerOlympus, TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
   LineClient pilot(server.port());
   pilot.hello("pilot", {{"token", kAdminToken}});
   const auto before = positions(pilot, kCargo);
-  const auto turned_before = attitudes_P(server.mission());
+  const auto turned_before = attitudes_H(pilot);
   ASSERT_EQ(before.size(), 3u);
 
   ASSERT_EQ(pilot.request({{"type", "claim"}, {"vessel", "habitat1"}})["type"], "ok");
@@ -98,7 +93,7 @@ TEST(ServerOlympus, TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
   const Where hab{h["lon_deg"].get<double>() * kDegToRad, h["lat_deg"].get<double>() * kDegToRad,
                   h["alt_m"]};
   const auto after = positions(pilot, kCargo);
-  const auto turned_after = attitudes_P(server.mission());
+  const auto turned_after = attitudes_H(pilot);
   for (const auto& n : kCargo) {
     SCOPED_TRACE(n);
     EXPECT_GT(mars::surface_distance_m(hab.lon_rad, hab.lat_rad, after.at(n).lon_rad,
@@ -122,7 +117,7 @@ TEST(ServerOlympus, TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
   ASSERT_TRUE(sol_state) << "a sol did not pass";
   pilot.request({{"type", "warp"}, {"factor", 1}});
   const auto a_sol_later = positions(pilot, kCargo);
-  const auto turned_sol_later = attitudes_P(server.mission());
+  const auto turned_sol_later = attitudes_H(pilot);
   for (const auto& n : kCargo) {
     SCOPED_TRACE(n);
     EXPECT_LT(moved_m(before.at(n), a_sol_later.at(n)), 0.01);
