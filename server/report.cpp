@@ -26,6 +26,7 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
   }
   if (const auto a = world.attachment_of(v)) r.attached_to = protocol::AttachedReport{a->parent->name(), a->parent_point};
   for (const auto& d : world.docks_of(v)) r.docked.push_back({d.port, d.other->name(), d.their_port});
+  r.site = world.site_of(v);
   r.class_name = std::string(v.class_name());
   r.status = std::string(to_string(v.status()));
   r.lon_deg = t.geo.lon_rad * kRadToDeg;

@@ -329,9 +329,12 @@ void Server::on_spawn(Session& s, const json& m, const json& id) {
                             reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
                             return;
                           }
+                          // `id` answers a request's own id as every reply does; the vessel's id
+                          // is `vessel_id`, and `id` too when the request had none.
                           json ok = protocol::ok_reply(id);
                           ok["vessel"] = name;
-                          ok["id"] = r.vessel_id;
+                          ok["vessel_id"] = r.vessel_id;
+                          if (id.is_null()) ok["id"] = r.vessel_id;
                           ok["tick"] = a.tick;
                           reply(std::move(ok));
                         }});

@@ -36,8 +36,17 @@ std::vector<WorldCommand> every_kind() {
   ControlCommand nav_only;
   nav_only.vessel = "x";
   nav_only.nav = NavMode::None;
+  drm1::SpawnCommand at;
+  at.class_name = "DRM1_crate";
+  at.name = "crate1";
+  at.config = "MASS 400\nSIZE 2 1 0.5";
+  at.at = drm1::SpawnCommand::At{-128.1872, 17.6126, 46.31, 2.5};
+  drm1::SpawnCommand near;
+  near.class_name = "DRM1_cargo";
+  near.name = "c2";
+  near.near = drm1::SpawnCommand::Near{"cargo_lander1", {20.0, -5.0, 0.5}};
   return {KeyCommand{"cargo_lander1", {"u", false, false}}, KeyCommand{"v", {"num8", true, true}},
-          all, main_only, nav_only};
+          all, main_only, nav_only, at, near, drm1::DeleteCommand{"crate1"}};
 }
 
 ErrorCode refusal(const json& j) {
@@ -81,7 +90,10 @@ TEST(CommandJson, UsesTheProtocolsFieldNames) {
 TEST(CommandJson, MalformedCommandsAreRefusedWithACode) {
   EXPECT_EQ(refusal(json::array()), ErrorCode::NotObject);
   EXPECT_EQ(refusal({{"vessel", "l"}, {"key", "u"}}), ErrorCode::MissingField);
-  EXPECT_EQ(refusal({{"type", "spawn"}, {"vessel", "l"}}), ErrorCode::UnknownType);
+  EXPECT_EQ(refusal({{"type", "teleport"}, {"vessel", "l"}}), ErrorCode::UnknownType);
+  EXPECT_EQ(refusal({{"type", "spawn"}, {"class", "DRM1_crate"}, {"name", "c"}}), ErrorCode::BadPlace);
+  EXPECT_EQ(refusal({{"type", "spawn"}, {"name", "c"}}), ErrorCode::MissingField);
+  EXPECT_EQ(refusal({{"type", "delete"}}), ErrorCode::MissingField);
   EXPECT_EQ(refusal({{"type", "key"}, {"key", "u"}}), ErrorCode::MissingField);
   EXPECT_EQ(refusal({{"type", "key"}, {"vessel", "l"}, {"key", "nosuchkey"}}),
             ErrorCode::UnknownKey);

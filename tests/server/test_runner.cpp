@@ -58,7 +58,8 @@ TEST(Runner, ReportCarriesTheContractFields) {
   const json j = read_json(report);
   EXPECT_DOUBLE_EQ(j.at("mission_time_s").get<double>(), 600.0);
   EXPECT_GE(j.at("wall_time_s").get<double>(), 0.0);
-  ASSERT_EQ(j.at("vessels").size(), 1u);
+  // The lander, and the MAV and rover it carries.
+  ASSERT_EQ(j.at("vessels").size(), 3u);
   const json& v = j["vessels"][0];
   for (const char* f : {"name", "class", "status", "lon_deg", "lat_deg", "alt_m", "agl_m", "v_vertical_mps",
                         "v_horizontal_mps", "mass_kg", "propellant_kg", "elements", "events"})

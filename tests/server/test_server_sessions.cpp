@@ -26,7 +26,7 @@ TEST(ServerSessions, HelloIsRequiredAndWelcomeDescribesTheMission) {
   EXPECT_EQ(w["protocol"], 1);
   EXPECT_EQ(w["role"], "pilot");
   EXPECT_EQ(w["mission"], "main");
-  EXPECT_EQ(w["vessels"], json::array({"cargo_lander1"}));
+  EXPECT_EQ(w["vessels"], json::array({"cargo_lander1", "cargo_lander1_MAV", "cargo_lander1_rover"}));
   EXPECT_FALSE(w["session"].get<std::string>().empty());
   EXPECT_GE(w["mjd"].get<double>(), 54613.125);
   EXPECT_EQ(c.hello("again")["code"], "already_welcomed");
@@ -70,7 +70,7 @@ TEST(ServerSessions, TwoPilotsAndAnObserverShareOneMission) {
   EXPECT_EQ(b.request({{"type", "release"}, {"vessel", "cargo_lander1"}})["code"], "not_owner");
 
   const json list = obs.request({{"type", "list"}});
-  ASSERT_EQ(list["vessels"].size(), 1u);
+  ASSERT_EQ(list["vessels"].size(), 3u);  // the lander, its MAV and its rover
   EXPECT_EQ(list["vessels"][0]["owner"], "alice");
   EXPECT_EQ(list["vessels"][0]["class"], "DRM1_cargo");
   EXPECT_FALSE(list["bases"].empty());

@@ -39,7 +39,9 @@ TEST(Spawn, ACrateAtCoordinatesStandsOnTheGround) {
   EXPECT_GT(res.vessel->id(), 0);
   EXPECT_DOUBLE_EQ(res.vessel->mass_kg(), 400.0);
   EXPECT_EQ(res.vessel->status(), FlightStatus::Landed);
-  EXPECT_NEAR(res.vessel->telemetry().agl_m, 0.25, 1e-6);
+  // Standing on its hull in a site: half its height up, less the contact's give.
+  EXPECT_NEAR(res.vessel->telemetry().agl_m, 0.25, 0.05);
+  EXPECT_TRUE(w->site_of(*res.vessel));
   EXPECT_EQ(w->events().back().event, "created");
   EXPECT_EQ(w->events().back().vessel, "box1");
 }
