@@ -6,10 +6,30 @@
 namespace drm1::protocol {
 
 const std::vector<std::string>& vessel_field_names() {
-  static const std::vector<std::string> kNames = {
-      "name", "id", "class", "status", "owner", "attitude", "attached_to", "docked", "site", "lon_deg", "lat_deg",
-      "alt_m", "agl_m", "v_vertical_mps", "v_horizontal_mps", "mass_kg", "propellant_kg", "peak_g",
-      "events", "elements", "target", "release_miss_m", "touchdown", "extras"};
+  static const std::vector<std::string> kNames = {"name",
+                                                  "id",
+                                                  "class",
+                                                  "status",
+                                                  "owner",
+                                                  "attitude",
+                                                  "attached_to",
+                                                  "docked",
+                                                  "site",
+                                                  "lon_deg",
+                                                  "lat_deg",
+                                                  "alt_m",
+                                                  "agl_m",
+                                                  "v_vertical_mps",
+                                                  "v_horizontal_mps",
+                                                  "mass_kg",
+                                                  "propellant_kg",
+                                                  "peak_g",
+                                                  "events",
+                                                  "elements",
+                                                  "target",
+                                                  "release_miss_m",
+                                                  "touchdown",
+                                                  "extras"};
   return kNames;
 }
 
@@ -37,10 +57,13 @@ void to_json(nlohmann::json& j, const VesselReport& r) {
   j = {{"name", r.name},
        {"id", r.id},
        {"class", r.class_name},
-       {"attached_to", r.attached_to ? nlohmann::json{{"vessel", r.attached_to->vessel}, {"point", r.attached_to->point}}
+       {"attached_to", r.attached_to ? nlohmann::json{{"vessel", r.attached_to->vessel},
+                                                      {"point", r.attached_to->point}}
                                      : nlohmann::json(nullptr)},
-       {"attitude", {{"heading_deg", r.attitude.heading_deg}, {"pitch_deg", r.attitude.pitch_deg},
-                     {"bank_deg", r.attitude.bank_deg}}},
+       {"attitude",
+        {{"heading_deg", r.attitude.heading_deg},
+         {"pitch_deg", r.attitude.pitch_deg},
+         {"bank_deg", r.attitude.bank_deg}}},
        {"docked", std::move(docked)},
        {"site", r.site ? nlohmann::json(*r.site) : nlohmann::json(nullptr)},
        {"status", r.status},

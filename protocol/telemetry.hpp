@@ -70,7 +70,7 @@ using ExtraValue = std::variant<double, std::string, bool>;
 
 struct VesselReport {
   std::string name;
-  int id = 0;  // stable for the vessel's life
+  int id = 0;              // stable for the vessel's life
   std::string class_name;  // "class" in JSON
   std::string status;      // landed | orbiting | flying | crashed
   double lon_deg = 0.0;

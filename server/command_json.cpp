@@ -38,14 +38,17 @@ json encode(const SpawnCommand& c) {
   json j = {{"type", "spawn"}, {"class", c.class_name}, {"name", c.name}};
   if (!c.config.empty()) j["config"] = c.config;
   if (c.at) {
-    j["at"] = {{"lon_deg", c.at->lon_deg}, {"lat_deg", c.at->lat_deg}, {"heading_deg", c.at->heading_deg}};
+    j["at"] = {
+        {"lon_deg", c.at->lon_deg}, {"lat_deg", c.at->lat_deg}, {"heading_deg", c.at->heading_deg}};
     if (c.at->agl_m) j["at"]["agl_m"] = *c.at->agl_m;
   }
   if (c.near) j["near"] = {{"vessel", c.near->vessel}, {"offset_m", c.near->offset_m}};
   return j;
 }
 
-json encode(const DeleteCommand& c) { return {{"type", "delete"}, {"vessel", c.vessel}}; }
+json encode(const DeleteCommand& c) {
+  return {{"type", "delete"}, {"vessel", c.vessel}};
+}
 
 std::optional<std::array<double, 3>> optional_axes(const json& m, const char* field) {
   const auto v = protocol::optional_vector(m, field, 3, -1.0, 1.0);
@@ -106,7 +109,9 @@ SpawnCommand spawn_command_from_json(const json& m) {
   if (auto config = protocol::optional_string(m, "config", 16384)) c.config = *config;
   if (m.contains("at")) {
     const json& a = m["at"];
-    if (!a.is_object()) throw ProtocolError(ErrorCode::BadType, "field 'at' must be an object {lon_deg, lat_deg, heading_deg, agl_m?}");
+    if (!a.is_object())
+      throw ProtocolError(ErrorCode::BadType,
+                          "field 'at' must be an object {lon_deg, lat_deg, heading_deg, agl_m?}");
     SpawnCommand::At at;
     at.lon_deg = protocol::require_number(a, "lon_deg", -360.0, 360.0);
     at.lat_deg = protocol::require_number(a, "lat_deg", -90.0, 90.0);
@@ -116,7 +121,9 @@ SpawnCommand spawn_command_from_json(const json& m) {
   }
   if (m.contains("near")) {
     const json& n = m["near"];
-    if (!n.is_object()) throw ProtocolError(ErrorCode::BadType, "field 'near' must be an object {vessel, offset_m [east, north, up]}");
+    if (!n.is_object())
+      throw ProtocolError(ErrorCode::BadType,
+                          "field 'near' must be an object {vessel, offset_m [east, north, up]}");
     SpawnCommand::Near near;
     near.vessel = protocol::require_string(n, "vessel", 128);
     const auto off = protocol::optional_vector(n, "offset_m", 3, -10e3, 10e3);
@@ -124,12 +131,15 @@ SpawnCommand spawn_command_from_json(const json& m) {
     c.near = near;
   }
   if (c.at.has_value() == c.near.has_value())
-    throw ProtocolError(ErrorCode::BadPlace, "spawn needs exactly one of 'at' {lon_deg, lat_deg, heading_deg, agl_m?} "
-                                             "or 'near' {vessel, offset_m [east, north, up]}");
+    throw ProtocolError(ErrorCode::BadPlace,
+                        "spawn needs exactly one of 'at' {lon_deg, lat_deg, heading_deg, agl_m?} "
+                        "or 'near' {vessel, offset_m [east, north, up]}");
   return c;
 }
 
-DeleteCommand delete_command_from_json(const json& m) { return {protocol::require_string(m, "vessel", 128)}; }
+DeleteCommand delete_command_from_json(const json& m) {
+  return {protocol::require_string(m, "vessel", 128)};
+}
 
 WorldCommand world_command_from_json(const json& m) {
   if (!m.is_object()) throw ProtocolError(ErrorCode::NotObject, "a world command is a JSON object");
@@ -143,8 +153,9 @@ WorldCommand world_command_from_json(const json& m) {
   if (type == "control") return control_command_from_json(m);
   if (type == "spawn") return spawn_command_from_json(m);
   if (type == "delete") return delete_command_from_json(m);
-  throw ProtocolError(ErrorCode::UnknownType,
-                      "'" + type + "' is not a world command; they are key, control, spawn, delete");
+  throw ProtocolError(
+      ErrorCode::UnknownType,
+      "'" + type + "' is not a world command; they are key, control, spawn, delete");
 }
 
 }  // namespace drm1::server

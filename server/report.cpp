@@ -18,14 +18,17 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
   {
     // Body axes (x nose, y right, z down) in the local north/east/up frame.
     const Mat3 R_HB = mars::R_PH(t.geo.lon_rad, t.geo.lat_rad).transpose() *
-                      world.frames().R_NP(world.mjd()).transpose() * v.state().q_NB.toRotationMatrix();
+                      world.frames().R_NP(world.mjd()).transpose() *
+                      v.state().q_NB.toRotationMatrix();
     const Vec3 x = R_HB.col(0), y = R_HB.col(1), z = R_HB.col(2);
     r.attitude.heading_deg = wrap_two_pi(std::atan2(x.y(), x.x())) * kRadToDeg;
     r.attitude.pitch_deg = std::asin(std::clamp(x.z(), -1.0, 1.0)) * kRadToDeg;
     r.attitude.bank_deg = std::atan2(-y.z(), -z.z()) * kRadToDeg;
   }
-  if (const auto a = world.attachment_of(v)) r.attached_to = protocol::AttachedReport{a->parent->name(), a->parent_point};
-  for (const auto& d : world.docks_of(v)) r.docked.push_back({d.port, d.other->name(), d.their_port});
+  if (const auto a = world.attachment_of(v))
+    r.attached_to = protocol::AttachedReport{a->parent->name(), a->parent_point};
+  for (const auto& d : world.docks_of(v))
+    r.docked.push_back({d.port, d.other->name(), d.their_port});
   r.site = world.site_of(v);
   r.class_name = std::string(v.class_name());
   r.status = std::string(to_string(v.status()));
@@ -44,7 +47,8 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
                                           wrap_two_pi(el.argp_rad) * kRadToDeg};
   }
   for (const WorldEvent& e : world.events())
-    if (e.vessel == v.name()) r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other});
+    if (e.vessel == v.name())
+      r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other});
   r.peak_g = t.peak_g;
   // What only some classes have, as each class describes it.
   const LandingReport landing = v.landing_report(world);

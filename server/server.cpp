@@ -228,8 +228,10 @@ void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
     if (s->welcomed && s->mission == mission) f->oldest_unsent = std::min(f->oldest_unsent, s->events_sent);
   for (std::size_t i = f->oldest_unsent; i < events.size(); ++i) {
     const MissionEvent& e = events[i];
-    json line = {{"type", "event"}, {"vessel", e.vessel}, {"event", e.event.event}, {"t", e.event.t_s}, {"tick", e.tick},
-                 {"alt_m", e.event.alt_m}, {"agl_m", e.event.agl_m}, {"speed_mps", e.event.speed_mps}};
+    json line = {{"type", "event"},        {"vessel", e.vessel},
+                 {"event", e.event.event}, {"t", e.event.t_s},
+                 {"tick", e.tick},         {"alt_m", e.event.alt_m},
+                 {"agl_m", e.event.agl_m}, {"speed_mps", e.event.speed_mps}};
     if (!e.event.other.empty()) line["other"] = e.event.other;
     f->event_lines.push_back(std::make_shared<const std::string>(protocol::to_line(line)));
   }
@@ -280,17 +282,28 @@ void Server::fan_out_slice(Hub& hub, const std::shared_ptr<FanOut>& f) {
 
 const std::map<std::string, Server::Handler, std::less<>>& Server::handlers() {
   static const std::map<std::string, Handler, std::less<>> kHandlers = {
-      {"hello", &Server::on_hello},         {"ping", &Server::on_ping},
-      {"bye", &Server::on_bye},             {"list", &Server::on_list},
-      {"claim", &Server::on_claim},         {"release", &Server::on_release},
-      {"key", &Server::on_key},             {"control", &Server::on_control},
-      {"subscribe", &Server::on_subscribe}, {"unsubscribe", &Server::on_unsubscribe},
-      {"snapshot", &Server::on_snapshot},   {"hud", &Server::on_hud},
-      {"help", &Server::on_help},           {"warp", &Server::on_warp},
-      {"pause", &Server::on_pause},         {"resume", &Server::on_resume},
-      {"save", &Server::on_save},           {"load", &Server::on_load},
-      {"open", &Server::on_open},           {"stats", &Server::on_stats},
-      {"render", &Server::on_render},       {"spawn", &Server::on_spawn},
+      {"hello", &Server::on_hello},
+      {"ping", &Server::on_ping},
+      {"bye", &Server::on_bye},
+      {"list", &Server::on_list},
+      {"claim", &Server::on_claim},
+      {"release", &Server::on_release},
+      {"key", &Server::on_key},
+      {"control", &Server::on_control},
+      {"subscribe", &Server::on_subscribe},
+      {"unsubscribe", &Server::on_unsubscribe},
+      {"snapshot", &Server::on_snapshot},
+      {"hud", &Server::on_hud},
+      {"help", &Server::on_help},
+      {"warp", &Server::on_warp},
+      {"pause", &Server::on_pause},
+      {"resume", &Server::on_resume},
+      {"save", &Server::on_save},
+      {"load", &Server::on_load},
+      {"open", &Server::on_open},
+      {"stats", &Server::on_stats},
+      {"render", &Server::on_render},
+      {"spawn", &Server::on_spawn},
       {"delete", &Server::on_delete},
   };
   return kHandlers;

@@ -305,13 +305,20 @@ namespace {
 
 ErrorCode error_code_of(Refusal r) {
   switch (r) {
-    case Refusal::UnknownVessel: return ErrorCode::UnknownVessel;
-    case Refusal::UnknownClass: return ErrorCode::UnknownClass;
-    case Refusal::BadName: return ErrorCode::BadName;
-    case Refusal::NameTaken: return ErrorCode::NameTaken;
-    case Refusal::BadConfig: return ErrorCode::BadConfig;
-    case Refusal::BadPlace: return ErrorCode::BadPlace;
-    case Refusal::Refused: break;
+    case Refusal::UnknownVessel:
+      return ErrorCode::UnknownVessel;
+    case Refusal::UnknownClass:
+      return ErrorCode::UnknownClass;
+    case Refusal::BadName:
+      return ErrorCode::BadName;
+    case Refusal::NameTaken:
+      return ErrorCode::NameTaken;
+    case Refusal::BadConfig:
+      return ErrorCode::BadConfig;
+    case Refusal::BadPlace:
+      return ErrorCode::BadPlace;
+    case Refusal::Refused:
+      break;
   }
   return ErrorCode::BadValue;
 }

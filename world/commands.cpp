@@ -33,12 +33,18 @@ CommandOutcome apply_one(World& world, const ControlCommand& c) {
 
 Refusal refusal_of(scenario::SpawnRefusal r) {
   switch (r) {
-    case scenario::SpawnRefusal::UnknownClass: return Refusal::UnknownClass;
-    case scenario::SpawnRefusal::BadName: return Refusal::BadName;
-    case scenario::SpawnRefusal::NameTaken: return Refusal::NameTaken;
-    case scenario::SpawnRefusal::BadConfig: return Refusal::BadConfig;
-    case scenario::SpawnRefusal::BadPlace: return Refusal::BadPlace;
-    case scenario::SpawnRefusal::UnknownVessel: return Refusal::UnknownVessel;
+    case scenario::SpawnRefusal::UnknownClass:
+      return Refusal::UnknownClass;
+    case scenario::SpawnRefusal::BadName:
+      return Refusal::BadName;
+    case scenario::SpawnRefusal::NameTaken:
+      return Refusal::NameTaken;
+    case scenario::SpawnRefusal::BadConfig:
+      return Refusal::BadConfig;
+    case scenario::SpawnRefusal::BadPlace:
+      return Refusal::BadPlace;
+    case scenario::SpawnRefusal::UnknownVessel:
+      return Refusal::UnknownVessel;
   }
   return Refusal::Refused;
 }
@@ -53,7 +59,8 @@ CommandOutcome apply_one(World& world, const SpawnCommand& c) {
 }
 
 CommandOutcome apply_one(World& world, const DeleteCommand& c) {
-  if (!world.delete_vessel(c.vessel)) return {false, "no vessel named '" + c.vessel + "'", Refusal::UnknownVessel, 0};
+  if (!world.delete_vessel(c.vessel))
+    return {false, "no vessel named '" + c.vessel + "'", Refusal::UnknownVessel, 0};
   return {true, "'" + c.vessel + "' deleted"};
 }
 

@@ -70,7 +70,15 @@ struct DeleteCommand {
 using WorldCommand = std::variant<KeyCommand, ControlCommand, SpawnCommand, DeleteCommand>;
 
 /// Why a command was refused, where a caller may want to tell kinds apart.
-enum class Refusal { Refused, UnknownVessel, UnknownClass, BadName, NameTaken, BadConfig, BadPlace };
+enum class Refusal {
+  Refused,
+  UnknownVessel,
+  UnknownClass,
+  BadName,
+  NameTaken,
+  BadConfig,
+  BadPlace
+};
 
 /// What became of a command; `message` says why when it was refused (a key's KeyResult).
 struct CommandOutcome {

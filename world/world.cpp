@@ -28,8 +28,13 @@ World::World(double epoch_mjd, WorldOptions options)
 World::~World() = default;
 
 void World::emit_event(const Vessel& v, std::string_view event) {
-  events_.push_back({mission_time_s(), v.name(), std::string(event), v.telemetry().geo.alt_m,
-                     v.telemetry().agl_m, v.telemetry().v_surface_H.norm(), {}});
+  events_.push_back({mission_time_s(),
+                     v.name(),
+                     std::string(event),
+                     v.telemetry().geo.alt_m,
+                     v.telemetry().agl_m,
+                     v.telemetry().v_surface_H.norm(),
+                     {}});
 }
 
 Vessel* World::find_vessel(std::string_view name) {
@@ -118,7 +123,8 @@ void World::install_effectors(Vessel& v) {
   builtin.push_back(std::make_unique<GravityEffector>());
   builtin.push_back(std::make_unique<EngineEffector>());
   builtin.push_back(std::make_unique<AeroEffector>());
-  list.insert(list.begin(), std::make_move_iterator(builtin.begin()), std::make_move_iterator(builtin.end()));
+  list.insert(list.begin(), std::make_move_iterator(builtin.begin()),
+              std::make_move_iterator(builtin.end()));
 }
 
 Vec3 World::step_vessel_fixed(Vessel& v, double h) {

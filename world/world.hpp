@@ -4,7 +4,6 @@
 
 #include <cstdint>
 #include <map>
-#include <optional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -194,7 +193,7 @@ class World final : public WorldServices {
   std::vector<std::unique_ptr<Vessel>> spawned_;
   std::vector<WorldEvent> events_;
   std::int64_t step_count_ = 0;
-  std::map<int, Joint> joints_;                     // by child id
+  std::map<int, Joint> joints_;  // by child id
   int next_id_ = 1;
   std::unique_ptr<SurfaceSites> sites_;
 };

@@ -21,8 +21,9 @@ std::string index_range(int n, std::string_view what) {
 }
 
 int count_points(const Vessel& v, bool to_parent) {
-  return static_cast<int>(std::count_if(v.attachment_points().begin(), v.attachment_points().end(),
-                                        [&](const AttachmentPoint& p) { return p.to_parent == to_parent; }));
+  return static_cast<int>(
+      std::count_if(v.attachment_points().begin(), v.attachment_points().end(),
+                    [&](const AttachmentPoint& p) { return p.to_parent == to_parent; }));
 }
 
 }  // namespace
@@ -35,7 +36,9 @@ Vessel* World::find_vessel(int id) {
   return nullptr;
 }
 
-const Vessel* World::vessel_with_id(int id) const { return const_cast<World*>(this)->find_vessel(id); }
+const Vessel* World::vessel_with_id(int id) const {
+  return const_cast<World*>(this)->find_vessel(id);
+}
 
 void World::emit_event(const Vessel& v, std::string_view event, const Vessel& other) {
   emit_event(v, event);
@@ -52,7 +55,8 @@ const Vessel& World::root_of(const Vessel& v) const {
 std::optional<World::AttachInfo> World::attachment_of(const Vessel& v) const {
   const auto it = joints_.find(v.id());
   if (it == joints_.end() || it->second.docked) return std::nullopt;
-  return AttachInfo{vessel_with_id(it->second.parent), it->second.parent_index, it->second.child_index};
+  return AttachInfo{vessel_with_id(it->second.parent), it->second.parent_index,
+                    it->second.child_index};
 }
 
 std::vector<World::DockInfo> World::docks_of(const Vessel& v) const {
@@ -62,7 +66,8 @@ std::vector<World::DockInfo> World::docks_of(const Vessel& v) const {
     if (child == v.id()) out.push_back({j.child_index, vessel_with_id(j.parent), j.parent_index});
     if (j.parent == v.id()) out.push_back({j.parent_index, vessel_with_id(child), j.child_index});
   }
-  std::sort(out.begin(), out.end(), [](const DockInfo& a, const DockInfo& b) { return a.port < b.port; });
+  std::sort(out.begin(), out.end(),
+            [](const DockInfo& a, const DockInfo& b) { return a.port < b.port; });
   return out;
 }
 
@@ -114,26 +119,28 @@ void World::merge_momentum(Vessel& a_root, const Vessel& b_root) {
   a_root.set_state(s);
 }
 
-World::RelationResult World::attach(Vessel& child, int child_point, Vessel& parent, int parent_point,
-                                    bool conserve_momentum) {
+World::RelationResult World::attach(Vessel& child, int child_point, Vessel& parent,
+                                    int parent_point, bool conserve_momentum) {
   const AttachmentPoint* cp = child.attachment_point(true, child_point);
   const AttachmentPoint* pp = parent.attachment_point(false, parent_point);
   if (&child == &parent) return {false, "a vessel cannot be attached to itself"};
   if (!cp)
-    return {false, "'" + child.name() + "' has no to-parent point " + std::to_string(child_point) + ": " +
-                       index_range(count_points(child, true), "to-parent points")};
+    return {false, "'" + child.name() + "' has no to-parent point " + std::to_string(child_point) +
+                       ": " + index_range(count_points(child, true), "to-parent points")};
   if (!pp)
-    return {false, "'" + parent.name() + "' has no child point " + std::to_string(parent_point) + ": " +
-                       index_range(count_points(parent, false), "child points")};
+    return {false, "'" + parent.name() + "' has no child point " + std::to_string(parent_point) +
+                       ": " + index_range(count_points(parent, false), "child points")};
   if (cp->id != pp->id)
-    return {false, "point '" + cp->id + "' of '" + child.name() + "' does not fit point '" + pp->id + "' of '" +
-                       parent.name() + "'"};
-  if (joints_.contains(child.id())) return {false, "'" + child.name() + "' is already joined to another vessel"};
+    return {false, "point '" + cp->id + "' of '" + child.name() + "' does not fit point '" +
+                       pp->id + "' of '" + parent.name() + "'"};
+  if (joints_.contains(child.id()))
+    return {false, "'" + child.name() + "' is already joined to another vessel"};
   if (&root_of(parent) == &child)
     return {false, "'" + parent.name() + "' hangs below '" + child.name() + "'"};
   for (const auto& [id, j] : joints_)
     if (!j.docked && j.parent == parent.id() && j.parent_index == parent_point)
-      return {false, "point " + std::to_string(parent_point) + " of '" + parent.name() + "' is taken"};
+      return {false,
+              "point " + std::to_string(parent_point) + " of '" + parent.name() + "' is taken"};
   Vessel& root = const_cast<Vessel&>(root_of(parent));
   if (conserve_momentum) merge_momentum(root, child);
   joints_[child.id()] = {parent.id(), false, parent_point, child_point};
@@ -146,7 +153,8 @@ World::RelationResult World::attach(Vessel& child, int child_point, Vessel& pare
 
 World::RelationResult World::detach(Vessel& child, const Vec3& dv_N) {
   const auto it = joints_.find(child.id());
-  if (it == joints_.end() || it->second.docked) return {false, "'" + child.name() + "' is not attached"};
+  if (it == joints_.end() || it->second.docked)
+    return {false, "'" + child.name() + "' is not attached"};
   Vessel& parent = *find_vessel(it->second.parent);
   Vessel& root = const_cast<Vessel&>(root_of(child));
   const double m_total = root.mass_kg();
@@ -168,21 +176,26 @@ World::RelationResult World::detach(Vessel& child, const Vec3& dv_N) {
   return {true, "'" + child.name() + "' detached from '" + parent.name() + "'"};
 }
 
-World::RelationResult World::dock(Vessel& a, int port_a, Vessel& b, int port_b, bool conserve_momentum) {
+World::RelationResult World::dock(Vessel& a, int port_a, Vessel& b, int port_b,
+                                  bool conserve_momentum) {
   const auto n_ports = [](const Vessel& v) { return static_cast<int>(v.docking_ports().size()); };
   if (&a == &b) return {false, "a vessel cannot dock with itself"};
   if (port_a < 0 || port_a >= n_ports(a))
-    return {false, "'" + a.name() + "' has no port " + std::to_string(port_a) + ": " + index_range(n_ports(a), "ports")};
+    return {false, "'" + a.name() + "' has no port " + std::to_string(port_a) + ": " +
+                       index_range(n_ports(a), "ports")};
   if (port_b < 0 || port_b >= n_ports(b))
-    return {false, "'" + b.name() + "' has no port " + std::to_string(port_b) + ": " + index_range(n_ports(b), "ports")};
+    return {false, "'" + b.name() + "' has no port " + std::to_string(port_b) + ": " +
+                       index_range(n_ports(b), "ports")};
   if (!port_free(a, port_a) || !port_free(b, port_b)) return {false, "a port is already docked"};
-  if (&root_of(a) == &root_of(b)) return {false, "'" + a.name() + "' and '" + b.name() + "' are already joined"};
+  if (&root_of(a) == &root_of(b))
+    return {false, "'" + a.name() + "' and '" + b.name() + "' are already joined"};
   // The side that is free of any parent joins the other's tree.
   Vessel* holder = &a;
   Vessel* held = &b;
   int holder_port = port_a, held_port = port_b;
   if (joints_.contains(b.id())) {
-    if (joints_.contains(a.id())) return {false, "both vessels are held by others; undock or detach one first"};
+    if (joints_.contains(a.id()))
+      return {false, "both vessels are held by others; undock or detach one first"};
     std::swap(holder, held);
     std::swap(holder_port, held_port);
   }
@@ -212,7 +225,9 @@ World::RelationResult World::undock(Vessel& v, int port) {
     joints_.erase(it);
     rebuild_children();
     // Apart along the holder's port axis, the push shared so that momentum is conserved.
-    const Vec3 axis_N = holder.state().q_NB * holder.docking_ports()[static_cast<std::size_t>(j.parent_index)].direction_B.normalized();
+    const Vec3 axis_N =
+        holder.state().q_NB *
+        holder.docking_ports()[static_cast<std::size_t>(j.parent_index)].direction_B.normalized();
     const double m_held = held.mass_kg(), m_rest = m_total - m_held;
     RigidState hs = held.state();
     hs.v_N += axis_N * kUndockSpeedMps * m_rest / m_total;
@@ -287,7 +302,8 @@ bool World::free_ports_near() const {
       const RigidState& a = with_ports[i]->state();
       const RigidState& b = with_ports[k]->state();
       const double reach = kPortReachM + (a.v_N - b.v_N).norm() * kMaxCoastChunkS;
-      if ((a.r_N - b.r_N).norm() < reach && &root_of(*with_ports[i]) != &root_of(*with_ports[k])) return true;
+      if ((a.r_N - b.r_N).norm() < reach && &root_of(*with_ports[i]) != &root_of(*with_ports[k]))
+        return true;
     }
   return false;
 }

@@ -113,7 +113,8 @@ void World::land_vessel(Vessel& v, double lon_rad, double lat_rad, double headin
   update_telemetry(v, Vec3::Zero());
 }
 
-void World::place_at_rest(Vessel& v, double lon_rad, double lat_rad, double heading_rad, double agl_m) {
+void World::place_at_rest(Vessel& v, double lon_rad, double lat_rad, double heading_rad,
+                          double agl_m) {
   leave_site(v);
   v.lift_off();
   const double t_mjd = mjd();

@@ -45,8 +45,14 @@ std::vector<WorldCommand> every_kind() {
   near.class_name = "DRM1_cargo";
   near.name = "c2";
   near.near = drm1::SpawnCommand::Near{"cargo_lander1", {20.0, -5.0, 0.5}};
-  return {KeyCommand{"cargo_lander1", {"u", false, false}}, KeyCommand{"v", {"num8", true, true}},
-          all, main_only, nav_only, at, near, drm1::DeleteCommand{"crate1"}};
+  return {KeyCommand{"cargo_lander1", {"u", false, false}},
+          KeyCommand{"v", {"num8", true, true}},
+          all,
+          main_only,
+          nav_only,
+          at,
+          near,
+          drm1::DeleteCommand{"crate1"}};
 }
 
 ErrorCode refusal(const json& j) {
@@ -91,7 +97,8 @@ TEST(CommandJson, MalformedCommandsAreRefusedWithACode) {
   EXPECT_EQ(refusal(json::array()), ErrorCode::NotObject);
   EXPECT_EQ(refusal({{"vessel", "l"}, {"key", "u"}}), ErrorCode::MissingField);
   EXPECT_EQ(refusal({{"type", "teleport"}, {"vessel", "l"}}), ErrorCode::UnknownType);
-  EXPECT_EQ(refusal({{"type", "spawn"}, {"class", "DRM1_crate"}, {"name", "c"}}), ErrorCode::BadPlace);
+  EXPECT_EQ(refusal({{"type", "spawn"}, {"class", "DRM1_crate"}, {"name", "c"}}),
+            ErrorCode::BadPlace);
   EXPECT_EQ(refusal({{"type", "spawn"}, {"name", "c"}}), ErrorCode::MissingField);
   EXPECT_EQ(refusal({{"type", "delete"}}), ErrorCode::MissingField);
   EXPECT_EQ(refusal({{"type", "key"}, {"key", "u"}}), ErrorCode::MissingField);

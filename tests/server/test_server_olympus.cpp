@@ -48,9 +48,10 @@ std::map<std::string, Quat> attitudes_H(LineClient& c) {
   std::map<std::string, Quat> out;
   for (const json& v : snap["vessels"]) {
     const json& a = v["attitude"];
-    out[v["name"]] = Quat(Eigen::AngleAxisd(a["heading_deg"].get<double>() * kDegToRad, Vec3::UnitZ()) *
-                          Eigen::AngleAxisd(a["pitch_deg"].get<double>() * kDegToRad, Vec3::UnitY()) *
-                          Eigen::AngleAxisd(a["bank_deg"].get<double>() * kDegToRad, Vec3::UnitX()));
+    out[v["name"]] =
+        Quat(Eigen::AngleAxisd(a["heading_deg"].get<double>() * kDegToRad, Vec3::UnitZ()) *
+             Eigen::AngleAxisd(a["pitch_deg"].get<double>() * kDegToRad, Vec3::UnitY()) *
+             Eigen::AngleAxisd(a["bank_deg"].get<double>() * kDegToRad, Vec3::UnitX()));
   }
   return out;
 }

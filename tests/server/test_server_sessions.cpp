@@ -26,7 +26,8 @@ TEST(ServerSessions, HelloIsRequiredAndWelcomeDescribesTheMission) {
   EXPECT_EQ(w["protocol"], 1);
   EXPECT_EQ(w["role"], "pilot");
   EXPECT_EQ(w["mission"], "main");
-  EXPECT_EQ(w["vessels"], json::array({"cargo_lander1", "cargo_lander1_MAV", "cargo_lander1_rover"}));
+  EXPECT_EQ(w["vessels"],
+            json::array({"cargo_lander1", "cargo_lander1_MAV", "cargo_lander1_rover"}));
   EXPECT_FALSE(w["session"].get<std::string>().empty());
   EXPECT_GE(w["mjd"].get<double>(), 54613.125);
   EXPECT_EQ(c.hello("again")["code"], "already_welcomed");

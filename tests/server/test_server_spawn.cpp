@@ -29,15 +29,22 @@ TEST(ServerSpawn, ACrateSpawnedAboveADeckComesToRestOnItAndIsDeletedAgain) {
   EXPECT_TRUE(vessel_named(list, "cargo_lander3")["site"].is_string());
 
   // 2 m above the deck (the hull's top is 1.8 m above the lander's centre of mass).
-  const json ok = admin.request({{"type", "spawn"}, {"class", "DRM1_crate"}, {"name", "crate1"},
-                                 {"config", "MASS 400\nSIZE 1 1 0.5"},
-                                 {"near", {{"vessel", "cargo_lander3"}, {"offset_m", {0.0, 0.0, 4.05}}}}});
+  const json ok =
+      admin.request({{"type", "spawn"},
+                     {"class", "DRM1_crate"},
+                     {"name", "crate1"},
+                     {"config", "MASS 400\nSIZE 1 1 0.5"},
+                     {"near", {{"vessel", "cargo_lander3"}, {"offset_m", {0.0, 0.0, 4.05}}}}});
   ASSERT_EQ(ok["type"], "ok") << ok;
   EXPECT_EQ(ok["vessel"], "crate1");
   EXPECT_GT(ok["vessel_id"].get<int>(), mav["id"].get<int>());
-  admin.request({{"type", "subscribe"}, {"vessels", {"crate1"}}, {"rate", 10}, {"fields", {"status"}}});
+  admin.request(
+      {{"type", "subscribe"}, {"vessels", {"crate1"}}, {"rate", 10}, {"fields", {"status"}}});
   const auto rest = admin.wait_for(
-      [](const json& j) { return j["type"] == "event" && j["vessel"] == "crate1" && (j["event"] == "touchdown" || j["event"] == "crash"); },
+      [](const json& j) {
+        return j["type"] == "event" && j["vessel"] == "crate1" &&
+               (j["event"] == "touchdown" || j["event"] == "crash");
+      },
       60s);
   ASSERT_TRUE(rest);
   EXPECT_EQ((*rest)["event"], "touchdown");
@@ -50,7 +57,8 @@ TEST(ServerSpawn, ACrateSpawnedAboveADeckComesToRestOnItAndIsDeletedAgain) {
 
   const json del = admin.request({{"type", "delete"}, {"vessel", "crate1"}});
   ASSERT_EQ(del["type"], "ok") << del;
-  const auto gone = admin.wait_for([](const json& j) { return j["type"] == "event" && j["event"] == "deleted"; }, 10s);
+  const auto gone = admin.wait_for(
+      [](const json& j) { return j["type"] == "event" && j["event"] == "deleted"; }, 10s);
   ASSERT_TRUE(gone);
   EXPECT_TRUE(vessel_named(admin.request({{"type", "list"}}), "crate1").is_null());
 }
@@ -68,15 +76,22 @@ TEST(ServerSpawn, BadSpawnsAreRefusedWithTheirOwnCodesAndPilotsMayNotSpawn) {
   EXPECT_EQ(code({{"class", "DRM1_teapot"}, {"name", "t"}, {"at", at}}), "unknown_class");
   EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "cargo_lander1"}, {"at", at}}), "name_taken");
   EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "bad name"}, {"at", at}}), "bad_name");
-  EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}, {"config", "MASS -1"}, {"at", at}}), "bad_config");
-  EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}, {"config", "POS 1 2"}, {"at", at}}), "bad_config");
+  EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}, {"config", "MASS -1"}, {"at", at}}),
+            "bad_config");
+  EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}, {"config", "POS 1 2"}, {"at", at}}),
+            "bad_config");
   EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}}), "bad_place");
-  EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}, {"near", {{"vessel", "nobody"}}}}), "unknown_vessel");
-  EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}, {"at", {{"lon_deg", 0}, {"lat_deg", 95}}}}), "bad_value");
+  EXPECT_EQ(code({{"class", "DRM1_crate"}, {"name", "c"}, {"near", {{"vessel", "nobody"}}}}),
+            "unknown_vessel");
+  EXPECT_EQ(
+      code({{"class", "DRM1_crate"}, {"name", "c"}, {"at", {{"lon_deg", 0}, {"lat_deg", 95}}}}),
+      "bad_value");
   EXPECT_EQ(admin.request({{"type", "delete"}, {"vessel", "nobody"}})["code"], "unknown_vessel");
   LineClient pilot(server.port());
   pilot.hello("pilot");
-  EXPECT_EQ(pilot.request({{"type", "spawn"}, {"class", "DRM1_crate"}, {"name", "c"}, {"at", at}})["code"], "forbidden");
+  EXPECT_EQ(pilot.request(
+                {{"type", "spawn"}, {"class", "DRM1_crate"}, {"name", "c"}, {"at", at}})["code"],
+            "forbidden");
   EXPECT_EQ(pilot.request({{"type", "delete"}, {"vessel", "cargo_lander1"}})["code"], "forbidden");
   EXPECT_EQ(admin.request({{"type", "list"}})["vessels"].size(), vessels);
 }

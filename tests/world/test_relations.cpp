@@ -17,13 +17,15 @@ using namespace drm1;
 namespace {
 
 std::unique_ptr<World> world_of(const std::string& ships) {
-  return scenario::load_world("BEGIN_ENVIRONMENT\n  Date MJD 54613.125\nEND_ENVIRONMENT\nBEGIN_SHIPS\n" +
-                                  ships + "END_SHIPS\n",
-                              "relations.scn");
+  return scenario::load_world(
+      "BEGIN_ENVIRONMENT\n  Date MJD 54613.125\nEND_ENVIRONMENT\nBEGIN_SHIPS\n" + ships +
+          "END_SHIPS\n",
+      "relations.scn");
 }
 
 const std::string kOrbitingCargo =
-    "c:DRM1_cargo\n  STATUS Orbiting Mars\n  ELEMENTS 3600000 0.001 18 0 0 0 54613.125\n  PRPLEVEL 0:1 1:1\n"
+    "c:DRM1_cargo\n  STATUS Orbiting Mars\n  ELEMENTS 3600000 0.001 18 0 0 0 54613.125\n  PRPLEVEL "
+    "0:1 1:1\n"
     "  CARGO 1 1 1 1\nEND\n";
 
 std::string read_file(const std::string& path) {
@@ -125,9 +127,11 @@ TEST(Relations, AStowedMavAndRoverAreAttachedVesselsAndTheLanderWeighsWhatItDid)
   EXPECT_EQ(w->attachment_of(*mav)->parent, &lander);
   // Section 4: lander 72890 kg (dry, rover, MAV and full propellant) plus entry systems, the
   // connector excluded (flag 1), plus the aeroshell's retro propellant.
-  EXPECT_NEAR(lander.mass_kg(),
-              budget::kCargoLanderTotalKg + budget::kEntrySystemsKg + budget::kAeroshellPropellantKg, 1e-6);
-  EXPECT_NEAR(lander.mass_kg() - lander.own_mass_properties().mass_kg, budget::kMavKg + budget::kPressurisedRoverKg, 1e-6);
+  EXPECT_NEAR(
+      lander.mass_kg(),
+      budget::kCargoLanderTotalKg + budget::kEntrySystemsKg + budget::kAeroshellPropellantKg, 1e-6);
+  EXPECT_NEAR(lander.mass_kg() - lander.own_mass_properties().mass_kg,
+              budget::kMavKg + budget::kPressurisedRoverKg, 1e-6);
   // Children move with their parent.
   w->advance(100.0);
   EXPECT_LT((mav->state().r_N - lander.state().r_N).norm(), 3.0);
@@ -135,8 +139,9 @@ TEST(Relations, AStowedMavAndRoverAreAttachedVesselsAndTheLanderWeighsWhatItDid)
 }
 
 TEST(Relations, TheManualsConfigurationsMeanRealVessels) {
-  auto w = scenario::load_world(read_file(std::string(DRM1_SOURCE_DIR) + "/scenarios/lander-configurations.scn"),
-                                "lander-configurations.scn");
+  auto w = scenario::load_world(
+      read_file(std::string(DRM1_SOURCE_DIR) + "/scenarios/lander-configurations.scn"),
+      "lander-configurations.scn");
   // CARGO 1 0 1 0: the rover is deployed, parked beside; the MAV stowed. 1 1 1 0: both aboard.
   for (const char* n : {"cargo_lander1", "cargo_lander2"}) {
     const Vessel* rover = w->find_vessel(std::string(n) + "_rover");
@@ -231,8 +236,10 @@ TEST(Relations, AttachedAndDockinfoLinesRoundTrip) {
 }
 
 TEST(Relations, BadJointLinesAreRefusedWithTheirLine) {
-  const std::string base = "m:DRM1_MAV\n  STATUS Orbiting Mars\n  ELEMENTS 3600000 0.001 18 0 0 0 54613.125\n";
+  const std::string base =
+      "m:DRM1_MAV\n  STATUS Orbiting Mars\n  ELEMENTS 3600000 0.001 18 0 0 0 54613.125\n";
   EXPECT_THROW(world_of(base + "  ATTACHED 0:1,nobody\nEND\n"), scenario::ScenarioError);
   EXPECT_THROW(world_of(base + "  ATTACHED zero\nEND\n"), scenario::ScenarioError);
-  EXPECT_THROW(world_of(kOrbitingCargo + base + "  ATTACHED 0:0,c\nEND\n"), scenario::ScenarioError);
+  EXPECT_THROW(world_of(kOrbitingCargo + base + "  ATTACHED 0:0,c\nEND\n"),
+               scenario::ScenarioError);
 }

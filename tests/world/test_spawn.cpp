@@ -14,7 +14,8 @@ namespace {
 std::unique_ptr<World> base() {
   return scenario::load_world(
       "BEGIN_ENVIRONMENT\n  Date MJD 54613.125\nEND_ENVIRONMENT\nBEGIN_SHIPS\n"
-      "c:DRM1_cargo\n  STATUS Landed Mars\n  POS -128.1872067 17.6125798\n  HEADING 46.31\n  CARGO 1 1 1 0\nEND\n"
+      "c:DRM1_cargo\n  STATUS Landed Mars\n  POS -128.1872067 17.6125798\n  HEADING 46.31\n  CARGO "
+      "1 1 1 0\nEND\n"
       "END_SHIPS\n",
       "base.scn");
 }
@@ -54,7 +55,8 @@ TEST(Spawn, NearAVesselIsOffsetInItsLocalFrame) {
   ASSERT_FALSE(res.refusal) << res.message;
   const mars::Geo& c = w->find_vessel("c")->telemetry().geo;
   const mars::Geo& b = res.vessel->telemetry().geo;
-  EXPECT_NEAR(mars::surface_distance_m(c.lon_rad, c.lat_rad, b.lon_rad, b.lat_rad), std::hypot(20.0, 5.0), 0.05);
+  EXPECT_NEAR(mars::surface_distance_m(c.lon_rad, c.lat_rad, b.lon_rad, b.lat_rad),
+              std::hypot(20.0, 5.0), 0.05);
   EXPECT_GT(b.lon_rad, c.lon_rad);  // east
   EXPECT_LT(b.lat_rad, c.lat_rad);  // south
   // High above: let go at rest, falling.

@@ -29,11 +29,14 @@ void EngineEffector::prepare(const EffectorContext& ctx) {
     return t.enabled && t.level > 0.0 && t.tank >= 0 && t.tank < static_cast<int>(tanks.size());
   };
   for (const auto& t : v.thrusters())
-    if (feeds(t)) demand[t.tank] += flow(t.level * t.max_thrust_n * t.thrust_scale, t.isp_s * t.isp_scale) * h;
+    if (feeds(t))
+      demand[t.tank] += flow(t.level * t.max_thrust_n * t.thrust_scale, t.isp_s * t.isp_scale) * h;
   const RcsSystem& rcs = v.rcs();
   const Controls& c = v.controls();
-  const double rcs_jets = 2.0 * (c.rcs_rotation.cwiseAbs().sum() + c.rcs_translation.cwiseAbs().sum());
-  const bool rcs_on = rcs.present && rcs_jets > 0 && rcs.tank >= 0 && rcs.tank < static_cast<int>(tanks.size());
+  const double rcs_jets =
+      2.0 * (c.rcs_rotation.cwiseAbs().sum() + c.rcs_translation.cwiseAbs().sum());
+  const bool rcs_on =
+      rcs.present && rcs_jets > 0 && rcs.tank >= 0 && rcs.tank < static_cast<int>(tanks.size());
   if (rcs_on) demand[rcs.tank] += flow(rcs_jets * rcs.jet_thrust_n, rcs.isp_s) * h;
 
   // A tank that cannot feed the whole step scales every consumer down alike.

@@ -2,11 +2,11 @@
 // body axes x right, y up, z forward; ours are right-handed (see world/mars/frames.hpp).
 #include "world/scenario/scenario_world.hpp"
 
-#include <cmath>
-#include <cstdio>
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "world/mars/sites.hpp"
@@ -97,8 +97,10 @@ PendingJoint parse_joint(Vessel& v, const Line& line, bool dock, std::string_vie
   const std::string& t = line.value;
   const auto colon = t.find(':'), comma = t.find(',');
   const auto expected = [&] {
-    fail(file, line, std::string(dock ? "DOCKINFO" : "ATTACHED") + ": expected '" +
-                         (dock ? "MYPORT:THEIRPORT,VESSEL" : "CHILDPOINT:PARENTPOINT,PARENT") + "', got '" + t + "'");
+    fail(file, line,
+         std::string(dock ? "DOCKINFO" : "ATTACHED") + ": expected '" +
+             (dock ? "MYPORT:THEIRPORT,VESSEL" : "CHILDPOINT:PARENTPOINT,PARENT") + "', got '" + t +
+             "'");
   };
   if (colon == std::string::npos || comma == std::string::npos || comma < colon) expected();
   int a = -1, b = -1;
@@ -117,11 +119,13 @@ PendingJoint parse_joint(Vessel& v, const Line& line, bool dock, std::string_vie
 void apply_joint(World& world, const PendingJoint& j, std::string_view file) {
   Vessel* other = world.find_vessel(j.other);
   if (!other)
-    fail(file, j.line, std::string(j.dock ? "DOCKINFO" : "ATTACHED") + ": no vessel named '" + j.other +
-                           "' in this scenario");
+    fail(file, j.line,
+         std::string(j.dock ? "DOCKINFO" : "ATTACHED") + ": no vessel named '" + j.other +
+             "' in this scenario");
   if (j.dock) {
     for (const auto& d : world.docks_of(*j.vessel))
-      if (d.port == j.mine && d.other == other && d.their_port == j.theirs) return;  // its mate's line
+      if (d.port == j.mine && d.other == other && d.their_port == j.theirs)
+        return;  // its mate's line
     const auto r = world.dock(*j.vessel, j.mine, *other, j.theirs, false);
     if (!r.ok) fail(file, j.line, "DOCKINFO: " + r.message);
   } else {
@@ -131,7 +135,8 @@ void apply_joint(World& world, const PendingJoint& j, std::string_view file) {
 }
 
 // Reads one ship block into a new vessel placed in `world`.
-Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file, std::vector<PendingJoint>& joints) {
+Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
+                  std::vector<PendingJoint>& joints) {
   if (ship.class_name.empty())
     throw ScenarioError(std::string(file), ship.line_no,
                         "vessel '" + ship.name + "' has no class: expected 'name:class'");
@@ -235,7 +240,8 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file, st
 
   const mars::MarsFrames& frames = world.frames();
   Vessel& added = world.add_vessel(std::move(vessel));
-  const bool attached = std::any_of(my_joints.begin(), my_joints.end(), [](const PendingJoint& j) { return !j.dock; });
+  const bool attached = std::any_of(my_joints.begin(), my_joints.end(),
+                                    [](const PendingJoint& j) { return !j.dock; });
   joints.insert(joints.end(), my_joints.begin(), my_joints.end());
   if (landed && attached) {
     // Stands wherever its parent holds it.
@@ -298,7 +304,8 @@ std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file
   auto world = std::make_unique<World>(doc.mjd, options);
   std::vector<LoadedShip> loaded;
   std::vector<PendingJoint> joints;
-  for (const ShipBlock& ship : doc.ships) loaded.push_back({&load_ship(*world, ship, file_name, joints), &ship});
+  for (const ShipBlock& ship : doc.ships)
+    loaded.push_back({&load_ship(*world, ship, file_name, joints), &ship});
   // Attachments first: a docked vessel may carry children.
   for (const PendingJoint& j : joints)
     if (!j.dock) apply_joint(*world, j, file_name);
@@ -329,7 +336,8 @@ Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name
     // Nothing half-made stays: what this ship brought with it goes too.
     std::vector<std::string> made;
     for (const auto& v : world.vessels())
-      if (std::find(before.begin(), before.end(), v.get()) == before.end()) made.push_back(v->name());
+      if (std::find(before.begin(), before.end(), v.get()) == before.end())
+        made.push_back(v->name());
     for (const auto& n : made) world.delete_vessel(n, false);
     throw;
   }
@@ -393,9 +401,11 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
     for (auto& [k, val] : class_lines) add(k, val);
     for (const auto& [k, val] : v.preserved_lines()) add(k, val);
     if (const auto a = world.attachment_of(v))
-      add("ATTACHED", std::to_string(a->child_point) + ":" + std::to_string(a->parent_point) + "," + a->parent->name());
+      add("ATTACHED", std::to_string(a->child_point) + ":" + std::to_string(a->parent_point) + "," +
+                          a->parent->name());
     for (const auto& d : world.docks_of(v))
-      add("DOCKINFO", std::to_string(d.port) + ":" + std::to_string(d.their_port) + "," + d.other->name());
+      add("DOCKINFO",
+          std::to_string(d.port) + ":" + std::to_string(d.their_port) + "," + d.other->name());
     doc.ships.push_back(std::move(ship));
   }
   return doc;

@@ -7,12 +7,12 @@
 
 #include "world/gnc/edl_autopilot.hpp"
 
+#include "world/mars/constants.hpp"
 #include "world/physics/biconic_aero.hpp"
 #include "world/scenario/scenario_text.hpp"
 #include "world/vessels/drm1_mass_budget.hpp"
 #include "world/vessels/drm1_surface_vessels.hpp"
 #include "world/vessels/registry.hpp"
-#include "world/mars/constants.hpp"
 #include "world/world.hpp"
 
 namespace drm1 {
@@ -304,8 +304,8 @@ void Drm1CargoLander::populate(World& world) {
     const double north = std::cos(fix.heading_rad + kPi / 2) * kRoverParkingM;
     const double r = mars::kReferenceRadiusM;
     Vessel& rover = world.add_vessel(create_vessel("DRM1_rover", name() + "_rover"));
-    world.land_vessel(rover, fix.lon_rad + east / (r * std::cos(fix.lat_rad)), fix.lat_rad + north / r,
-                      fix.heading_rad);
+    world.land_vessel(rover, fix.lon_rad + east / (r * std::cos(fix.lat_rad)),
+                      fix.lat_rad + north / r, fix.heading_rad);
   }
 }
 

@@ -37,17 +37,22 @@ bool positive_numbers(std::string_view text, std::size_t count, std::vector<doub
 void Drm1Mav::set_class_caps() {
   parts().push_back({"MAV", budget::kMavKg, Vec3::Zero(), Vec3(2.0, 1.2, 1.2)});
   // It stands nose up on its lander (body x up); the docking port is at the nose.
-  attachment_points().push_back({std::string(kMavPointId), Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ(), true});
+  attachment_points().push_back(
+      {std::string(kMavPointId), Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ(), true});
   docking_ports().push_back({Vec3(4.0, 0, 0), Vec3::UnitX(), Vec3::UnitZ()});
 }
 
 void Drm1Rover::set_class_caps() {
-  parts().push_back({"pressurised rover", budget::kPressurisedRoverKg, Vec3::Zero(), Vec3(1.5, 2.0, 2.0)});
+  parts().push_back(
+      {"pressurised rover", budget::kPressurisedRoverKg, Vec3::Zero(), Vec3(1.5, 2.0, 2.0)});
   // Hangs by its roof (body -z up) from the lander's rover point.
-  attachment_points().push_back({std::string(kRoverPointId), Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitY(), true});
+  attachment_points().push_back(
+      {std::string(kRoverPointId), Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitY(), true});
 }
 
-double Drm1Rover::contact_height_m() const { return kRoverComHeightM; }
+double Drm1Rover::contact_height_m() const {
+  return kRoverComHeightM;
+}
 
 std::optional<ContactBodyShape> Drm1Rover::contact_shape() const {
   const MassProperties mp = mass_properties();
@@ -55,7 +60,8 @@ std::optional<ContactBodyShape> Drm1Rover::contact_shape() const {
   s.mass_kg = mp.mass_kg;
   s.inertia_B = mp.inertia_B;
   for (double x : {-kRoverWheelbaseHalfM, kRoverWheelbaseHalfM})
-    for (double y : {-kRoverTrackHalfM, kRoverTrackHalfM}) s.feet_B.emplace_back(x, y, kRoverComHeightM);
+    for (double y : {-kRoverTrackHalfM, kRoverTrackHalfM})
+      s.feet_B.emplace_back(x, y, kRoverComHeightM);
   s.foot_radius_m = 0.5;
   s.hull_half_extents_B = Vec3(3.0, 1.8, 1.1);
   return s;
@@ -131,13 +137,15 @@ RenderPart primitive(RenderPart::Shape shape, const Vec3& size, const Vec3& at, 
 std::vector<RenderPart> Drm1Mav::render_parts(const WorldServices&) const {
   // Nose up along body x: a white ascent stage under a grey conical capsule.
   const Quat along_x(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()));
-  return {primitive(RenderPart::Shape::Cylinder, Vec3(4.0, 4.0, 5.0), Vec3(-1.0, 0, 0), Vec3(0.9, 0.9, 0.88), along_x),
-          primitive(RenderPart::Shape::Cone, Vec3(4.0, 4.0, 3.0), Vec3(3.0, 0, 0), Vec3(0.55, 0.55, 0.6), along_x)};
+  return {primitive(RenderPart::Shape::Cylinder, Vec3(4.0, 4.0, 5.0), Vec3(-1.0, 0, 0),
+                    Vec3(0.9, 0.9, 0.88), along_x),
+          primitive(RenderPart::Shape::Cone, Vec3(4.0, 4.0, 3.0), Vec3(3.0, 0, 0),
+                    Vec3(0.55, 0.55, 0.6), along_x)};
 }
 
 std::vector<RenderPart> Drm1Rover::render_parts(const WorldServices&) const {
-  std::vector<RenderPart> parts = {
-      primitive(RenderPart::Shape::Box, Vec3(6.0, 3.4, 2.2), Vec3(0, 0, -0.1), Vec3(0.85, 0.85, 0.8))};
+  std::vector<RenderPart> parts = {primitive(RenderPart::Shape::Box, Vec3(6.0, 3.4, 2.2),
+                                             Vec3(0, 0, -0.1), Vec3(0.85, 0.85, 0.8))};
   const Quat axle(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()));
   for (double x : {-kRoverWheelbaseHalfM, kRoverWheelbaseHalfM})
     for (double y : {-kRoverTrackHalfM, kRoverTrackHalfM})

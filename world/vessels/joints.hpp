@@ -31,8 +31,8 @@ struct DockingPort {
 
 /// The pose of a child's body frame C in its parent's body frame P.
 struct RelativePose {
-  Vec3 p_P = Vec3::Zero();          // child's origin
-  Mat3 R_PC = Mat3::Identity();     // rotates child components into parent components
+  Vec3 p_P = Vec3::Zero();       // child's origin
+  Mat3 R_PC = Mat3::Identity();  // rotates child components into parent components
 };
 
 /// The child's pose when its point `child` sits on the parent's point `parent` with both

@@ -89,7 +89,9 @@ FlightStatus Vessel::status() const {
   return rp - mars::kReferenceRadiusM > 100e3 ? FlightStatus::Orbiting : FlightStatus::Flying;
 }
 
-MassProperties Vessel::own_mass_properties() const { return drm1::mass_properties(parts_, tanks_); }
+MassProperties Vessel::own_mass_properties() const {
+  return drm1::mass_properties(parts_, tanks_);
+}
 
 MassProperties Vessel::mass_properties() const {
   MassProperties own = own_mass_properties();
@@ -110,7 +112,8 @@ RelativePose Vessel::pose_of(const Child& c) const {
   if (c.docked)
     return dock_pose(docking_ports_.at(static_cast<std::size_t>(c.my_index)),
                      c.vessel->docking_ports().at(static_cast<std::size_t>(c.their_index)));
-  return attachment_pose(*attachment_point(false, c.my_index), *c.vessel->attachment_point(true, c.their_index));
+  return attachment_pose(*attachment_point(false, c.my_index),
+                         *c.vessel->attachment_point(true, c.their_index));
 }
 
 double Vessel::propellant_kg() const {

@@ -12,8 +12,8 @@
 
 #include "world/gnc/nav_modes.hpp"
 #include "world/mars/frames.hpp"
-#include "world/physics/surface_contact.hpp"
 #include "world/math.hpp"
+#include "world/physics/surface_contact.hpp"
 #include "world/vessels/description.hpp"
 #include "world/vessels/joints.hpp"
 #include "world/vessels/keys.hpp"
