@@ -187,8 +187,10 @@ TEST(Relations, PortsClosingSlowlyOnAxisDock) {
   // Joined: they move as one.
   p.world->advance(30.0);
   EXPECT_NEAR((p.b->state().r_N - p.a->state().r_N).norm(), 2.0, 1e-6);
-  // Undocking pushes them apart.
-  EXPECT_EQ(p.world->undock_all(*p.b), 1);
+  // Undocking (Orbiter's ctrl+D) pushes them apart.
+  const KeyResult undock = p.world->press_key("b", {"d", false, true});
+  EXPECT_TRUE(undock.accepted) << undock.message;
+  EXPECT_FALSE(p.world->press_key("b", {"d", false, true}).accepted);
   EXPECT_EQ(p.world->events().back().event, "undocked");
   p.world->advance(20.0);
   EXPECT_GT((p.b->state().r_N - p.a->state().r_N).norm(), 3.5);
@@ -242,4 +244,35 @@ TEST(Relations, BadJointLinesAreRefusedWithTheirLine) {
   EXPECT_THROW(world_of(base + "  ATTACHED zero\nEND\n"), scenario::ScenarioError);
   EXPECT_THROW(world_of(kOrbitingCargo + base + "  ATTACHED 0:0,c\nEND\n"),
                scenario::ScenarioError);
+}
+
+TEST(Relations, ShippedBaseScenariosSaveAndLoadToTheSameWorld) {
+  for (const char* file : {"lander-configurations.scn", "olympus-base.scn"}) {
+    auto w = scenario::load_world(read_file(std::string(DRM1_SOURCE_DIR) + "/scenarios/" + file), file);
+    const std::string text = scenario::write_scenario(scenario::capture_world(*w));
+    auto again = scenario::load_world(text, "again.scn");
+    ASSERT_EQ(again->vessels().size(), w->vessels().size()) << file;
+    for (const auto& v : w->vessels()) {
+      const Vessel* u = again->find_vessel(v->name());
+      ASSERT_NE(u, nullptr) << file << ": " << v->name();
+      EXPECT_EQ(u->class_name(), v->class_name());
+      EXPECT_EQ(u->status(), v->status()) << v->name();
+      EXPECT_LT((u->state().r_N - v->state().r_N).norm(), 1e-3) << file << ": " << v->name();
+      EXPECT_LT(u->state().q_NB.angularDistance(v->state().q_NB), 1e-6) << v->name();
+      EXPECT_NEAR(u->mass_kg(), v->mass_kg(), 1e-6) << v->name();
+      const auto a = w->attachment_of(*v), b = again->attachment_of(*u);
+      ASSERT_EQ(a.has_value(), b.has_value()) << v->name();
+      if (a) {
+        EXPECT_EQ(a->parent->name(), b->parent->name());
+        EXPECT_EQ(a->parent_point, b->parent_point);
+        EXPECT_EQ(a->child_point, b->child_point);
+      }
+      EXPECT_EQ(w->site_of(*v).has_value(), again->site_of(*u).has_value()) << v->name();
+    }
+    // A second save writes what the first did for everything on the ground (orbits convert
+    // through Orbiter's ecliptic axes and may differ in the 17th digit).
+    const std::string twice = scenario::write_scenario(scenario::capture_world(*again));
+    const auto landed_part = [](const std::string& t) { return t.substr(0, t.find("habitat1:")); };
+    EXPECT_EQ(landed_part(twice), landed_part(text)) << file;
+  }
 }

@@ -158,7 +158,14 @@ KeyResult step_group(Vessel& v, ThrusterGroup g, double delta) {
 
 // Orbiter's default flight keys that a headless world can honour. Held keys (numpad RCS) become
 // the protocol's continuous `control` message instead.
-const std::array<KeyBinding, 13> kDefaultKeys = {{
+const std::array<KeyBinding, 14> kDefaultKeys = {{
+    {"d", false, true, "undock every docking port (Orbiter's ctrl+D)",
+     [](Vessel& v, StepContext& ctx) {
+       if (v.docking_ports().empty()) return KeyResult::refused("a " + std::string(v.class_name()) + " has no docking port");
+       const int n = ctx.world.undock_all(v);
+       return n > 0 ? KeyResult::ok("undocked " + std::to_string(n) + (n == 1 ? " port" : " ports"))
+                    : KeyResult::refused("nothing is docked");
+     }},
     {"[", false, false, "prograde attitude mode (toggle)",
      [](Vessel& v, StepContext&) { return toggle_nav(v, NavMode::Prograde); }},
     {"]", false, false, "retrograde attitude mode (toggle)",
