@@ -190,12 +190,9 @@ KeyResult EdlAutopilot::toggle_programme(int n, StepContext&) {
 double EdlAutopilot::max_coast_step_s() const {
   if (!deorbit_.active()) return 10.0;
   if (deorbit_.status().solved) {
-    // Close in on the burn so that it starts on its second, not a coast chunk late, and on the
-    // turn to retrograde before it: begun a chunk late, the turn may not be done at ignition.
+    // Close in on the burn so that it starts on its second, not a coast chunk late.
     const double to_go = deorbit_.burn_time_s() - nav_.t_s;
-    const double to_turn = to_go - edl::kRetrogradeTurnDistanceM / std::max(nav_.v_N.norm(), 1.0);
-    const double next = to_turn > 0.0 ? to_turn : to_go;
-    return std::clamp(next / 4.0, 0.02, 10.0);
+    return std::clamp(to_go / 4.0, 0.02, 10.0);
   }
   return 10.0;
 }
