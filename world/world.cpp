@@ -240,8 +240,7 @@ void World::run_chunk(std::int64_t steps) {
       check_ground_contact(v);
   }
   place_all_children();
-  for (std::size_t i = 0; i < n; ++i)
-    if (joints_.contains(vessels_[i]->id())) update_telemetry(*vessels_[i], Vec3::Zero());
+  children_telemetry_stale_ = !joints_.empty();
   sites_->drop_leavers();
   capture_docks();
   for (std::size_t i = 0; i < n; ++i) {
@@ -251,7 +250,18 @@ void World::run_chunk(std::int64_t steps) {
   join_spawned();
 }
 
-void World::step() { run_chunk(1); }
+void World::step() {
+  run_chunk(1);
+  refresh_children_telemetry();
+}
+
+void World::refresh_children_telemetry() {
+  // Held vessels' instruments are read by reports, not by the step: once an advance is enough.
+  if (!children_telemetry_stale_) return;
+  for (auto& v : vessels_)
+    if (joints_.contains(v->id())) update_telemetry(*v, Vec3::Zero());
+  children_telemetry_stale_ = false;
+}
 
 void World::advance(double seconds) {
   std::int64_t remaining = std::llround(seconds / options_.dt_s);
@@ -268,6 +278,7 @@ void World::advance(double seconds) {
     run_chunk(chunk);
     remaining -= chunk;
   }
+  refresh_children_telemetry();
 }
 
 }  // namespace drm1

@@ -172,6 +172,8 @@ class World final : public WorldServices {
   /// Takes a vessel's body out of its site (it is moved by hand, or deleted).
   void leave_site(const Vessel& v);
   void rebuild_children();
+  /// Updates the telemetry of every held vessel once the step or advance is done.
+  void refresh_children_telemetry();
   /// Vessels spawned during a step or key press join the world (announced as `created`).
   void join_spawned();
   /// Moves every vessel below `parent` to where its joint holds it.
@@ -195,6 +197,7 @@ class World final : public WorldServices {
   std::int64_t step_count_ = 0;
   std::map<int, Joint> joints_;  // by child id
   int next_id_ = 1;
+  bool children_telemetry_stale_ = false;
   std::unique_ptr<SurfaceSites> sites_;
 };
 
