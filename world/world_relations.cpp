@@ -257,11 +257,18 @@ void World::capture_docks() {
     int port;
     Vec3 r_N, v_N, dir_N;
   };
+  // Docked ports, gathered once: a base of landers has dozens of free ports.
+  std::vector<std::pair<int, int>> taken;  // (vessel id, port)
+  for (const auto& [child, j] : joints_) {
+    if (!j.docked) continue;
+    taken.emplace_back(child, j.child_index);
+    taken.emplace_back(j.parent, j.parent_index);
+  }
   std::vector<PortAt> ports;
   for (auto& vp : vessels_) {
     Vessel& v = *vp;
     for (int p = 0; p < static_cast<int>(v.docking_ports().size()); ++p) {
-      if (!port_free(v, p)) continue;
+      if (std::find(taken.begin(), taken.end(), std::pair{v.id(), p}) != taken.end()) continue;
       const DockingPort& d = v.docking_ports()[static_cast<std::size_t>(p)];
       const Vec3 off = v.state().q_NB * d.position_B;
       ports.push_back({&v, p, v.state().r_N + off, point_velocity_N(v.state(), off),
