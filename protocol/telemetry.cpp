@@ -34,11 +34,19 @@ const std::vector<std::string>& vessel_field_names() {
 }
 
 void to_json(nlohmann::json& j, const ElementsReport& r) {
-  j = {{"a_m", r.a_m}, {"e", r.e}, {"i_deg", r.i_deg}, {"node_deg", r.node_deg}, {"argp_deg", r.argp_deg}};
+  j = {{"a_m", r.a_m},
+       {"e", r.e},
+       {"i_deg", r.i_deg},
+       {"node_deg", r.node_deg},
+       {"argp_deg", r.argp_deg}};
 }
 
 void to_json(nlohmann::json& j, const EventReport& r) {
-  j = {{"t_s", r.t_s}, {"event", r.event}, {"alt_m", r.alt_m}, {"agl_m", r.agl_m}, {"speed_mps", r.speed_mps}};
+  j = {{"t_s", r.t_s},
+       {"event", r.event},
+       {"alt_m", r.alt_m},
+       {"agl_m", r.agl_m},
+       {"speed_mps", r.speed_mps}};
   if (!r.other.empty()) j["other"] = r.other;
 }
 
@@ -47,7 +55,9 @@ void to_json(nlohmann::json& j, const TargetReport& r) {
 }
 
 void to_json(nlohmann::json& j, const TouchdownReport& r) {
-  j = {{"miss_m", r.miss_m}, {"v_vertical_mps", r.v_vertical_mps}, {"v_horizontal_mps", r.v_horizontal_mps}};
+  j = {{"miss_m", r.miss_m},
+       {"v_vertical_mps", r.v_vertical_mps},
+       {"v_horizontal_mps", r.v_horizontal_mps}};
 }
 
 void to_json(nlohmann::json& j, const VesselReport& r) {
@@ -90,12 +100,8 @@ void to_json(nlohmann::json& j, const VesselReport& r) {
 }
 
 void to_json(nlohmann::json& j, const RunReport& r) {
-  j = {{"scenario", r.scenario},
-       {"seed", r.seed},
-       {"mission_time_s", r.mission_time_s},
-       {"wall_time_s", r.wall_time_s},
-       {"mjd", r.mjd},
-       {"vessels", r.vessels}};
+  j = {{"scenario", r.scenario},       {"seed", r.seed}, {"mission_time_s", r.mission_time_s},
+       {"wall_time_s", r.wall_time_s}, {"mjd", r.mjd},   {"vessels", r.vessels}};
 }
 
 }  // namespace drm1::protocol

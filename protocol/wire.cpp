@@ -61,7 +61,8 @@ bool all_finite(const nlohmann::json& j) {
 
 const nlohmann::json& field(const nlohmann::json& m, const char* name) {
   auto it = m.find(name);
-  if (it == m.end()) throw ProtocolError(ErrorCode::MissingField, std::string("missing field '") + name + "'");
+  if (it == m.end())
+    throw ProtocolError(ErrorCode::MissingField, std::string("missing field '") + name + "'");
   return *it;
 }
 
@@ -85,7 +86,9 @@ std::string_view to_string(ErrorCode c) {
   return "internal";
 }
 
-std::span<const ErrorCode> all_error_codes() { return kCodeList; }
+std::span<const ErrorCode> all_error_codes() {
+  return kCodeList;
+}
 
 // Python's json.dumps writes NaN and Infinity, JSON has neither: name that mistake exactly.
 static bool has_non_finite_literal(std::string_view line) {
@@ -93,12 +96,16 @@ static bool has_non_finite_literal(std::string_view line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
-    else if (line.substr(i, 3) == "NaN" || line.substr(i, 8) == "Infinity") return true;
+    if (c == '"')
+      in_string = true;
+    else if (line.substr(i, 3) == "NaN" || line.substr(i, 8) == "Infinity")
+      return true;
   }
   return false;
 }
@@ -109,13 +116,18 @@ nlohmann::json parse_line(std::string_view line) {
     j = nlohmann::json::parse(line);
   } catch (const nlohmann::json::out_of_range&) {
     // 1e999: a number no double holds.
-    throw ProtocolError(ErrorCode::BadNumber, "numbers must be finite (that one overflows a double)");
+    throw ProtocolError(ErrorCode::BadNumber,
+                        "numbers must be finite (that one overflows a double)");
   } catch (const nlohmann::json::exception&) {
     if (has_non_finite_literal(line))
-      throw ProtocolError(ErrorCode::BadNumber, "numbers must be finite (JSON has no NaN or Infinity)");
-    throw ProtocolError(ErrorCode::BadJson, "the line is not valid JSON (one UTF-8 JSON object per line)");
+      throw ProtocolError(ErrorCode::BadNumber,
+                          "numbers must be finite (JSON has no NaN or Infinity)");
+    throw ProtocolError(ErrorCode::BadJson,
+                        "the line is not valid JSON (one UTF-8 JSON object per line)");
   }
-  if (!j.is_object()) throw ProtocolError(ErrorCode::NotObject, std::string("expected a JSON object, got ") + j.type_name());
+  if (!j.is_object())
+    throw ProtocolError(ErrorCode::NotObject,
+                        std::string("expected a JSON object, got ") + j.type_name());
   if (!all_finite(j)) throw ProtocolError(ErrorCode::BadNumber, "numbers must be finite");
   return j;
 }
@@ -140,33 +152,40 @@ double require_number(const nlohmann::json& m, const char* name, double lo, doub
   const auto& f = field(m, name);
   if (!f.is_number()) throw ProtocolError(ErrorCode::BadType, type_error(name, "a number", f));
   const double v = f.get<double>();
-  if (!std::isfinite(v)) throw ProtocolError(ErrorCode::BadNumber, std::string("field '") + name + "' must be finite");
+  if (!std::isfinite(v))
+    throw ProtocolError(ErrorCode::BadNumber, std::string("field '") + name + "' must be finite");
   if (v < lo || v > hi)
-    throw ProtocolError(ErrorCode::BadValue, std::string("field '") + name + "' must be in " + range_text(lo, hi));
+    throw ProtocolError(ErrorCode::BadValue,
+                        std::string("field '") + name + "' must be in " + range_text(lo, hi));
   return v;
 }
 
-std::optional<double> optional_number(const nlohmann::json& m, const char* name, double lo, double hi) {
+std::optional<double> optional_number(const nlohmann::json& m, const char* name, double lo,
+                                      double hi) {
   if (!m.contains(name)) return std::nullopt;
   return require_number(m, name, lo, hi);
 }
 
-std::int64_t require_integer(const nlohmann::json& m, const char* name, std::int64_t lo, std::int64_t hi) {
+std::int64_t require_integer(const nlohmann::json& m, const char* name, std::int64_t lo,
+                             std::int64_t hi) {
   const auto& f = field(m, name);
-  if (!f.is_number_integer()) throw ProtocolError(ErrorCode::BadType, type_error(name, "an integer", f));
+  if (!f.is_number_integer())
+    throw ProtocolError(ErrorCode::BadType, type_error(name, "an integer", f));
   if (f.is_number_unsigned() && f.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
     throw ProtocolError(ErrorCode::BadValue, std::string("field '") + name + "' is too large");
   const auto v = f.get<std::int64_t>();
   if (v < lo || v > hi)
     throw ProtocolError(ErrorCode::BadValue, std::string("field '") + name + "' must be in [" +
-                                                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
+                                                 std::to_string(lo) + ", " + std::to_string(hi) +
+                                                 "]");
   return v;
 }
 
 bool optional_bool(const nlohmann::json& m, const char* name, bool fallback) {
   auto it = m.find(name);
   if (it == m.end()) return fallback;
-  if (!it->is_boolean()) throw ProtocolError(ErrorCode::BadType, type_error(name, "true or false", *it));
+  if (!it->is_boolean())
+    throw ProtocolError(ErrorCode::BadType, type_error(name, "true or false", *it));
   return it->get<bool>();
 }
 
@@ -175,35 +194,46 @@ std::optional<std::vector<double>> optional_vector(const nlohmann::json& m, cons
   auto it = m.find(name);
   if (it == m.end()) return std::nullopt;
   if (!it->is_array() || it->size() != length)
-    throw ProtocolError(ErrorCode::BadType, std::string("field '") + name + "' must be an array of " +
-                                                std::to_string(length) + " numbers");
+    throw ProtocolError(ErrorCode::BadType, std::string("field '") + name +
+                                                "' must be an array of " + std::to_string(length) +
+                                                " numbers");
   std::vector<double> out;
   for (const auto& e : *it) {
-    if (!e.is_number()) throw ProtocolError(ErrorCode::BadType, std::string("field '") + name + "' must hold numbers");
+    if (!e.is_number())
+      throw ProtocolError(ErrorCode::BadType,
+                          std::string("field '") + name + "' must hold numbers");
     const double v = e.get<double>();
-    if (!std::isfinite(v)) throw ProtocolError(ErrorCode::BadNumber, std::string("field '") + name + "' must be finite");
+    if (!std::isfinite(v))
+      throw ProtocolError(ErrorCode::BadNumber, std::string("field '") + name + "' must be finite");
     if (v < lo || v > hi)
-      throw ProtocolError(ErrorCode::BadValue, std::string("field '") + name + "' values must be in " + range_text(lo, hi));
+      throw ProtocolError(ErrorCode::BadValue, std::string("field '") + name +
+                                                   "' values must be in " + range_text(lo, hi));
     out.push_back(v);
   }
   return out;
 }
 
-std::optional<std::vector<std::string>> optional_string_list(const nlohmann::json& m, const char* name,
-                                                             std::size_t max_items, std::size_t max_len) {
+std::optional<std::vector<std::string>> optional_string_list(const nlohmann::json& m,
+                                                             const char* name,
+                                                             std::size_t max_items,
+                                                             std::size_t max_len) {
   auto it = m.find(name);
   if (it == m.end()) return std::nullopt;
-  if (!it->is_array()) throw ProtocolError(ErrorCode::BadType, type_error(name, "an array of strings", *it));
+  if (!it->is_array())
+    throw ProtocolError(ErrorCode::BadType, type_error(name, "an array of strings", *it));
   if (it->size() > max_items)
     throw ProtocolError(ErrorCode::BadValue, std::string("field '") + name + "' holds at most " +
                                                  std::to_string(max_items) + " names");
   std::vector<std::string> out;
   for (const auto& e : *it) {
-    if (!e.is_string()) throw ProtocolError(ErrorCode::BadType, std::string("field '") + name + "' must hold strings");
+    if (!e.is_string())
+      throw ProtocolError(ErrorCode::BadType,
+                          std::string("field '") + name + "' must hold strings");
     const auto& s = e.get_ref<const std::string&>();
     if (s.empty() || s.size() > max_len)
-      throw ProtocolError(ErrorCode::BadValue, std::string("names in '") + name + "' must have 1.." +
-                                                   std::to_string(max_len) + " characters");
+      throw ProtocolError(ErrorCode::BadValue, std::string("names in '") + name +
+                                                   "' must have 1.." + std::to_string(max_len) +
+                                                   " characters");
     out.push_back(s);
   }
   return out;
@@ -214,7 +244,8 @@ nlohmann::json message_id(const nlohmann::json& m) {
   if (it == m.end()) return nullptr;
   if (it->is_number_integer()) return *it;
   if (it->is_string() && it->get_ref<const std::string&>().size() <= 128) return *it;
-  throw ProtocolError(ErrorCode::BadType, "field 'id' must be an integer or a string of at most 128 characters");
+  throw ProtocolError(ErrorCode::BadType,
+                      "field 'id' must be an integer or a string of at most 128 characters");
 }
 
 bool is_safe_name(std::string_view name) {

@@ -57,7 +57,8 @@ std::span<const ErrorCode> all_error_codes();
 
 /// A refusal: becomes {"type":"error","code":..,"message":..}.
 struct ProtocolError : std::runtime_error {
-  ProtocolError(ErrorCode c, std::string message) : std::runtime_error(std::move(message)), code(c) {}
+  ProtocolError(ErrorCode c, std::string message)
+      : std::runtime_error(std::move(message)), code(c) {}
   ErrorCode code;
 };
 

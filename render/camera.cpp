@@ -18,8 +18,9 @@ const VesselSnapshot& need_vessel(const SceneSnapshot& scene, const std::string&
   if (const VesselSnapshot* v = scene.find(name)) return *v;
   std::string known;
   for (const auto& v : scene.vessels) known += (known.empty() ? "" : ", ") + v.name;
-  throw RenderError("unknown vessel '" + name + "'" +
-                    (known.empty() ? std::string(": the mission has no vessels") : "; vessels: " + known));
+  throw RenderError(
+      "unknown vessel '" + name + "'" +
+      (known.empty() ? std::string(": the mission has no vessels") : "; vessels: " + known));
 }
 
 double fov_or(const CameraRequest& r, double deg) {
@@ -34,7 +35,9 @@ Vec3 horizontal(const Vec3& d, const Vec3& up, const Vec3& fallback) {
 }
 
 // North at a point, or any horizontal direction at a pole.
-Vec3 north_at(const Vec3& up) { return horizontal(Vec3::UnitZ(), up, Vec3::UnitX()); }
+Vec3 north_at(const Vec3& up) {
+  return horizontal(Vec3::UnitZ(), up, Vec3::UnitX());
+}
 
 // Moves a point up until it is at least `clearance` above the terrain.
 Vec3 above_ground(const Vec3& p, double clearance) {
@@ -56,7 +59,8 @@ CameraPose chase(const VesselSnapshot& v, const CameraRequest& req) {
   Vec3 d = v.v_ground_P.norm() > 1.0 ? Vec3(v.v_ground_P.normalized()) : heading;
   // Along the velocity, but never looking more than 35 deg up or down: straight down the
   // line of a vertical descent the vessel would hide everything that tells where it is.
-  const double elev = std::clamp(std::asin(std::clamp(d.dot(up), -1.0, 1.0)), -35.0 * kDegToRad, 35.0 * kDegToRad);
+  const double elev =
+      std::clamp(std::asin(std::clamp(d.dot(up), -1.0, 1.0)), -35.0 * kDegToRad, 35.0 * kDegToRad);
   const Vec3 h = horizontal(d, up, heading);
   d = std::cos(elev) * h + std::sin(elev) * up;
   CameraPose pose;
@@ -76,7 +80,9 @@ CameraPose chase(const VesselSnapshot& v, const CameraRequest& req) {
 
 CameraPose target(const VesselSnapshot& v, const CameraRequest& req) {
   if (!v.target)
-    throw RenderError("vessel '" + v.name + "' has no landing target; cameras that need none: chase, ground, orbit, free");
+    throw RenderError(
+        "vessel '" + v.name +
+        "' has no landing target; cameras that need none: chase, ground, orbit, free");
   const Vec3 up = v.r_P.normalized();
   const double r = view_radius(v);
   const Vec3 to = v.target->r_P - v.r_P;
@@ -117,9 +123,10 @@ CameraPose ground(const SceneSnapshot& scene, const VesselSnapshot& v, const Cam
   pose.up_P = up;
   const double dist = std::max(1.0, (v.r_P - pose.eye_P).norm());
   const double size = 2.0 * std::atan(view_radius(v) / dist);
-  pose.fov_y_rad = req.fov_deg > 0.0 ? fov_or(req, kDefaultFovDeg)
-                                     : std::clamp(2.2 * size, (dist < 500.0 ? 35.0 : 1.0) * kDegToRad,
-                                                  kDefaultFovDeg * kDegToRad);
+  pose.fov_y_rad = req.fov_deg > 0.0
+                       ? fov_or(req, kDefaultFovDeg)
+                       : std::clamp(2.2 * size, (dist < 500.0 ? 35.0 : 1.0) * kDegToRad,
+                                    kDefaultFovDeg * kDegToRad);
   return pose;
 }
 
@@ -133,10 +140,13 @@ CameraPose orbit(const VesselSnapshot& v, const CameraRequest& req) {
   const double range = std::max(3.2 * mars::kReferenceRadiusM, 1.6 * v.r_P.norm());
   // n is inertial; the offset only needs to leave the orbit plane, so the P components of the
   // same vector serve (the frames differ by a rotation about the pole).
-  pose.eye_P = (r_hat * 0.85 - v_hat * 0.25 + Vec3::UnitZ() * 0.3 * (n.z() >= 0 ? 1.0 : -1.0)).normalized() * range;
+  pose.eye_P =
+      (r_hat * 0.85 - v_hat * 0.25 + Vec3::UnitZ() * 0.3 * (n.z() >= 0 ? 1.0 : -1.0)).normalized() *
+      range;
   pose.look_at_P = Vec3::Zero();
   pose.up_P = Vec3::UnitZ();
-  if (std::abs((pose.look_at_P - pose.eye_P).normalized().dot(pose.up_P)) > 0.99) pose.up_P = Vec3::UnitX();
+  if (std::abs((pose.look_at_P - pose.eye_P).normalized().dot(pose.up_P)) > 0.99)
+    pose.up_P = Vec3::UnitX();
   pose.fov_y_rad = fov_or(req, 45.0);
   return pose;
 }
@@ -169,7 +179,9 @@ std::string_view to_string(CameraRequest::Mode mode) {
   return "chase";
 }
 
-std::string_view camera_mode_names() { return "chase, target, ground, orbit, free"; }
+std::string_view camera_mode_names() {
+  return "chase, target, ground, orbit, free";
+}
 
 CameraPose resolve_camera(const SceneSnapshot& scene, const CameraRequest& req) {
   using M = CameraRequest::Mode;
@@ -179,14 +191,16 @@ CameraPose resolve_camera(const SceneSnapshot& scene, const CameraRequest& req) 
     pose.look_at_P = scene.position_N_to_P(req.look_at_N);
     const Vec3 d = pose.look_at_P - pose.eye_P;
     if (!(d.norm() > 1e-3)) throw RenderError("free camera: position and look-at must differ");
-    if (!pose.eye_P.allFinite() || !pose.look_at_P.allFinite()) throw RenderError("free camera: non-finite position");
+    if (!pose.eye_P.allFinite() || !pose.look_at_P.allFinite())
+      throw RenderError("free camera: non-finite position");
     pose.up_P = pose.eye_P.norm() > 1.0 ? Vec3(pose.eye_P.normalized()) : Vec3::UnitZ();
     if (std::abs(d.normalized().dot(pose.up_P)) > 0.999)
       pose.up_P = std::abs(d.normalized().z()) < 0.9 ? Vec3::UnitZ() : Vec3::UnitX();
     pose.fov_y_rad = fov_or(req, kDefaultFovDeg);
     return pose;
   }
-  if (req.vessel.empty()) throw RenderError("camera '" + std::string(to_string(req.mode)) + "' needs a vessel");
+  if (req.vessel.empty())
+    throw RenderError("camera '" + std::string(to_string(req.mode)) + "' needs a vessel");
   const VesselSnapshot& v = need_vessel(scene, req.vessel);
   switch (req.mode) {
     case M::Chase:

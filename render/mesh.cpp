@@ -14,7 +14,9 @@ void basis(const Vec3& u, Vec3& e1, Vec3& e2) {
   e2 = u.cross(e1);
 }
 
-float f(double x) { return static_cast<float>(x); }
+float f(double x) {
+  return static_cast<float>(x);
+}
 
 }  // namespace
 
@@ -152,8 +154,8 @@ void Shapes::strut(const Vec3& a, const Vec3& b, double half_width, const Rgb& c
   box(0.5 * (a + b), axes, Vec3(0.5 * len, half_width, half_width), c);
 }
 
-void Shapes::canopy(const Vec3& skirt0, const Vec3& axis0, double radius, double depth, const Rgb& ca,
-                    const Rgb& cb, int gores) {
+void Shapes::canopy(const Vec3& skirt0, const Vec3& axis0, double radius, double depth,
+                    const Rgb& ca, const Rgb& cb, int gores) {
   const Vec3 skirt = to_owner(skirt0);
   const Vec3 w = dir_to_owner(axis0).normalized();
   Vec3 e1, e2;
@@ -212,8 +214,8 @@ void Shapes::plume(const Vec3& base0, const Vec3& dir0, double length, double r0
   }
   mesh_.add_ring_strip(first, kRows, segments);
   // A disc across the nozzle exit so the plume reads as solid looking up its axis.
-  const std::uint32_t ci = mesh_.add_vertex(base, -u, {colour.r * intensity, colour.g * intensity,
-                                                       colour.b * intensity}, 1.0);
+  const std::uint32_t ci = mesh_.add_vertex(
+      base, -u, {colour.r * intensity, colour.g * intensity, colour.b * intensity}, 1.0);
   mesh_.add_fan(ci, first, segments);
 }
 
@@ -224,8 +226,8 @@ void Shapes::shock(const Vec3& apex0, const Vec3& dir0, double length, double r,
   Vec3 e1, e2;
   basis(u, e1, e2);
   constexpr int kRows = 6;
-  const std::uint32_t tip = mesh_.add_vertex(apex, -u, {colour.r * intensity, colour.g * intensity,
-                                                        colour.b * intensity}, 1.0);
+  const std::uint32_t tip = mesh_.add_vertex(
+      apex, -u, {colour.r * intensity, colour.g * intensity, colour.b * intensity}, 1.0);
   const auto first = static_cast<std::uint32_t>(mesh_.vertices.size());
   for (int i = 1; i <= kRows; ++i) {
     const double t = static_cast<double>(i) / kRows;

@@ -71,7 +71,8 @@ class Shapes {
   void cylinder(const Vec3& a, const Vec3& b, double r, const Rgb& c, int segments = 16) {
     frustum(a, b, r, r, c, segments, true);
   }
-  void sphere(const Vec3& centre, double r, const Rgb& c, int segments = 16, double emissive = 0.0) {
+  void sphere(const Vec3& centre, double r, const Rgb& c, int segments = 16,
+              double emissive = 0.0) {
     ellipsoid(centre, Vec3(r, r, r), c, segments, emissive);
   }
   /// Axis-aligned (in the placement's frame) ellipsoid.

@@ -1,7 +1,9 @@
 // Renderer: OSMesa context, shaders, and the frame: sky, globe or terrain patch, base
 // structures, vessels, glow, then the 2-D overlay.
 #define GL_GLEXT_PROTOTYPES 1
+// osmesa.h brings gl.h, which glext.h needs first.
 #include <GL/osmesa.h>
+//
 #include <GL/glext.h>
 
 #include "render/renderer.hpp"
@@ -37,7 +39,8 @@ constexpr int kGlobeRows = 180;
 // contexts): the header maps in/out and the fragment output.
 
 const char* kHeader330Vs = "#version 330\n#define ATTR(n) layout(location = n) in\n";
-const char* kHeader330Fs = "#version 330\nout vec4 frag_colour;\n#define FRAG frag_colour\n#define TEX texture\n";
+const char* kHeader330Fs =
+    "#version 330\nout vec4 frag_colour;\n#define FRAG frag_colour\n#define TEX texture\n";
 const char* kHeader120Vs = "#version 120\n#define ATTR(n) attribute\n#define out varying\n";
 const char* kHeader120Fs =
     "#version 120\n#define in varying\n#define FRAG gl_FragColor\n#define TEX texture2D\n";
@@ -283,7 +286,8 @@ struct GpuMesh {
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.vertices.size() * sizeof(MeshVertex)),
                  m.vertices.data(), usage);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
                  m.indices.data(), usage);
     count = static_cast<GLsizei>(m.indices.size());
   }
@@ -295,7 +299,9 @@ struct GpuMesh {
   }
 };
 
-Vec3f to_f(const Vec3& v) { return v.cast<float>(); }
+Vec3f to_f(const Vec3& v) {
+  return v.cast<float>();
+}
 
 // Model matrix: rotation R (owner to P) and the owner's origin relative to the eye, both from
 // doubles, so nothing large ever reaches single precision.
@@ -339,9 +345,21 @@ struct Renderer::Impl {
   int frame_w = 0, frame_h = 0;
 
   Impl() {
-    const int core_attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
-                                OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                                OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int core_attribs[] = {OSMESA_FORMAT,
+                                OSMESA_RGBA,
+                                OSMESA_DEPTH_BITS,
+                                24,
+                                OSMESA_STENCIL_BITS,
+                                0,
+                                OSMESA_ACCUM_BITS,
+                                0,
+                                OSMESA_PROFILE,
+                                OSMESA_CORE_PROFILE,
+                                OSMESA_CONTEXT_MAJOR_VERSION,
+                                3,
+                                OSMESA_CONTEXT_MINOR_VERSION,
+                                3,
+                                0};
     ctx = OSMesaCreateContextAttribs(core_attribs, nullptr);
     core = ctx != nullptr;
     if (!ctx) ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
@@ -401,13 +419,15 @@ struct Renderer::Impl {
       const double amp = cells == 8 ? 0.5 : cells == 32 ? 0.3 : 0.2;
       for (int y = 0; y < kN; ++y)
         for (int x = 0; x < kN; ++x) {
-          const double fx = static_cast<double>(x) * cells / kN, fy = static_cast<double>(y) * cells / kN;
+          const double fx = static_cast<double>(x) * cells / kN,
+                       fy = static_cast<double>(y) * cells / kN;
           const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
           double tx = fx - ix, ty = fy - iy;
           tx = tx * tx * (3 - 2 * tx);
           ty = ty * ty * (3 - 2 * ty);
           const auto L = [&](int i, int j) {
-            return lattice[static_cast<std::size_t>(((j + cells) % cells) * cells + (i + cells) % cells)];
+            return lattice[static_cast<std::size_t>(((j + cells) % cells) * cells +
+                                                    (i + cells) % cells)];
           };
           const double v = (1 - ty) * ((1 - tx) * L(ix, iy) + tx * L(ix + 1, iy)) +
                            ty * ((1 - tx) * L(ix, iy + 1) + tx * L(ix + 1, iy + 1));
@@ -420,8 +440,8 @@ struct Renderer::Impl {
     glGenTextures(1, &noise_tex);
     glBindTexture(GL_TEXTURE_2D, noise_tex);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, core ? GL_R8 : GL_LUMINANCE, kN, kN, 0, core ? GL_RED : GL_LUMINANCE,
-                 GL_UNSIGNED_BYTE, texels.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, core ? GL_R8 : GL_LUMINANCE, kN, kN, 0,
+                 core ? GL_RED : GL_LUMINANCE, GL_UNSIGNED_BYTE, texels.data());
     glGenerateMipmap(GL_TEXTURE_2D);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_NEAREST);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -431,7 +451,8 @@ struct Renderer::Impl {
 
   void make_current(std::uint8_t* buffer, int w, int h) {
     if (!OSMesaMakeCurrent(ctx, buffer, GL_UNSIGNED_BYTE, w, h))
-      throw RenderError("OSMesa could not bind a " + std::to_string(w) + "x" + std::to_string(h) + " buffer");
+      throw RenderError("OSMesa could not bind a " + std::to_string(w) + "x" + std::to_string(h) +
+                        " buffer");
     OSMesaPixelStore(OSMESA_Y_UP, 0);  // first row on top, as PNG wants it
   }
 
@@ -440,9 +461,12 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(0);
     glEnableVertexAttribArray(1);
     glEnableVertexAttribArray(2);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(MeshVertex, p)));
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(MeshVertex, n)));
-    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(offsetof(MeshVertex, c)));
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(offsetof(MeshVertex, p)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(offsetof(MeshVertex, n)));
+    glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(offsetof(MeshVertex, c)));
   }
 
   void draw(GpuMesh& g, GLenum mode, const Mat4f& model) {
@@ -460,11 +484,12 @@ struct Renderer::Impl {
     draw(dynamic, mode, model);
   }
 
-  Image render(const SceneSnapshot& scene, const CameraRequest& req, int width, int height, bool hud);
+  Image render(const SceneSnapshot& scene, const CameraRequest& req, int width, int height,
+               bool hud);
 };
 
-Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& req, int width, int height,
-                             bool hud) {
+Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& req, int width,
+                             int height, bool hud) {
   if (width < 1 || height < 1 || width > kMaxImageWidth || height > kMaxImageHeight)
     throw RenderError("image size " + std::to_string(width) + "x" + std::to_string(height) +
                       " is out of range: 1x1 up to " + std::to_string(kMaxImageWidth) + "x" +
@@ -511,7 +536,6 @@ Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& re
   const Vec3f sun = to_f(scene.sun_P);
   const Vec3f cam = to_f(eye);
 
-
   glUseProgram(lit.id);
   glUniformMatrix4fv(lit.loc("u_vp"), 1, GL_FALSE, vp.data());
   glUniform3f(lit.loc("u_cam"), cam.x(), cam.y(), cam.z());
@@ -553,8 +577,8 @@ Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& re
                               std::asin(patch->anchor_P.normalized().z()));
     const Vec3f tn = to_f(H.col(0)), te = to_f(H.col(1));
     const double lat_m = std::asin(patch->anchor_P.normalized().z()) * mars::kReferenceRadiusM;
-    const double lon_m = std::atan2(patch->anchor_P.y(), patch->anchor_P.x()) * mars::kReferenceRadiusM *
-                         std::cos(lat_m / mars::kReferenceRadiusM);
+    const double lon_m = std::atan2(patch->anchor_P.y(), patch->anchor_P.x()) *
+                         mars::kReferenceRadiusM * std::cos(lat_m / mars::kReferenceRadiusM);
     glUniform1f(lit.loc("u_detail"), 1.f);
     glUniform3f(lit.loc("u_tan_n"), tn.x(), tn.y(), tn.z());
     glUniform3f(lit.loc("u_tan_e"), te.x(), te.y(), te.z());
@@ -647,7 +671,8 @@ Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& re
     const double b = eye.dot(d);
     const double c = eye.squaredNorm() - std::pow(mars::kReferenceRadiusM - 8000.0, 2);
     const double disc = b * b - c;
-    if (disc > 0.0 && -b - std::sqrt(disc) > 0.0 && -b - std::sqrt(disc) < (m.p - eye).norm()) continue;
+    if (disc > 0.0 && -b - std::sqrt(disc) > 0.0 && -b - std::sqrt(disc) < (m.p - eye).norm())
+      continue;
     const int px = static_cast<int>(std::lround(0.5 * width + rel.x() / -rel.z() * focal_px));
     const int py = static_cast<int>(std::lround(0.5 * height - rel.y() / -rel.z() * focal_px));
     if (px < 0 || py < 0 || px >= width || py >= height) continue;
@@ -662,8 +687,9 @@ Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& re
                   std::string(to_string(req.mode)).c_str());
     text = line;
     if (v) {
-      std::snprintf(line, sizeof line, "\n%s (%s) %s  alt %.2f km  agl %.2f km  v %.1f m/s", v->name.c_str(),
-                    v->class_name.c_str(), std::string(to_string(v->status)).c_str(), v->geo.alt_m / 1000.0,
+      std::snprintf(line, sizeof line, "\n%s (%s) %s  alt %.2f km  agl %.2f km  v %.1f m/s",
+                    v->name.c_str(), v->class_name.c_str(),
+                    std::string(to_string(v->status)).c_str(), v->geo.alt_m / 1000.0,
                     v->agl_m / 1000.0, v->v_ground_P.norm());
       text += line;
       if (!v->hud_text.empty()) text += "\n\n" + v->hud_text;
@@ -676,13 +702,17 @@ Image Renderer::Impl::render(const SceneSnapshot& scene, const CameraRequest& re
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
 
-Image Renderer::render(const SceneSnapshot& scene, const CameraRequest& camera, int width, int height,
-                       bool draw_hud) {
+Image Renderer::render(const SceneSnapshot& scene, const CameraRequest& camera, int width,
+                       int height, bool draw_hud) {
   return impl_->render(scene, camera, width, height, draw_hud);
 }
 
-const std::string& Renderer::profile() const { return impl_->profile; }
-const std::string& Renderer::gl_description() const { return impl_->description; }
+const std::string& Renderer::profile() const {
+  return impl_->profile;
+}
+const std::string& Renderer::gl_description() const {
+  return impl_->description;
+}
 
 void Renderer::clear_caches() {
   impl_->make_current(impl_->bootstrap.data(), 1, 1);

@@ -62,7 +62,8 @@ void aeroshell_shell(const VesselSnapshot& v, VesselMesh& m) {
   s.frustum(Vec3(kNoseX - 0.55, 0, 0), Vec3(kKneeX, 0, 0), 0.68, 3.1, kShell, 32, false);
   s.frustum(Vec3(kKneeX, 0, 0), Vec3(kBaseX, 0, 0), 3.1, kBaseRadius, kShell, 40, false);
   // The base ring, visible once the backplate is gone.
-  s.frustum(Vec3(kBaseX, 0, 0), Vec3(kBaseX - 0.15, 0, 0), kBaseRadius, kBaseRadius - 0.3, kDark, 40, false);
+  s.frustum(Vec3(kBaseX, 0, 0), Vec3(kBaseX - 0.15, 0, 0), kBaseRadius, kBaseRadius - 0.3, kDark,
+            40, false);
   if (v.glow <= 0.0) return;
   // Surfaces facing the oncoming air glow with the heating; the lee side stays dark.
   const Vec3 flow = flow_direction_B(v);
@@ -84,11 +85,13 @@ void entry_glow(const VesselSnapshot& v, VesselMesh& m, double size) {
   Shapes g(m.glow);
   // Bow shock standing ahead of the shell, and the hot wake streaming behind it.
   g.shock(flow * (0.9 * size), -flow, 2.2 * size, 1.5 * size, {1.0, 0.45, 0.30}, v.glow);
-  g.plume(-flow * (0.2 * size), -flow, 2.5 * size, 0.8 * size, 1.1 * size, {0.9, 0.30, 0.22}, 0.5 * v.glow);
+  g.plume(-flow * (0.2 * size), -flow, 2.5 * size, 0.8 * size, 1.1 * size, {0.9, 0.30, 0.22},
+          0.5 * v.glow);
 }
 
 void backplate(Shapes& s) {
-  s.frustum(Vec3(kBaseX - 0.1, 0, 0), Vec3(kBackplateX, 0, 0), kBaseRadius - 0.1, 2.8, kWhite, 40, false);
+  s.frustum(Vec3(kBaseX - 0.1, 0, 0), Vec3(kBackplateX, 0, 0), kBaseRadius - 0.1, 2.8, kWhite, 40,
+            false);
   s.frustum(Vec3(kBackplateX, 0, 0), Vec3(kBackplateX - 0.15, 0, 0), 2.8, 2.5, kWhite, 24, true);
 }
 
@@ -155,7 +158,8 @@ void lander_body(const VesselSnapshot& v, const LanderConfig& c, Shapes& s, Vess
     if (!c.passage_stowed) s.cylinder(Vec3(3.2, 0, -2.2), Vec3(9.0, 0, -2.2), 1.0, kGrey, 16);
     if (!c.wheels_stowed)
       for (double x : {-2.6, 2.6})
-        for (double y : {-3.4, 3.4}) s.cylinder(Vec3(x, y * 0.92, 2.0), Vec3(x, y, 2.0), 0.9, kDark, 16);
+        for (double y : {-3.4, 3.4})
+          s.cylinder(Vec3(x, y * 0.92, 2.0), Vec3(x, y, 2.0), 0.9, kDark, 16);
   } else {
     if (c.mav_stowed) {
       // Mars Ascent Vehicle: stage, capsule and nose on the deck.
@@ -213,11 +217,13 @@ void drm1_lander(const VesselSnapshot& v, const RenderPart& part, VesselMesh& m)
     Shapes inner(m.solid, lander_in_composite(), Vec3(-1.0, 0, 0));
     lander_body(v, c, inner, m, false);
   }
-  if (c.aeroshell == 2) connector(v, s, m);
+  if (c.aeroshell == 2)
+    connector(v, s, m);
   else
     for (const ThrusterSnapshot& t : v.thrusters)  // retro rockets fire through the backplate
       if (t.group == ThrusterSnapshot::Group::Main && t.level > 0.01)
-        Shapes(m.glow).plume(t.position_B, -t.direction_B, 3.0 + 10.0 * t.level, 0.3, 1.4, kFlame, t.level);
+        Shapes(m.glow).plume(t.position_B, -t.direction_B, 3.0 + 10.0 * t.level, 0.3, 1.4, kFlame,
+                             t.level);
   entry_glow(v, m, 7.0);
 }
 
@@ -230,14 +236,15 @@ double lander_radius(const VesselSnapshot&, const RenderPart& part) {
 void wheels(Shapes& s, double x_half, double y_half, double z, double r, int per_side) {
   for (int i = 0; i < per_side; ++i) {
     const double x = per_side == 1 ? 0.0 : -x_half + 2.0 * x_half * i / (per_side - 1);
-    for (double y : {-y_half, y_half}) s.cylinder(Vec3(x, y * 0.9, z), Vec3(x, y * 1.1, z), r, kDark, 14);
+    for (double y : {-y_half, y_half})
+      s.cylinder(Vec3(x, y * 0.9, z), Vec3(x, y * 1.1, z), r, kDark, 14);
   }
 }
 
 void pressurised_rover(const VesselSnapshot&, VesselMesh& m) {
   Shapes s(m.solid);
   s.box(Vec3(0, 0, -1.6), Vec3(3.0, 1.4, 1.0), kWhite);
-  s.box(Vec3(2.3, 0, -2.0), Vec3(0.72, 1.2, 0.4), kDark);  // windows
+  s.box(Vec3(2.3, 0, -2.0), Vec3(0.72, 1.2, 0.4), kDark);    // windows
   s.box(Vec3(-0.5, 0, -2.72), Vec3(1.5, 1.2, 0.1), kPanel);  // roof panels
   wheels(s, 2.2, 1.5, -0.55, 0.55, 3);
 }
@@ -258,7 +265,8 @@ void mav(const VesselSnapshot& v, VesselMesh& m) {
   s.strut(Vec3(1.5, 0, 0), Vec3(1.5, 0, -4.0), 0.05, kGrey);
   for (const ThrusterSnapshot& t : v.thrusters)
     if (t.level > 0.01)
-      Shapes(m.glow).plume(t.position_B, -t.direction_B, 4.0 + 12.0 * t.level, 0.4, 1.8, kFlame, t.level);
+      Shapes(m.glow).plume(t.position_B, -t.direction_B, 4.0 + 12.0 * t.level, 0.4, 1.8, kFlame,
+                           t.level);
 }
 
 void balloon(const VesselSnapshot&, VesselMesh& m, const Rgb& envelope) {
@@ -267,8 +275,8 @@ void balloon(const VesselSnapshot&, VesselMesh& m, const Rgb& envelope) {
   s.box(Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.4), kWhite);  // gondola
   for (int k = 0; k < 4; ++k) {
     const double a = kPi / 4 + k * kPi / 2;
-    l.line(Vec3(0.4 * std::cos(a), 0.4 * std::sin(a), -0.4), Vec3(7.0 * std::cos(a), 7.0 * std::sin(a), -9.0),
-           {0.8, 0.8, 0.8});
+    l.line(Vec3(0.4 * std::cos(a), 0.4 * std::sin(a), -0.4),
+           Vec3(7.0 * std::cos(a), 7.0 * std::sin(a), -9.0), {0.8, 0.8, 0.8});
   }
 }
 
@@ -289,7 +297,8 @@ void erv(const VesselSnapshot& v, VesselMesh& m) {
   s.box(Vec3(-2.0, 13.0, 0), Vec3(3.0, 8.0, 0.05), kPanel);
   for (const ThrusterSnapshot& t : v.thrusters)
     if (t.level > 0.01)
-      Shapes(m.glow).plume(t.position_B, -t.direction_B, 6.0 + 15.0 * t.level, 0.8, 3.0, kFlame, t.level);
+      Shapes(m.glow).plume(t.position_B, -t.direction_B, 6.0 + 15.0 * t.level, 0.8, 3.0, kFlame,
+                           t.level);
 }
 
 void jettisoned_connector(const VesselSnapshot& v, VesselMesh& m) {
@@ -309,7 +318,8 @@ void jettisoned_aeroshell(const VesselSnapshot& v, VesselMesh& m) {
 
 void spent_parachute(const VesselSnapshot&, VesselMesh& m) {
   // A canopy lying collapsed on the ground: a low, wide dome.
-  Shapes(m.solid).canopy(Vec3(0, 0, 0.45), Vec3(0, 0, -1), 14.0, 0.8, kChuteOrange, kChuteWhite, 16);
+  Shapes(m.solid).canopy(Vec3(0, 0, 0.45), Vec3(0, 0, -1), 14.0, 0.8, kChuteOrange, kChuteWhite,
+                         16);
 }
 
 }  // namespace
@@ -349,7 +359,8 @@ void build_base_mesh(const BaseSnapshot&, Mesh& out) {
   for (int k = 0; k < 8; ++k) {
     const double a = kTwoPi * k / 8;
     const std::uint32_t first = static_cast<std::uint32_t>(out.vertices.size());
-    s.box(Vec3(16.5 * std::cos(a), 16.5 * std::sin(a), -0.15), Vec3(0.3, 0.3, 0.15), {1.0, 0.9, 0.6});
+    s.box(Vec3(16.5 * std::cos(a), 16.5 * std::sin(a), -0.15), Vec3(0.3, 0.3, 0.15),
+          {1.0, 0.9, 0.6});
     for (auto i = first; i < out.vertices.size(); ++i) out.vertices[i].emissive = 0.8f;
   }
   // Two habitat drums joined by a passageway, an inflatable module beside them.
@@ -358,7 +369,8 @@ void build_base_mesh(const BaseSnapshot&, Mesh& out) {
     s.frustum(Vec3(55, y, -5.5), Vec3(55, y, -6.5), 3.75, 1.8, kWhite, 32, true);
     s.frustum(Vec3(55, y, -3.0), Vec3(55, y, -3.6), 3.77, 3.77, kDark, 32, false);
     for (double x : {-2.6, 2.6})
-      for (double dy : {-2.6, 2.6}) s.strut(Vec3(55 + x, y + dy, 0), Vec3(55 + x * 0.7, y + dy * 0.7, -1.0), 0.12, kGrey);
+      for (double dy : {-2.6, 2.6})
+        s.strut(Vec3(55 + x, y + dy, 0), Vec3(55 + x * 0.7, y + dy * 0.7, -1.0), 0.12, kGrey);
   }
   s.cylinder(Vec3(55, 48.5, -2.2), Vec3(55, 58.5, -2.2), 1.0, kGrey, 16);
   s.ellipsoid(Vec3(70, 55, 0), Vec3(7.0, 7.0, 4.5), {0.92, 0.9, 0.84}, 32);

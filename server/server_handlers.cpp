@@ -323,28 +323,37 @@ ErrorCode error_code_of(Refusal r) {
   return ErrorCode::BadValue;
 }
 
+/// The reply to a world command that names a vessel: its refusal's code, or `ok` {vessel, tick}
+/// plus what `extend` adds from the outcome.
+std::function<void(AppliedCommand)> vessel_reply(std::function<void(json)> reply, json id, std::string vessel,
+                                                  void (*extend)(json&, const CommandOutcome&, const json&)) {
+  return [reply = std::move(reply), id = std::move(id), vessel = std::move(vessel), extend](AppliedCommand a) {
+    const auto& r = std::get<CommandOutcome>(a.result);
+    if (!r.accepted) {
+      reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
+      return;
+    }
+    json ok = protocol::ok_reply(id);
+    ok["vessel"] = vessel;
+    ok["tick"] = a.tick;
+    if (extend) extend(ok, r, id);
+    reply(std::move(ok));
+  };
+}
+
 }  // namespace
 
 void Server::on_spawn(Session& s, const json& m, const json& id) {
   require_admin(s, "spawn");
   SpawnCommand command = spawn_command_from_json(m);
-  const std::string name = command.name;
-  auto reply = replier(s);
-  mission_of(s).submit({std::move(command), s.name, [name, reply, id](AppliedCommand a) {
-                          const auto& r = std::get<CommandOutcome>(a.result);
-                          if (!r.accepted) {
-                            reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
-                            return;
-                          }
-                          // `id` answers a request's own id as every reply does; the vessel's id
-                          // is `vessel_id`, and `id` too when the request had none.
-                          json ok = protocol::ok_reply(id);
-                          ok["vessel"] = name;
-                          ok["vessel_id"] = r.vessel_id;
-                          if (id.is_null()) ok["id"] = r.vessel_id;
-                          ok["tick"] = a.tick;
-                          reply(std::move(ok));
-                        }});
+  std::string name = command.name;
+  // `id` answers a request's own id as every reply does; the vessel's id is `vessel_id`, and
+  // `id` too when the request had none.
+  const auto with_id = [](json& ok, const CommandOutcome& r, const json& request_id) {
+    ok["vessel_id"] = r.vessel_id;
+    if (request_id.is_null()) ok["id"] = r.vessel_id;
+  };
+  mission_of(s).submit({std::move(command), s.name, vessel_reply(replier(s), id, std::move(name), with_id)});
 }
 
 void Server::on_delete(Session& s, const json& m, const json& id) {
@@ -353,19 +362,8 @@ void Server::on_delete(Session& s, const json& m, const json& id) {
   vessel_in(*snapshot_of(s), command.vessel);
   // Claims on it end with it: a later vessel of the same name starts unclaimed.
   claims_[s.mission].erase(command.vessel);
-  const std::string name = command.vessel;
-  auto reply = replier(s);
-  mission_of(s).submit({std::move(command), s.name, [name, reply, id](AppliedCommand a) {
-                          const auto& r = std::get<CommandOutcome>(a.result);
-                          if (!r.accepted) {
-                            reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
-                            return;
-                          }
-                          json ok = protocol::ok_reply(id);
-                          ok["vessel"] = name;
-                          ok["tick"] = a.tick;
-                          reply(std::move(ok));
-                        }});
+  std::string name = command.vessel;
+  mission_of(s).submit({std::move(command), s.name, vessel_reply(replier(s), id, std::move(name), nullptr)});
 }
 
 void Server::on_subscribe(Session& s, const json& m, const json& id) {

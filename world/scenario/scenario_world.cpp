@@ -319,6 +319,14 @@ std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file
   return world;
 }
 
+std::vector<std::string> vessels_added_since(const World& world,
+                                             const std::vector<const Vessel*>& before) {
+  std::vector<std::string> out;
+  for (const auto& v : world.vessels())
+    if (std::find(before.begin(), before.end(), v.get()) == before.end()) out.push_back(v->name());
+  return out;
+}
+
 Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name) {
   std::vector<PendingJoint> joints;
   std::vector<const Vessel*> before;
@@ -334,11 +342,7 @@ Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name
       throw ScenarioError(std::string(file_name), line_of(ship, err->key), err->message);
   } catch (...) {
     // Nothing half-made stays: what this ship brought with it goes too.
-    std::vector<std::string> made;
-    for (const auto& v : world.vessels())
-      if (std::find(before.begin(), before.end(), v.get()) == before.end())
-        made.push_back(v->name());
-    for (const auto& n : made) world.delete_vessel(n, false);
+    for (const auto& n : vessels_added_since(world, before)) world.delete_vessel(n, false);
     throw;
   }
   world.update_telemetry();

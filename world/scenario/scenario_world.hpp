@@ -4,7 +4,9 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "world/scenario/scenario_text.hpp"
 #include "world/world.hpp"
@@ -23,6 +25,10 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original = null
 /// Loads one more ship into a running world (its joints, target and what its class carries);
 /// throws ScenarioError as build_world does, leaving the world as it was.
 Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name);
+
+/// Names of the vessels in `world` that are not in `before` (what a load or a spawn made).
+std::vector<std::string> vessels_added_since(const World& world,
+                                             const std::vector<const Vessel*>& before);
 
 /// parse_scenario + build_world.
 std::unique_ptr<World> load_world(std::string_view text, std::string_view file_name,

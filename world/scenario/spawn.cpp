@@ -34,13 +34,6 @@ struct Place {
   double agl_m = 0;  // of the centre of mass; 0: standing on the ground
 };
 
-std::vector<std::string> names_added(const World& world, const std::vector<const Vessel*>& before) {
-  std::vector<std::string> out;
-  for (const auto& v : world.vessels())
-    if (std::find(before.begin(), before.end(), v.get()) == before.end()) out.push_back(v->name());
-  return out;
-}
-
 }  // namespace
 
 SpawnResult spawn_vessel(World& world, const SpawnRequest& req) {
@@ -127,14 +120,14 @@ SpawnResult spawn_vessel(World& world, const SpawnRequest& req) {
   }
   if (!added->preserved_lines().empty()) {
     const std::string key = added->preserved_lines().front().first;
-    for (const auto& n : names_added(world, before)) world.delete_vessel(n, false);
+    for (const auto& n : vessels_added_since(world, before)) world.delete_vessel(n, false);
     return refuse(SpawnRefusal::BadConfig,
                   "a " + req.class_name + " has no scenario line '" + key + "'");
   }
   // In the air it is let go at rest over the ground, to fall where it falls.
   if (place.agl_m > added->contact_height_m() + 0.05)
     world.place_at_rest(*added, place.lon_rad, place.lat_rad, place.heading_rad, place.agl_m);
-  for (const auto& n : names_added(world, before))
+  for (const auto& n : vessels_added_since(world, before))
     world.emit_event(*world.find_vessel(n), "created");
   return {added, std::nullopt, "'" + req.name + "' spawned"};
 }
