@@ -6,11 +6,13 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <exception>
 #include <optional>
 
 #include "render/png.hpp"
 #include "render/renderer.hpp"
+#include "world/thread_clock.hpp"
 
 namespace drm1::render {
 
@@ -104,6 +106,8 @@ void RenderService::run() {
       r.t_s = item.scene->t_s;
       r.tick = item.scene->tick;
     }
+    const auto wall0 = std::chrono::steady_clock::now();
+    const double cpu0 = thread_cpu_ms();
     try {
       if (!renderer) throw RenderError("renderer unavailable: " + start_error);
       if (!item.scene) throw RenderError("no scene to draw");
@@ -113,6 +117,8 @@ void RenderService::run() {
     } catch (const std::exception& e) {
       r.error = e.what();
     }
+    r.draw_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+    r.draw_cpu_ms = thread_cpu_ms() - cpu0;
     // The slot frees before the callback runs, so a callback may submit the next frame.
     {
       std::lock_guard lock(mutex_);

@@ -32,6 +32,8 @@ struct RenderResult {
   std::int64_t tick = 0;
   int width = 0;
   int height = 0;
+  double draw_ms = 0.0;      // the render thread's wall time to draw and encode this picture
+  double draw_cpu_ms = 0.0;  // and its own CPU time for it (llvmpipe's helper threads apart)
 };
 
 struct RenderServiceOptions {

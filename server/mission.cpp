@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <system_error>
 
 #include "server/log.hpp"
 #include "server/report.hpp"
 #include "server/runner.hpp"
 #include "world/scenario/scenario_world.hpp"
+#include "world/thread_clock.hpp"
 #include "world/world.hpp"
 
 namespace drm1::server {
@@ -25,12 +25,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 }  // namespace

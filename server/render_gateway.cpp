@@ -42,6 +42,8 @@ void RenderGateway::draw(std::shared_ptr<const render::SceneSnapshot> scene,
     ok["height"] = r.height;
     ok["tick"] = r.tick;
     ok["t"] = r.t_s;
+    ok["draw_ms"] = r.draw_ms;
+    ok["draw_cpu_ms"] = r.draw_cpu_ms;
     reply(std::move(ok));
   });
   if (!queued)

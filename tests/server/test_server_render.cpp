@@ -2,6 +2,10 @@
 // `busy` beyond the renderer's queue, and a burst that leaves the tick alone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
 #include "protocol/base64.hpp"
 #include "render/png.hpp"
 #include "server_fixture.hpp"
@@ -67,23 +71,39 @@ TEST(ServerRender, ABurstIsRefusedBeyondTheQueueAndLeavesTheTickAlone) {
   }
   const double burst_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const json during = c.request({{"type", "stats"}, {"window", static_cast<int>(burst_s * 50)}});
+  std::vector<double> draw_cpu_ms;
+  std::int64_t drawn_first_tick = INT64_MAX, drawn_last_tick = 0;
   while (ok + busy < sent) {
     auto m = c.wait_for([](const json& j) { return j.contains("id") && j["id"].is_number_integer() && j["id"] < 1000; }, 60s);
     ASSERT_TRUE(m) << ok << " ok, " << busy << " busy of " << sent;
-    if ((*m)["type"] == "ok") ++ok;
-    else if ((*m)["code"] == "busy") ++busy;
-    else FAIL() << *m;
+    if ((*m)["type"] == "ok") {
+      ++ok;
+      EXPECT_GE((*m)["draw_ms"].get<double>(), (*m)["draw_cpu_ms"].get<double>() * 0.5);
+      draw_cpu_ms.push_back((*m)["draw_cpu_ms"].get<double>());
+      drawn_first_tick = std::min(drawn_first_tick, (*m)["tick"].get<std::int64_t>());
+      drawn_last_tick = std::max(drawn_last_tick, (*m)["tick"].get<std::int64_t>());
+    } else if ((*m)["code"] == "busy") {
+      ++busy;
+    } else {
+      FAIL() << *m;
+    }
   }
   EXPECT_GE(ok, 4);
   EXPECT_GE(busy, 10) << "bursts of ten must overflow a queue of four";
-  // The tick only captures a snapshot (microseconds); the drawing (40 ms and more a frame) is
-  // on the render thread. What the tick costs (its thread's CPU time) must not change; its wall
-  // time may, on two cores, when the render threads and other processes take the CPU from it
-  // (a few ms at p99, measured on a quiet machine; see the README), but its median may not.
-  EXPECT_LT(during["tick_cpu_ms"]["p99"].get<double>(), before["tick_cpu_ms"]["p99"].get<double>() + 1.0)
-      << "before " << before["tick_cpu_ms"] << " during " << during["tick_cpu_ms"];
-  EXPECT_LT(during["tick_ms"]["p50"].get<double>(), before["tick_ms"]["p50"].get<double>() + 0.5)
-      << "before " << before["tick_ms"] << " during " << during["tick_ms"];
+  // The tick only captures a snapshot (microseconds); the drawing and encoding (tens of ms a
+  // frame) is on the render thread. Were a frame drawn on the tick thread, the tick's CPU time
+  // would carry it at least once in every frame drawn: 4 and more frames in 150 ticks, so
+  // its p99. The wall time of a tick is not asserted: on two cores the render threads and
+  // other processes take the CPU from it, which says nothing about whose work the tick did.
+  std::sort(draw_cpu_ms.begin(), draw_cpu_ms.end());
+  const double frame_cpu_ms = draw_cpu_ms[draw_cpu_ms.size() / 2];
+  EXPECT_LT(during["tick_cpu_ms"]["p99"].get<double>(), 0.5 * frame_cpu_ms)
+      << "before " << before["tick_cpu_ms"] << " during " << during["tick_cpu_ms"] << ", a frame "
+      << frame_cpu_ms << " ms of CPU";
+  // And the world went on while the pictures were drawn: the frames show ticks spread over
+  // the burst, not one snapshot the tick loop stopped at.
+  EXPECT_GT(drawn_last_tick - drawn_first_tick, static_cast<std::int64_t>(burst_s * 50 * 0.5))
+      << "frames drew ticks " << drawn_first_tick << " to " << drawn_last_tick;
 }
 
 }  // namespace
