@@ -117,7 +117,8 @@ void RenderService::run() {
     } catch (const std::exception& e) {
       r.error = e.what();
     }
-    r.draw_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+    r.draw_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
     r.draw_cpu_ms = thread_cpu_ms() - cpu0;
     // The slot frees before the callback runs, so a callback may submit the next frame.
     {
