@@ -21,6 +21,7 @@ struct SiteMember {
   Vessel* vessel = nullptr;
   int body = -1;                // its body in the site's SurfaceContact; -1 while it flies above it
   bool touched = false;         // the first contact has been seen (the contact light)
+  double touched_t_s = 0.0;     // mission time of that first contact
   bool leaving = false;         // dropped at the end of the chunk
   Telemetry impact;             // telemetry at the first contact
   Vec3 accel_N = Vec3::Zero();  // non-gravitational acceleration over the last step
@@ -44,6 +45,9 @@ class SurfaceSite {
   const SurfaceContact& contact() const { return *contact_; }
   /// By vessel name: a fixed order for the step, whatever the addresses.
   std::map<std::string, SiteMember, std::less<>>& members() { return members_; }
+  /// Mission time since which every awake body here has been landed, unpushed and slow
+  /// (World::sleep_if_settled puts the site to sleep after a while of it).
+  double settling_since_s = 0.0;
 
  private:
   std::string name_;

@@ -269,7 +269,8 @@ void World::advance(double seconds) {
   while (remaining > 0) {
     std::int64_t chunk = std::min(remaining, max_chunk);
     for (const auto& v : vessels_) {
-      const auto limit = static_cast<std::int64_t>(v->max_coast_step_s() / options_.dt_s);
+      const auto limit =
+          static_cast<std::int64_t>(v->max_coast_step_s(mission_time_s()) / options_.dt_s);
       chunk = std::min(chunk, std::max<std::int64_t>(1, limit));
       if (chunk > 1 && !can_coast(*v, static_cast<double>(chunk) * options_.dt_s)) chunk = 1;
     }

@@ -30,8 +30,6 @@ struct WorldOptions {
 /// Above this altitude drag is below 3e-6 m/s^2 for any vessel here, so unpowered flight there
 /// is vacuum coast and may be propagated in long exact chunks.
 inline constexpr double kDragCeilingM = 150e3;
-/// Longest coast chunk; short enough for events keyed to mission time and for flight software.
-inline constexpr double kMaxCoastChunkS = 10.0;
 /// Separation speed of two vessels undocking (Orbiter's default push is of this order).
 inline constexpr double kUndockSpeedMps = 0.1;
 
@@ -124,6 +122,8 @@ class World final : public WorldServices {
   std::optional<std::string> site_of(const Vessel& v) const;
   /// How many surface sites there are (each a Bullet world).
   std::size_t site_count() const;
+  /// No body awake in any site: the surface costs nothing to step.
+  bool sites_at_rest() const;
   /// Refreshes every vessel's telemetry (after loading, before reporting).
   void update_telemetry();
 
@@ -147,6 +147,8 @@ class World final : public WorldServices {
   /// alone for one whose bodies all sleep.
   void step_sites(std::int64_t steps);
   void step_site(SurfaceSite& site, double h);
+  /// Puts a site to sleep whose awake bodies have stood still long enough (contact jitter).
+  void sleep_if_settled(SurfaceSite& site, double t_end_s);
   /// After a chunk: a member in flight touches down or crashes; a landed one refreshes its fix,
   /// or lifts off.
   void settle_contact(Vessel& v, SurfaceSite& site, SiteMember& m);

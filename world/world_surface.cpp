@@ -20,6 +20,18 @@ constexpr double kBuildBelowM = 300.0;
 constexpr double kEnterBelowM = 25.0;
 constexpr double kLeaveAboveM = 60.0;
 constexpr double kDropAboveM = 600.0;
+// Every touchdown ends: a vessel that has not come to rest this long after its first contact
+// (rocking on uneven feet, creeping down a slope, jittering in a contact Bullet cannot settle)
+// is judged as it stands: upright within kMaxStandingTiltRad and slower than kMaxCreepMps, it
+// has landed where it is; otherwise it has tipped over or is sliding: a crash.
+constexpr double kSettleWithinS = 30.0;
+constexpr double kMaxStandingTiltRad = 25.0 * kDegToRad;
+constexpr double kMaxCreepMps = 0.2;
+// Bullet sleeps an island only when all its bodies are still, and contact jitter (a box rocking
+// on its corners on the heightfield, and whatever stands on it) can keep one awake for ever. A
+// site whose awake bodies have all been landed, free of their own force and slower than
+// kMaxCreepMps for this long is put to sleep whole; anything that moves wakes it again.
+constexpr double kSleepAfterS = 10.0;
 
 Quat level_attitude_N(const mars::MarsFrames& frames, double mjd, double lon, double lat,
                       double heading) {
@@ -104,6 +116,12 @@ std::optional<std::string> World::site_of(const Vessel& v) const {
 
 std::size_t World::site_count() const {
   return sites_->all().size();
+}
+
+bool World::sites_at_rest() const {
+  for (const auto& site : sites_->all())
+    if (site->contact().any_awake()) return false;
+  return true;
 }
 
 void World::land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad) {
@@ -249,6 +267,9 @@ void World::step_sites(std::int64_t steps) {
         ++step_count_;
       }
       step_count_ = saved;
+      sleep_if_settled(*site, mission_time_s() + static_cast<double>(steps) * h);
+    } else {
+      site->settling_since_s = mission_time_s();
     }
     // What slept through the chunk rides the planet from where it lies.
     const Mat3 R_NP = frames_.R_NP(t_end);
@@ -256,6 +277,21 @@ void World::step_sites(std::int64_t steps) {
       if (m.body >= 0 && !m.moved) m.vessel->set_state(from_site(sc.state(m.body), sc, R_NP));
     }
   }
+}
+
+void World::sleep_if_settled(SurfaceSite& site, double t_end_s) {
+  SurfaceContact& sc = site.contact();
+  for (auto& [name, m] : site.members()) {
+    if (m.body < 0 || !sc.awake(m.body)) continue;
+    const Vessel& v = *m.vessel;
+    if (!v.landed() || v.under_thrust() || sc.state(m.body).v_L.norm() > kMaxCreepMps) {
+      site.settling_since_s = t_end_s;
+      return;
+    }
+  }
+  if (t_end_s - site.settling_since_s < kSleepAfterS) return;
+  for (auto& [name, m] : site.members())
+    if (m.body >= 0 && sc.awake(m.body)) sc.sleep(m.body);
 }
 
 void World::step_site(SurfaceSite& site, double h) {
@@ -319,6 +355,7 @@ void World::settle_contact(Vessel& v, SurfaceSite& site, SiteMember& m) {
   StepContext ctx{*this, options_.dt_s};
   if (!m.touched && (rep.feet_in_contact > 0 || rep.hull_in_contact)) {
     m.touched = true;
+    m.touched_t_s = mission_time_s();
     m.impact = v.telemetry();
     m.impact.v_vertical_mps = -rep.max_impact_speed_mps;
     v.on_ground_contact(ctx);
@@ -327,10 +364,13 @@ void World::settle_contact(Vessel& v, SurfaceSite& site, SiteMember& m) {
   // A hull on the ground is a crash for a body on legs; a box has nothing but its hull.
   const auto shape = v.contact_shape();
   const bool on_legs = shape && !shape->feet_B.empty();
-  const bool crashed =
-      (on_legs && rep.hull_touched) || rep.max_impact_speed_mps > v.crash_speed_mps();
+  bool crashed = (on_legs && rep.hull_touched) || rep.max_impact_speed_mps > v.crash_speed_mps();
   // A body that fell asleep is at rest, even one Bullet holds still on fewer than all its feet.
-  if (!crashed && !rep.resting && sc.awake(m.body)) return;
+  const bool at_rest = rep.resting || !sc.awake(m.body);
+  if (!crashed && !at_rest) {
+    if (mission_time_s() - m.touched_t_s < kSettleWithinS) return;
+    crashed = rep.tilt_rad > kMaxStandingTiltRad || v.telemetry().v_surface_H.norm() > kMaxCreepMps;
+  }
   v.set_group_level(ThrusterGroup::Hover, 0.0);
   v.set_group_level(ThrusterGroup::Main, 0.0);
   v.controls() = {};

@@ -86,13 +86,7 @@ TEST(ServerOlympus, TheBaseStaysWhereItIsThroughASolAtWarp) {
   EXPECT_TRUE(crashes.empty()) << ::testing::PrintToString(crashes);
 }
 
-// DISABLED: over TCP at high warp the habitat does not land from this orbit: it crashes 13.9 km
-// long whenever the world is advanced in 10 s coast chunks (the server's ticks at warp, `run
-// --until SECONDS`) and lands 0.07 m from its target in 1 s chunks (`run --until landed`); the
-// build before session 5 did the same. Starting the autopilot's turn to retrograde on time fixes
-// this orbit but moves 31 of 1000 Monte Carlo landings 50-130 km short, so it is not merged: the
-// knife edge is issue 16's ("the same landing out of the runner and the server"). Enable then.
-TEST(ServerOlympus, DISABLED_TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
+TEST(ServerOlympus, TheHabitatLandsBesideTheCargoLandersWithoutTouchingThem) {
   TestServer server(test_options(), source_path("scenarios/olympus-base.scn"));
   LineClient pilot(server.port());
   pilot.hello("pilot", {{"token", kAdminToken}});

@@ -6,13 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/world/flight_fixtures.hpp"
+#include "tests/world/shipped_scenario.hpp"
 #include "world/gnc/edl_autopilot.hpp"
 #include "world/mars/constants.hpp"
 #include "world/mars/terrain.hpp"
 #include "world/scenario/scenario_world.hpp"
 #include "world/vessels/drm1_lander.hpp"
 #include "world/vessels/registry.hpp"
-#include "tests/world/flight_fixtures.hpp"
 
 using namespace drm1;
 
@@ -20,7 +21,8 @@ namespace {
 
 std::unique_ptr<World> low_entry_world(std::optional<std::pair<double, double>> target_deg) {
   std::optional<LandingTarget> t;
-  if (target_deg) t = LandingTarget{"", target_deg->first * kDegToRad, target_deg->second * kDegToRad, true};
+  if (target_deg)
+    t = LandingTarget{"", target_deg->first * kDegToRad, target_deg->second * kDegToRad, true};
   return fixtures::lander_in_flight(16000.0, 1400.0, -6.0, t);
 }
 
@@ -43,11 +45,13 @@ TEST(EdlAutopilot, DescendsFromTheChutesToASoftTouchdownOnTarget) {
   // First flight finds where the lander is released; the second aims 400 m beyond it.
   auto probe = low_entry_world(std::nullopt);
   ASSERT_TRUE(probe->press_key("lander", {"u"}).accepted);
-  while (lander(*probe).aeroshell() != AeroshellState::Released && probe->mission_time_s() < 600) probe->advance(1.0);
+  while (lander(*probe).aeroshell() != AeroshellState::Released && probe->mission_time_s() < 600)
+    probe->advance(1.0);
   const mars::Geo rel = lander(*probe).telemetry().geo;
   ASSERT_LT(probe->mission_time_s(), 600.0);
 
-  const double tlon = rel.lon_rad * kRadToDeg + 400.0 / (mars::kReferenceRadiusM * std::cos(rel.lat_rad)) * kRadToDeg;
+  const double tlon = rel.lon_rad * kRadToDeg +
+                      400.0 / (mars::kReferenceRadiusM * std::cos(rel.lat_rad)) * kRadToDeg;
   auto w = low_entry_world(std::make_pair(tlon, rel.lat_rad * kRadToDeg));
   ASSERT_TRUE(w->press_key("lander", {"u"}).accepted);
   fly_down(*w);
@@ -59,9 +63,10 @@ TEST(EdlAutopilot, DescendsFromTheChutesToASoftTouchdownOnTarget) {
   EXPECT_LE(td.v_vertical_mps, 1.0);
   EXPECT_LE(td.v_horizontal_mps, 0.3);
   EXPECT_GT(l.tanks()[Drm1Lander::kLanderTank].mass_kg, 2000.0);
-  EXPECT_EQ(events_of(*w, "lander"),
-            (std::vector<std::string>{"backflip_start", "parachutes_deploy", "backplate_jettison",
-                                      "lander_release", "legs_deploy", "engines_ignite", "touchdown"}));
+  EXPECT_EQ(
+      events_of(*w, "lander"),
+      (std::vector<std::string>{"backflip_start", "parachutes_deploy", "backplate_jettison",
+                                "lander_release", "legs_deploy", "engines_ignite", "touchdown"}));
 }
 
 TEST(EdlAutopilot, LetsTheLanderGoWhenTheDriftBringsItAbreastOfTheTarget) {
@@ -71,7 +76,8 @@ TEST(EdlAutopilot, LetsTheLanderGoWhenTheDriftBringsItAbreastOfTheTarget) {
   // it is let go nearer the target than the offset, inside the release band.
   auto probe = low_entry_world(std::nullopt);
   ASSERT_TRUE(probe->press_key("lander", {"u"}).accepted);
-  while (lander(*probe).aeroshell() != AeroshellState::Released && probe->mission_time_s() < 600) probe->advance(0.1);
+  while (lander(*probe).aeroshell() != AeroshellState::Released && probe->mission_time_s() < 600)
+    probe->advance(0.1);
   ASSERT_LT(probe->mission_time_s(), 600.0);
   const Drm1Lander& p = lander(*probe);
   const mars::Geo rel = p.telemetry().geo;
@@ -85,7 +91,8 @@ TEST(EdlAutopilot, LetsTheLanderGoWhenTheDriftBringsItAbreastOfTheTarget) {
     const double tlon = rel.lon_rad + offset_m * along.y() / (R * std::cos(rel.lat_rad));
     auto w = low_entry_world(std::make_pair(tlon * kRadToDeg, tlat * kRadToDeg));
     ASSERT_TRUE(w->press_key("lander", {"u"}).accepted);
-    while (lander(*w).aeroshell() != AeroshellState::Released && w->mission_time_s() < 600) w->advance(0.1);
+    while (lander(*w).aeroshell() != AeroshellState::Released && w->mission_time_s() < 600)
+      w->advance(0.1);
     const Drm1Lander& l = lander(*w);
     ASSERT_TRUE(l.release_miss_m().has_value());
     if (offset_m > 0) {
@@ -100,7 +107,8 @@ TEST(EdlAutopilot, LetsTheLanderGoWhenTheDriftBringsItAbreastOfTheTarget) {
 TEST(EdlAutopilot, KeysRefuseWhatTheyCannotDo) {
   auto w = scenario::load_world(
       "BEGIN_ENVIRONMENT\n  Date MJD 54613.125\nEND_ENVIRONMENT\nBEGIN_SHIPS\n"
-      "c:DRM1_cargo\n  STATUS Orbiting Mars\n  ELEMENTS 3590000 0.001 18.5 0 0 0 54613.125\nEND\nEND_SHIPS\n",
+      "c:DRM1_cargo\n  STATUS Orbiting Mars\n  ELEMENTS 3590000 0.001 18.5 0 0 0 "
+      "54613.125\nEND\nEND_SHIPS\n",
       "t.scn");
   // No target: q has nothing to aim at; u in orbit needs q first.
   EXPECT_FALSE(w->press_key("c", {"q"}).accepted);
@@ -134,4 +142,57 @@ TEST(EdlAutopilot, KeysRefuseWhatTheyCannotDo) {
   EXPECT_TRUE(l.autopilot().engaged());
   ASSERT_TRUE(w->press_key("c", {"u"}).accepted);
   EXPECT_FALSE(l.autopilot().engaged());
+}
+
+namespace {
+
+std::unique_ptr<World> tutorial() {
+  return fixtures::shipped_scenario("deorbit-autopilot.scn");
+}
+
+}  // namespace
+
+// The flight computer knows its mass from its mass table and its gauges, not from the truth
+// vehicle: two landers that differ only in their dry mass (the Monte Carlo's mass dispersion)
+// navigate and commit to the same deorbit plan, bit for bit, until the first jets fire (the
+// turn to retrograde, whose rates and propellant already tell them apart), and the burn's
+// accelerometer then sees the difference.
+TEST(EdlAutopilot, TheFlightSoftwareCannotSeeTheTruthDryMass) {
+  auto a = tutorial(), b = tutorial();
+  auto& la = static_cast<Drm1Lander&>(*a->find_vessel("cargo_lander1"));
+  auto& lb = static_cast<Drm1Lander&>(*b->find_vessel("cargo_lander1"));
+  VehicleDispersion heavy;
+  heavy.mass_scale = 1.02;
+  lb.apply_dispersion(heavy);
+  ASSERT_GT(lb.mass_kg() - la.mass_kg(), 400.0);
+  for (World* w : {a.get(), b.get()})
+    for (const char* k : {"q", "u"}) ASSERT_TRUE(w->press_key("cargo_lander1", {k}).accepted);
+  int compared = 0;
+  while (la.nav_mode() == NavMode::None && a->mission_time_s() < 20000.0) {
+    a->advance(1.0);
+    b->advance(1.0);
+    if (la.nav_mode() != NavMode::None) break;  // the jets fired within this second
+    const NavState &na = la.autopilot().nav(), &nb = lb.autopilot().nav();
+    ASSERT_EQ(na.mass_kg, nb.mass_kg) << "at " << a->mission_time_s() << " s";
+    ASSERT_EQ(na.r_N, nb.r_N) << "at " << a->mission_time_s() << " s";
+    ASSERT_EQ(la.autopilot().deorbit_program().status().burn_time_s,
+              lb.autopilot().deorbit_program().status().burn_time_s);
+    ASSERT_EQ(la.autopilot().deorbit_program().status().burn_dv_mps,
+              lb.autopilot().deorbit_program().status().burn_dv_mps);
+    ++compared;
+  }
+  ASSERT_EQ(lb.nav_mode(), NavMode::Retrograde) << "both turn on the same step";
+  EXPECT_GT(compared, 4000);
+  // Under thrust the heavier lander accelerates less, and its accelerometer says so.
+  while (la.autopilot().phase() != EdlAutopilot::Phase::DeorbitBurn &&
+         a->mission_time_s() < 20000.0) {
+    a->advance(1.0);
+    b->advance(1.0);
+  }
+  a->advance(10.0);
+  b->advance(10.0);
+  const double acc_a = la.autopilot().nav().accel_nongrav_B.norm();
+  const double acc_b = lb.autopilot().nav().accel_nongrav_B.norm();
+  EXPECT_NEAR(acc_a / acc_b, lb.mass_kg() / la.mass_kg(), 1e-4);
+  EXPECT_GT(acc_a / acc_b, 1.004);
 }

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/world/shipped_scenario.hpp"
 #include "world/gnc/edl_autopilot.hpp"
 #include "world/gnc/hud.hpp"
 #include "world/scenario/scenario_world.hpp"
@@ -15,10 +16,7 @@ using namespace drm1;
 namespace {
 
 std::unique_ptr<World> tutorial() {
-  std::ifstream in(std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn");
-  std::stringstream s;
-  s << in.rdbuf();
-  return scenario::load_world(s.str(), "tutorial");
+  return fixtures::shipped_scenario("deorbit-autopilot.scn");
 }
 
 double value(const HudPanel& p, const std::string& key) {
@@ -65,10 +63,11 @@ TEST(Hud, ApproachAndDescentPagesInFlight) {
   ASSERT_TRUE(w->press_key("cargo_lander1", {"e"}).accepted);
   HudPanel p = lander_hud(l, *w)[0];
   EXPECT_EQ(p.page, "entry");
-  for (const char* k : {"glide_km", "time_to_chute_s", "chute_lon_deg", "chute_lat_deg", "chute_offset_m",
-                        "target_lon_deg", "target_lat_deg", "crossrange_m", "downrange_m", "chute_agl_m",
-                        "max_g", "time_to_max_g_s", "aoa_deg", "com_offset_m", "lift_to_drag", "lon_deg",
-                        "lat_deg", "v_east_mps", "v_north_mps"})
+  for (const char* k :
+       {"glide_km", "time_to_chute_s", "chute_lon_deg", "chute_lat_deg", "chute_offset_m",
+        "target_lon_deg", "target_lat_deg", "crossrange_m", "downrange_m", "chute_agl_m", "max_g",
+        "time_to_max_g_s", "aoa_deg", "com_offset_m", "lift_to_drag", "lon_deg", "lat_deg",
+        "v_east_mps", "v_north_mps"})
     EXPECT_NE(p.find(k), nullptr) << k;
   EXPECT_EQ(p.find("target_name")->text, "Isidis Highlands DRM1 base");
   EXPECT_NEAR(value(p, "target_lon_deg"), 85.891, 1e-9);
@@ -81,8 +80,9 @@ TEST(Hud, ApproachAndDescentPagesInFlight) {
   w->advance(10.0);
   p = lander_hud(l, *w)[0];
   EXPECT_EQ(p.page, "descent");
-  for (const char* k : {"range_m", "target_heading_deg", "ship_heading_deg", "v_descent_mps", "set_descent_rate_mps",
-                        "ignition_alt_m", "dist_east_m", "dist_north_m", "v_east_mps", "v_north_mps"})
+  for (const char* k : {"range_m", "target_heading_deg", "ship_heading_deg", "v_descent_mps",
+                        "set_descent_rate_mps", "ignition_alt_m", "dist_east_m", "dist_north_m",
+                        "v_east_mps", "v_north_mps"})
     EXPECT_NE(p.find(k), nullptr) << k;
   EXPECT_LT(value(p, "range_m"), 2000.0);
   EXPECT_GT(value(p, "v_descent_mps"), 5.0);

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/world/shipped_scenario.hpp"
 #include "world/mars/constants.hpp"
 #include "world/physics/orbit.hpp"
 #include "world/scenario/scenario_world.hpp"
@@ -15,10 +16,7 @@ using namespace drm1;
 namespace {
 
 std::unique_ptr<World> olympus_base() {
-  std::ifstream in(std::string(DRM1_SOURCE_DIR) + "/scenarios/olympus-base.scn");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return scenario::load_world(s.str(), "olympus-base.scn");
+  return fixtures::shipped_scenario("olympus-base.scn");
 }
 
 struct ManualLander {

@@ -7,6 +7,7 @@
 #include "tests/world/box_vessel.hpp"
 #include "world/mars/constants.hpp"
 #include "world/mars/terrain.hpp"
+#include "world/physics/effector.hpp"
 #include "world/scenario/scenario_world.hpp"
 
 using namespace drm1;
@@ -100,7 +101,7 @@ TEST(SurfaceSites, BoxesRestOnTheGroundAndStack) {
   BoxVessel& lone = drop_box(*w, "lone", kLon + far, kLat, g_far + 2.5);
   run_until_landed(*w, {&b, &lone});
   // The bottom box of a stack on the heightfield rocks by a degree a second on its corners (a
-  // known limit of box-on-terrain contact), so it is not declared at rest; where it is holds.
+  // known limit of box-on-terrain contact), so Bullet never declares it at rest.
   EXPECT_FALSE(a.crashed());
   ASSERT_EQ(b.status(), FlightStatus::Landed);
   ASSERT_EQ(lone.status(), FlightStatus::Landed);
@@ -114,6 +115,50 @@ TEST(SurfaceSites, BoxesRestOnTheGroundAndStack) {
   EXPECT_NEAR(lone.telemetry().agl_m, 0.5, 0.06);
   EXPECT_NEAR(alt(b) - alt(a), 1.0, 0.08);
   EXPECT_LT((fixed_position(*w, b) - fixed_position(*w, a)).norm(), 1.1);
+
+  // Every touchdown ends: upright and barely moving 30 s after its first contact, the rocking
+  // box is judged landed where it stands, and 10 s of nothing but jitter later the site sleeps.
+  EXPECT_FALSE(w->sites_at_rest());
+  w->advance(40.0);
+  EXPECT_EQ(a.status(), FlightStatus::Landed);
+  EXPECT_TRUE(w->sites_at_rest());
+  EXPECT_NEAR(alt(b) - alt(a), 1.0, 0.08);
+}
+
+namespace {
+
+/// A steady push along a planet-fixed direction, as a rope or a shove would give.
+class Shove final : public Effector {
+ public:
+  Shove(const World& w, Vec3 force_P) : world_(w), force_P_(force_P) {}
+  std::string_view name() const override { return "shove"; }
+  void accumulate(const EffectorContext& ctx, const RigidState& s, Wrench& wr) const override {
+    wr.force_B += s.q_NB.conjugate() * (world_.frames().R_NP(ctx.mjd) * force_P_);
+  }
+
+ private:
+  const World& world_;
+  Vec3 force_P_;
+};
+
+}  // namespace
+
+TEST(SurfaceSites, ABoxThatKeepsSlidingIsACrashWithinTheBound) {
+  auto w = landed_lander();
+  const double east = 40.0 / (mars::kReferenceRadiusM * std::cos(kLat));
+  BoxVessel& box =
+      drop_box(*w, "box", kLon + east, kLat, mars::terrain_elevation_m(kLon + east, kLat) + 1.0);
+  // Sideways, north, a little more than the ground's friction (0.8) holds: it slides on.
+  const Vec3 north_P = mars::R_PH(kLon + east, kLat).col(0);
+  box.effectors().push_back(std::make_unique<Shove>(*w, 0.85 * 500.0 * 3.71 * north_P));
+  const double t0 = w->mission_time_s();
+  const Vec3 start_P = fixed_position(*w, box);
+  while (!box.landed() && !box.crashed() && w->mission_time_s() < t0 + 120.0) w->advance(1.0);
+  EXPECT_TRUE(box.crashed());
+  EXPECT_LT(w->mission_time_s() - t0, 35.0) << "not judged within the bound";
+  EXPECT_GT(w->mission_time_s() - t0, 29.0) << "a sliding box is not at rest";
+  EXPECT_GT((fixed_position(*w, box) - start_P).dot(north_P), 5.0) << "it did not slide north";
+  EXPECT_LT(box.telemetry().agl_m, 1.0) << "it slid on the ground, not off it";
 }
 
 TEST(SurfaceSites, TheDeckLoadRidesWithAPushedLander) {

@@ -306,6 +306,18 @@ void DeorbitProgram::solve(const NavState& nav, const mars::MarsFrames& frames, 
   status_.orbits_ahead = static_cast<int>(std::floor((best_t - nav.t_s) / period));
 }
 
+// Mission times are step counts times dt: a re-plan due on a step must not slip to the next
+// call by a rounding error, or it would fall where the world's chunks happen to end.
+constexpr double kTimeEpsilonS = 1e-6;
+
+double DeorbitProgram::next_replan_s() const {
+  if (!status_.active) return std::numeric_limits<double>::infinity();
+  if (replan_manual_) return -std::numeric_limits<double>::infinity();
+  if (status_.solved && next_replan_s_ >= status_.burn_time_s - cfg_.min_lead_s)
+    return std::numeric_limits<double>::infinity();
+  return next_replan_s_;
+}
+
 DeorbitStatus DeorbitProgram::update(const NavState& nav, const mars::MarsFrames& frames) {
   if (!status_.active) return status_;
   // Distance along the orbit since activation: the angle swept in the orbit plane, on the sphere.
@@ -320,7 +332,7 @@ DeorbitStatus DeorbitProgram::update(const NavState& nav, const mars::MarsFrames
     manual_estimate(nav, frames);
     solve(nav, frames, false);
     next_replan_s_ = nav.t_s + cfg_.replan_period_s;
-  } else if (nav.t_s >= next_replan_s_ &&
+  } else if (nav.t_s >= next_replan_s_ - kTimeEpsilonS &&
              (!status_.solved || nav.t_s < status_.burn_time_s - cfg_.min_lead_s)) {
     // Refresh the plan from the latest state, or search again if there was none.
     solve(nav, frames, !status_.solved);

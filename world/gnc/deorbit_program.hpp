@@ -87,6 +87,9 @@ class DeorbitProgram {
     return status_.active && status_.solved && t_s >= status_.burn_time_s;
   }
   double burn_time_s() const { return status_.burn_time_s; }
+  /// The mission time at which update() next refreshes the plan; +infinity once the plan is
+  /// committed (min_lead_s before the burn) or the program is off. The world coasts no further.
+  double next_replan_s() const;
   double distance_to_go_m() const { return status_.distance_to_go_m; }
   const DeorbitStatus& status() const { return status_; }
   const GroundTarget& target() const { return target_; }

@@ -34,15 +34,13 @@ std::string_view EdlAutopilot::phase_name(Phase p) {
 
 namespace {
 
-// The deorbit is planned for a lift-up entry: guidance shortens by banking and stretches only by
-// lowering the angle of attack, so a steep entry in dense air can fall short (Monte Carlo: the
-// cargo lander's run 376; six in 200 of the habitat lander's). Planning on 30 deg of bank leaves
-// lift to stretch with (the habitat's far-short runs fell to one in 200), but the cargo lander's
-// 1000 runs got worse (4 crashed) and the tutorial's canopies moved to 10.9 km: measured in the
-// README, not adopted.
+// The deorbit is planned on 35 deg of bank, so that guidance has lift in reserve to stretch a
+// steep entry in dense air as well as bank to shorten a shallow one. Planned lift-up, about 3 %
+// of the Monte Carlo's landings (entries 0.16-0.22 deg steep) fell 10-130 km short once the turn
+// to retrograde started on time; 15 and 25 deg still left some short (README, Monte Carlo).
 DeorbitConfig deorbit_config() {
   DeorbitConfig c;
-  c.planning_bank_rad = 0.0;
+  c.planning_bank_rad = 35.0 * kDegToRad;
   return c;
 }
 
@@ -81,7 +79,7 @@ KeyResult EdlAutopilot::adjust_descent_rate(double delta_mps) {
 
 NavState EdlAutopilot::navigate(StepContext& ctx) const {
   // The navigation state: the lander's inertial platform and radar altimeter, which we take to
-  // be perfect; the flight software never sees the truth atmosphere or aerodynamics.
+  // be perfect; the flight software never sees the truth atmosphere, aerodynamics or mass.
   NavState n;
   const RigidState& s = lander_.state();
   const Telemetry& t = lander_.telemetry();
@@ -94,7 +92,7 @@ NavState EdlAutopilot::navigate(StepContext& ctx) const {
   n.geo = t.geo;
   n.agl_m = t.agl_m;
   n.v_surface_H = t.v_surface_H;
-  n.mass_kg = lander_.mass_kg();
+  n.mass_kg = lander_.flight_computer_mass_properties().mass_kg;
   n.accel_nongrav_B = s.q_NB.conjugate() * t.accel_nongrav_N;
   return n;
 }
@@ -187,14 +185,22 @@ KeyResult EdlAutopilot::toggle_programme(int n, StepContext&) {
   return KeyResult::ok(msg);
 }
 
-double EdlAutopilot::max_coast_step_s() const {
-  if (!deorbit_.active()) return 10.0;
-  if (deorbit_.status().solved) {
-    // Close in on the burn so that it starts on its second, not a coast chunk late.
-    const double to_go = deorbit_.burn_time_s() - nav_.t_s;
-    return std::clamp(to_go / 4.0, 0.02, 10.0);
+double EdlAutopilot::max_coast_step_s(double now_s) const {
+  double limit = kMaxCoastChunkS;
+  if (!deorbit_.active()) return limit;
+  const double replan = deorbit_.next_replan_s();
+  if (replan > now_s + 1e-6) limit = std::min(limit, replan - now_s);
+  if (!deorbit_.status().solved) return limit;
+  // The turn and the burn are conditions on the state, not times: close in on their predicted
+  // moments (from the last navigation) in halving coasts, so that the step that first meets each
+  // is stepped to, not coasted past.
+  const double to_burn = deorbit_.burn_time_s() - now_s;
+  limit = std::min(limit, to_burn / 2.0);
+  if (engaged_ && phase_ == Phase::AwaitBurn) {
+    const double turn_lead_s = edl::kRetrogradeTurnDistanceM / std::max(nav_.v_N.norm(), 1.0);
+    limit = std::min(limit, (to_burn - turn_lead_s) / 2.0);
   }
-  return 10.0;
+  return limit;
 }
 
 void EdlAutopilot::on_contact() {

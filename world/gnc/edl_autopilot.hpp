@@ -54,7 +54,8 @@ class EdlAutopilot {
   void on_touchdown();
   /// First contact of a foot: the descent is over, the engines stay off.
   void on_contact();
-  double max_coast_step_s() const;
+  /// Until its next decision from `now_s`: a re-plan, the turn to retrograde, the burn.
+  double max_coast_step_s(double now_s) const;
 
   bool engaged() const { return engaged_; }
   Phase phase() const { return phase_; }

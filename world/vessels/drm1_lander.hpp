@@ -43,7 +43,7 @@ class Drm1Lander : public Vessel, public Dispersible {
   void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx) override;
   void on_ground_contact(StepContext& ctx) override;
   std::optional<ContactBodyShape> contact_shape() const override;
-  double max_coast_step_s() const override;
+  double max_coast_step_s(double now_s) const override;
 
   // ---- EDL hardware ------------------------------------------------------------------------
   /// Centre-of-mass shift along the heat shield (m): it sets the aerodynamic trim angle.
@@ -90,6 +90,10 @@ class Drm1Lander : public Vessel, public Dispersible {
   /// Which HUD the lander shows: 'q' deorbit, 'e' entry/descent, 0 none.
   char hud_page() const { return hud_page_; }
   void set_hud_page(char page) { hud_page_ = page; }
+  /// What the flight computer believes the lander and what it carries weigh, and how they are
+  /// spread: its mass table (each part's budget; it cannot weigh them), the propellant it gauges,
+  /// and its children as loaded. Never the truth parts a Monte Carlo disperses.
+  MassProperties flight_computer_mass_properties() const;
   /// Target as the flight software sees it: coordinates and the ground elevation there.
   std::optional<GroundTarget> ground_target(const WorldServices& world) const;
 
@@ -175,6 +179,8 @@ class Drm1Lander : public Vessel, public Dispersible {
   std::optional<mars::Geo> release_geo_;
   std::optional<TouchdownRecord> touchdown_;
   VehicleDispersion dispersion_;
+  /// The parts' budgets as built, by part name, kept when a dispersion changes the truth parts.
+  std::vector<std::pair<std::string, double>> mass_table_kg_;
 };
 
 class Drm1CargoLander final : public Drm1Lander {

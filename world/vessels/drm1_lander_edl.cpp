@@ -132,7 +132,9 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
   return f;
 }
 
-double Drm1Lander::max_coast_step_s() const { return autopilot_->max_coast_step_s(); }
+double Drm1Lander::max_coast_step_s(double now_s) const {
+  return autopilot_->max_coast_step_s(now_s);
+}
 
 void Drm1Lander::pre_step(StepContext& ctx) {
   now_s_ = ctx.world.mission_time_s();
@@ -147,7 +149,7 @@ void Drm1Lander::control_attitude(StepContext& ctx) {
     controls() = {};
     return;
   }
-  const MassProperties mp = mass_properties();
+  const MassProperties mp = flight_computer_mass_properties();
   NavInput in;
   in.q_NB = state_.q_NB;
   in.w_B = state_.w_B;
@@ -408,8 +410,19 @@ KeyResult Drm1Lander::arrow(int direction, bool horizontal, StepContext& ctx) {
   return KeyResult::refused("no arrow function");
 }
 
+MassProperties Drm1Lander::flight_computer_mass_properties() const {
+  if (mass_table_kg_.empty()) return mass_properties();
+  std::vector<MassPart> table = parts();
+  for (MassPart& p : table)
+    for (const auto& [name, kg] : mass_table_kg_)
+      if (name == p.name) p.mass_kg = kg;
+  return with_children(drm1::mass_properties(table, tanks()));
+}
+
 void Drm1Lander::apply_dispersion(const VehicleDispersion& d) {
   dispersion_ = d;
+  if (mass_table_kg_.empty())
+    for (const MassPart& p : parts()) mass_table_kg_.emplace_back(p.name, p.mass_kg);
   for (auto& p : parts()) p.mass_kg *= d.mass_scale;
   for (auto& t : thrusters()) {
     t.thrust_scale = d.thrust_scale;

@@ -8,6 +8,7 @@
 #include "world/gnc/hud.hpp"
 #include "world/mars/constants.hpp"
 #include "world/physics/effector.hpp"
+#include "world/world.hpp"
 
 namespace drm1 {
 
@@ -55,6 +56,10 @@ void Vessel::post_step(StepContext&) {}
 void Vessel::dock_event(int, Vessel*) {}
 void Vessel::attachment_event(int, Vessel*) {}
 void Vessel::populate(World&) {}
+
+double Vessel::max_coast_step_s(double) const {
+  return kMaxCoastChunkS;
+}
 void Vessel::on_touchdown(bool, const Telemetry&, StepContext&) {}
 void Vessel::on_ground_contact(StepContext&) {}
 AeroForces Vessel::aerodynamics(const AeroInput&) const { return {}; }
@@ -94,7 +99,10 @@ MassProperties Vessel::own_mass_properties() const {
 }
 
 MassProperties Vessel::mass_properties() const {
-  MassProperties own = own_mass_properties();
+  return with_children(own_mass_properties());
+}
+
+MassProperties Vessel::with_children(const MassProperties& own) const {
   if (children_.empty()) return own;
   std::vector<PlacedMass> placed{{own, RelativePose{}}};
   for (const Child& c : children_) placed.push_back({c.vessel->mass_properties(), pose_of(c)});

@@ -21,6 +21,9 @@
 
 namespace drm1 {
 
+/// Longest coast chunk the world takes; shorter when a vessel's max_coast_step_s asks.
+inline constexpr double kMaxCoastChunkS = 10.0;
+
 namespace mars {
 class AtmosphereModel;
 }
@@ -161,8 +164,9 @@ class Vessel {
   virtual double contact_height_m() const { return 2.0; }
   /// Touchdown speed (m/s, relative to the ground) above which a landing is a crash.
   virtual double crash_speed_mps() const { return 5.0; }
-  /// Longest step the vessel's own logic tolerates while coasting.
-  virtual double max_coast_step_s() const { return 10.0; }
+  /// Longest coast the vessel's own logic tolerates from mission time `now_s`: its next
+  /// decision, so that each decision falls on the same step however the world is advanced.
+  virtual double max_coast_step_s(double now_s) const;
 
   // ---- how the class describes itself to server, renderer and scenario loader ------------
   // (world/vessels/description.hpp): they never name a concrete class.
@@ -230,6 +234,8 @@ class Vessel {
   MassProperties own_mass_properties() const;
   /// Own parts plus every vessel attached or docked below it: what the vessel weighs and flies as.
   MassProperties mass_properties() const;
+  /// `own` combined with every vessel held below this one, where each sits now.
+  MassProperties with_children(const MassProperties& own) const;
   double mass_kg() const { return mass_properties().mass_kg; }
   double propellant_kg() const;
   /// Sets every thruster of a group to `level` (clamped to 0..1).
