@@ -1,6 +1,7 @@
 // drm1-server: one program, subcommands. `run` steps a scenario headless and reports.
 #include <cctype>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,11 +11,12 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
+#include "server/log.hpp"
 #include "server/montecarlo.hpp"
 #include "server/runner.hpp"
-#include "server/log.hpp"
 #include "server/serve.hpp"
 #include "world/scenario/scenario_text.hpp"
 
@@ -33,13 +35,16 @@ constexpr const char* kUsage =
     "  montecarlo --scenario FILE --vessel NAME --runs N [--seed S] [--threads T]\n"
     "      --report FILE.json [--plot FILE.png] [--disperse LIST] [--first-run K]\n"
     "                                         N dispersed landings in parallel\n"
+    "  montecarlo-merge --report FILE.json [--plot FILE.png] [--runs N [--first-run K]]\n"
+    "      SHARD.json...                      join shards' reports into the whole run's\n"
     "  help                                   this text\n";
 
 // Parses a subcommand's options; on a mistake says what and shows the usage.
 bool parse_options(const std::vector<std::string>& args, const po::options_description& desc,
-                   po::variables_map& vm, const char* command) {
+                   po::variables_map& vm, const char* command,
+                   const po::positional_options_description& positional = {}) {
   try {
-    po::store(po::command_line_parser(args).options(desc).run(), vm);
+    po::store(po::command_line_parser(args).options(desc).positional(positional).run(), vm);
     po::notify(vm);
     return true;
   } catch (const po::error& e) {
@@ -67,7 +72,8 @@ int run_command(const std::vector<std::string>& args) {
     char* end = nullptr;
     const double t = std::strtod(until.c_str(), &end);
     if (end != until.c_str() + until.size() || !(t >= 0) || t > 1e9) {
-      std::cerr << "drm1-server run: --until expects seconds >= 0 or 'landed', got '" << until << "'\n";
+      std::cerr << "drm1-server run: --until expects seconds >= 0 or 'landed', got '" << until
+                << "'\n";
       return 2;
     }
     opts.until_s = t;
@@ -106,6 +112,14 @@ int run_command(const std::vector<std::string>& args) {
   }
 }
 
+// One line for the terminal; wall_time_s is a merge's sum of the shards' wall times.
+void print_montecarlo_summary(const nlohmann::json& report) {
+  std::cout << "runs " << report["runs"] << ", landed " << report["landed"] << ", crashed "
+            << report["crashed"] << ", touchdown miss p99 " << report["touchdown_miss_m"]["p99"]
+            << " m, release miss p99 " << report["release_miss_m"]["p99"] << " m, "
+            << report["wall_time_s"] << " s wall\n";
+}
+
 int montecarlo_command(const std::vector<std::string>& args) {
   po::options_description desc("drm1-server montecarlo");
   drm1::server::MonteCarloOptions opts;
@@ -114,17 +128,20 @@ int montecarlo_command(const std::vector<std::string>& args) {
       "vessel", po::value(&opts.vessel)->required(), "the lander to fly")(
       "runs", po::value(&opts.runs)->required(), "number of dispersed runs")(
       "seed", po::value(&opts.seed)->default_value(1), "master seed")(
-      "first-run", po::value(&opts.first_run)->default_value(0), "number of the first run (to fly run K again: --first-run K --runs 1)")(
+      "first-run", po::value(&opts.first_run)->default_value(0),
+      "number of the first run (to fly run K again: --first-run K --runs 1)")(
       "threads", po::value(&opts.threads)->default_value(0), "worker threads (0: all cores)")(
       "report", po::value(&report_path)->required(), "JSON report file")(
       "plot", po::value(&plot_path), "PNG plot of the touchdown points")(
       "disperse", po::value(&disperse),
-      "comma-separated dispersions to apply (density,wind,lift,drag,chute,mass,fpa,thrust,isp, or none); default all");
+      "comma-separated dispersions to apply (density,wind,lift,drag,chute,mass,fpa,thrust,isp, or "
+      "none); default all");
   po::variables_map vm;
   if (!parse_options(args, desc, vm, "montecarlo")) return 2;
-  if (opts.runs < 1 || opts.runs > 1000000 || opts.threads < 0 || opts.threads > 1024 || opts.first_run < 0 ||
-      opts.first_run > 1000000000) {
-    std::cerr << "drm1-server montecarlo: --runs must be 1..1000000, --threads 0..1024 and --first-run 0..1e9\n";
+  if (opts.runs < 1 || opts.runs > 1000000 || opts.threads < 0 || opts.threads > 1024 ||
+      opts.first_run < 0 || opts.first_run > 1000000000) {
+    std::cerr << "drm1-server montecarlo: --runs must be 1..1000000, --threads 0..1024 and "
+                 "--first-run 0..1e9\n";
     return 2;
   }
   if (vm.count("disperse")) {
@@ -140,7 +157,8 @@ int montecarlo_command(const std::vector<std::string>& args) {
     if (!tty) return;
     const int width = 40;
     const int filled = width * done / total;
-    std::fprintf(stderr, "\r[%s%s] %d/%d", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+    std::fprintf(stderr, "\r[%s%s] %d/%d",
+                 std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total);
     if (done == total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
@@ -150,10 +168,7 @@ int montecarlo_command(const std::vector<std::string>& args) {
     const nlohmann::json report = drm1::server::montecarlo_report(opts, result);
     drm1::server::write_text_file_atomic(report_path, report.dump(2) + "\n");
     if (!plot_path.empty()) drm1::server::write_touchdown_plot(result, plot_path);
-    std::cout << "runs " << report["runs"] << ", landed " << report["landed"] << ", crashed "
-              << report["crashed"] << ", touchdown miss p99 " << report["touchdown_miss_m"]["p99"]
-              << " m, release miss p99 " << report["release_miss_m"]["p99"] << " m, "
-              << report["wall_time_s"] << " s wall\n";
+    print_montecarlo_summary(report);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "drm1-server montecarlo: " << e.what() << "\n";
@@ -161,6 +176,70 @@ int montecarlo_command(const std::vector<std::string>& args) {
   }
 }
 
+int montecarlo_merge_command(const std::vector<std::string>& args) {
+  po::options_description desc("drm1-server montecarlo-merge");
+  std::string report_path, plot_path;
+  std::vector<std::string> shard_paths;
+  int runs = 0, first_run = 0;
+  desc.add_options()("report", po::value(&report_path)->required(), "the merged JSON report")(
+      "plot", po::value(&plot_path), "PNG plot of all the touchdown points")(
+      "runs", po::value(&runs),
+      "the whole Monte Carlo's --runs: refuse unless the shards hold exactly its runs "
+      "(a shard missing at an end leaves no gap to see)")(
+      "first-run", po::value(&first_run)->default_value(0),
+      "the whole Monte Carlo's first run, with --runs")(
+      "shard", po::value(&shard_paths), "a shard's report (the arguments without an option name)");
+  po::positional_options_description positional;
+  positional.add("shard", -1);
+  po::variables_map vm;
+  if (!parse_options(args, desc, vm, "montecarlo-merge", positional)) return 2;
+  if (shard_paths.empty()) {
+    std::cerr << "drm1-server montecarlo-merge: no shard reports given\n" << desc;
+    return 2;
+  }
+  if ((vm.count("runs") && (runs < 1 || runs > 1000000)) || first_run < 0 ||
+      first_run > 1000000000) {
+    std::cerr << "drm1-server montecarlo-merge: --runs must be 1..1000000 and --first-run 0..1e9\n";
+    return 2;
+  }
+  if (!vm.count("runs") && !vm["first-run"].defaulted()) {
+    std::cerr << "drm1-server montecarlo-merge: --first-run says where --runs starts: give both\n";
+    return 2;
+  }
+  std::vector<drm1::server::MonteCarloShard> shards;
+  for (const auto& path : shard_paths) {
+    if (std::filesystem::is_directory(path)) {
+      std::cerr << "drm1-server montecarlo-merge: " << path << " is a folder, not a report\n";
+      return 1;
+    }
+    try {
+      shards.push_back(drm1::server::read_montecarlo_report(
+          nlohmann::json::parse(drm1::server::read_text_file(path))));
+    } catch (const nlohmann::json::parse_error& e) {
+      // nlohmann's text after its "[json.exception.parse_error.101] " tag says where and what.
+      const std::string what = e.what();
+      std::cerr << "drm1-server montecarlo-merge: " << path
+                << " is not JSON: " << what.substr(what.find(']') + 2) << "\n";
+      return 1;
+    } catch (const std::exception& e) {
+      std::cerr << "drm1-server montecarlo-merge: " << path << ": " << e.what() << "\n";
+      return 1;
+    }
+  }
+  try {
+    const auto merged = drm1::server::merge_montecarlo_shards(
+        shards, shard_paths, vm.count("runs") ? std::optional<int>(runs) : std::nullopt, first_run);
+    const nlohmann::json report = drm1::server::montecarlo_report(merged.options, merged.result);
+    drm1::server::write_text_file_atomic(report_path, report.dump(2) + "\n");
+    if (!plot_path.empty()) drm1::server::write_touchdown_plot(merged.result, plot_path);
+    std::cout << "merged " << shards.size() << " shards: ";
+    print_montecarlo_summary(report);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "drm1-server montecarlo-merge: " << e.what() << "\n";
+    return 1;
+  }
+}
 
 int serve_command(const std::vector<std::string>& args) {
   drm1::server::ServeOptions o;
@@ -169,22 +248,29 @@ int serve_command(const std::vector<std::string>& args) {
   int port = so.port;
   po::options_description desc("drm1-server serve");
   desc.add_options()("help", "this text")(
-      "scenario", po::value(&o.scenario_path)->default_value(o.scenario_path), "scenario of the default mission")(
-      "mission", po::value(&o.mission_name)->default_value(o.mission_name), "name of the default mission")(
-      "host", po::value(&so.host)->default_value(so.host), "address to listen on (loopback unless told otherwise)")(
+      "scenario", po::value(&o.scenario_path)->default_value(o.scenario_path),
+      "scenario of the default mission")(
+      "mission", po::value(&o.mission_name)->default_value(o.mission_name),
+      "name of the default mission")("host", po::value(&so.host)->default_value(so.host),
+                                     "address to listen on (loopback unless told otherwise)")(
       "port", po::value(&port)->default_value(port), "TCP port (0: any free port)")(
       "port-file", po::value(&o.port_file), "write the bound port to this file")(
-      "tick-hz", po::value(&so.mission.tick_hz)->default_value(so.mission.tick_hz), "ticks per wall second")(
-      "admin-token-file", po::value(&token_file), "file holding the admin token")(
-      "state-dir", po::value(&state_dir)->default_value(state_dir), "saves live here ('' for none)")(
-      "resume", po::bool_switch(&o.resume), "continue from the newest save in the state directory")(
-      "autosave", po::value(&so.mission.autosave_period_s)->default_value(so.mission.autosave_period_s),
+      "tick-hz", po::value(&so.mission.tick_hz)->default_value(so.mission.tick_hz),
+      "ticks per wall second")("admin-token-file", po::value(&token_file),
+                               "file holding the admin token")(
+      "state-dir", po::value(&state_dir)->default_value(state_dir),
+      "saves live here ('' for none)")("resume", po::bool_switch(&o.resume),
+                                       "continue from the newest save in the state directory")(
+      "autosave",
+      po::value(&so.mission.autosave_period_s)->default_value(so.mission.autosave_period_s),
       "wall seconds between autosaves (0: only on shutdown)")(
-      "max-clients", po::value(&so.max_clients)->default_value(so.max_clients), "connections at most")(
-      "warp-vote", po::bool_switch(&so.warp_vote), "pilots may set warp when every connected pilot asks")(
+      "max-clients", po::value(&so.max_clients)->default_value(so.max_clients),
+      "connections at most")("warp-vote", po::bool_switch(&so.warp_vote),
+                             "pilots may set warp when every connected pilot asks")(
       "claim-grace", po::value(&so.claim_grace_s)->default_value(so.claim_grace_s),
       "seconds a disconnected owner keeps its claims")(
-      "stall-timeout", po::value(&so.limits.stall_timeout_s)->default_value(so.limits.stall_timeout_s),
+      "stall-timeout",
+      po::value(&so.limits.stall_timeout_s)->default_value(so.limits.stall_timeout_s),
       "seconds a client may leave data unread before it is disconnected")(
       "rate-limit", po::value(&so.limits.rate_per_s)->default_value(so.limits.rate_per_s),
       "messages a second a client may send")(
@@ -201,10 +287,11 @@ int serve_command(const std::vector<std::string>& args) {
     return 2;
   }
   drm1::server::set_log_level(level);
-  if (port < 0 || port > 65535 || !(so.mission.tick_hz >= 1 && so.mission.tick_hz <= 1000) || so.max_clients < 1 ||
-      !(so.claim_grace_s >= 0) || !(so.limits.stall_timeout_s > 0) || !(so.limits.rate_per_s > 0) ||
-      !(so.mission.autosave_period_s >= 0)) {
-    std::cerr << "drm1-server serve: --port 0..65535, --tick-hz 1..1000, --max-clients >= 1, positive limits\n";
+  if (port < 0 || port > 65535 || !(so.mission.tick_hz >= 1 && so.mission.tick_hz <= 1000) ||
+      so.max_clients < 1 || !(so.claim_grace_s >= 0) || !(so.limits.stall_timeout_s > 0) ||
+      !(so.limits.rate_per_s > 0) || !(so.mission.autosave_period_s >= 0)) {
+    std::cerr << "drm1-server serve: --port 0..65535, --tick-hz 1..1000, --max-clients >= 1, "
+                 "positive limits\n";
     return 2;
   }
   so.port = static_cast<unsigned short>(port);
@@ -217,7 +304,8 @@ int serve_command(const std::vector<std::string>& args) {
       std::cerr << "drm1-server serve: " << e.what() << "\n";
       return 1;
     }
-    while (!so.admin_token.empty() && std::isspace(static_cast<unsigned char>(so.admin_token.back())))
+    while (!so.admin_token.empty() &&
+           std::isspace(static_cast<unsigned char>(so.admin_token.back())))
       so.admin_token.pop_back();
     if (so.admin_token.empty()) {
       std::cerr << "drm1-server serve: the admin token file '" << token_file << "' is empty\n";
@@ -242,6 +330,7 @@ int main(int argc, char** argv) {
   if (cmd == "serve") return serve_command(args);
   if (cmd == "run") return run_command(args);
   if (cmd == "montecarlo") return montecarlo_command(args);
+  if (cmd == "montecarlo-merge") return montecarlo_merge_command(args);
   std::cerr << "drm1-server: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
 }

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
-#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -31,15 +30,6 @@ std::uint64_t mix(std::uint64_t seed, std::uint64_t run) {
   return z ^ (z >> 31);
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double idx = p * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(idx));
-  const auto hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (v[hi] - v[lo]) * (idx - static_cast<double>(lo));
-}
-
 // Tilts the velocity within the vertical plane by `dgamma` (the entry flight path angle).
 void tilt_flight_path(Vessel& v, double dgamma) {
   RigidState s = v.state();
@@ -49,6 +39,10 @@ void tilt_flight_path(Vessel& v, double dgamma) {
 }
 
 }  // namespace
+
+std::uint64_t run_seed(std::uint64_t seed, int run) {
+  return mix(seed, static_cast<std::uint64_t>(run));
+}
 
 const std::vector<std::string>& dispersion_names() {
   static const std::vector<std::string> names = {"density", "wind", "lift", "drag", "chute",
@@ -163,6 +157,7 @@ MonteCarloResult run_montecarlo(const MonteCarloOptions& options, const std::fun
   const auto start = std::chrono::steady_clock::now();
   const std::string text = read_text_file(options.scenario_path);
   MonteCarloResult result;
+  result.scenario_digest = scenario_digest(text);
   result.samples.resize(static_cast<std::size_t>(std::max(0, options.runs)));
   int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, std::max(1, options.runs));
@@ -191,63 +186,6 @@ MonteCarloResult run_montecarlo(const MonteCarloOptions& options, const std::fun
   if (failure) std::rethrow_exception(failure);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
-}
-
-nlohmann::json montecarlo_report(const MonteCarloOptions& options, const MonteCarloResult& result) {
-  std::vector<double> td, rel, g, vv, vh, prop;
-  int landed = 0, crashed = 0;
-  for (const auto& s : result.samples) {
-    landed += s.landed;
-    crashed += s.crashed;
-    if (!std::isnan(s.touchdown_miss_m)) td.push_back(s.touchdown_miss_m);
-    if (!std::isnan(s.release_miss_m)) rel.push_back(s.release_miss_m);
-    g.push_back(s.peak_g);
-    vv.push_back(s.touchdown_v_vertical_mps);
-    vh.push_back(s.touchdown_v_horizontal_mps);
-    prop.push_back(s.propellant_left_kg);
-  }
-  auto spread = [](const std::vector<double>& v) {
-    return nlohmann::json{{"p50", percentile(v, 0.5)}, {"p99", percentile(v, 0.99)},
-                          {"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
-  };
-  auto max_of = [](const std::vector<double>& v) {
-    return nlohmann::json{{"max", v.empty() ? 0.0 : *std::max_element(v.begin(), v.end())}};
-  };
-  nlohmann::json samples = nlohmann::json::array();
-  for (const auto& s : result.samples)
-    samples.push_back({{"run", s.run}, {"seed", s.seed}, {"landed", s.landed}, {"crashed", s.crashed},
-                       {"touchdown_miss_m", std::isnan(s.touchdown_miss_m) ? nlohmann::json() : nlohmann::json(s.touchdown_miss_m)},
-                       {"touchdown_east_m", s.touchdown_east_m}, {"touchdown_north_m", s.touchdown_north_m},
-                       {"release_miss_m", std::isnan(s.release_miss_m) ? nlohmann::json() : nlohmann::json(s.release_miss_m)},
-                       {"release_downrange_m", s.release_downrange_m}, {"release_crossrange_m", s.release_crossrange_m},
-                       {"chute_agl_m", s.chute_agl_m},
-                       {"peak_g", s.peak_g}, {"touchdown_v_vertical_mps", s.touchdown_v_vertical_mps},
-                       {"touchdown_v_horizontal_mps", s.touchdown_v_horizontal_mps},
-                       {"propellant_left_kg", s.propellant_left_kg},
-                       {"dispersions", {{"density_scale", s.density_scale}, {"lift_scale", s.lift_scale},
-                                        {"drag_scale", s.drag_scale}, {"chute_drag_scale", s.chute_scale},
-                                        {"mass_scale", s.mass_scale}, {"thrust_scale", s.thrust_scale},
-                                        {"isp_scale", s.isp_scale}, {"entry_fpa_offset_deg", s.fpa_offset_deg},
-                                        {"surface_wind_mps", s.wind_mps}}}});
-  return {{"scenario", options.scenario_path},
-          {"vessel", options.vessel},
-          {"dispersions", options.dispersions},
-          {"seed", options.seed},
-          {"runs", static_cast<int>(result.samples.size())},
-          {"landed", landed},
-          {"crashed", crashed},
-          {"touchdown_miss_m", spread(td)},
-          {"release_miss_m", spread(rel)},
-          {"peak_g", {{"p50", percentile(g, 0.5)}, {"max", g.empty() ? 0.0 : *std::max_element(g.begin(), g.end())}}},
-          {"touchdown_v_vertical_mps", max_of(vv)},
-          {"touchdown_v_horizontal_mps", max_of(vh)},
-          {"propellant_left_kg",
-           {{"min", prop.empty() ? 0.0 : *std::min_element(prop.begin(), prop.end())},
-            {"p1", percentile(prop, 0.01)},
-            {"p50", percentile(prop, 0.5)}}},
-          {"wall_time_s", result.wall_time_s},
-          {"runs_per_second", result.wall_time_s > 0 ? static_cast<double>(result.samples.size()) / result.wall_time_s : 0.0},
-          {"samples", samples}};
 }
 
 }  // namespace drm1::server

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,10 +21,29 @@ extern char** environ;
 
 namespace drm1::test {
 
+/// What a command that ran to its end said (stdout and stderr together) and its exit code.
+struct ProcessRun {
+  int exit_code = -1;
+  std::string output;
+};
+
+/// Runs the shell command line `command` to its end.
+inline ProcessRun run_to_end(const std::string& command) {
+  ProcessRun r;
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
 class ServerProcess {
  public:
   /// Runs `binary` with `args` and `--port 0 --port-file PORT_FILE` added in front.
-  ServerProcess(const std::string& binary, const std::filesystem::path& port_file, std::vector<std::string> args)
+  ServerProcess(const std::string& binary, const std::filesystem::path& port_file,
+                std::vector<std::string> args)
       : port_file_(port_file) {
     std::filesystem::remove(port_file_);
     args.insert(args.begin(), {binary, "--port", "0", "--port-file", port_file_.string()});
@@ -46,8 +66,10 @@ class ServerProcess {
     for (int i = 0; i < 200 && pid_ > 0 && port_ == 0; ++i) {
       std::ifstream in(port_file_);
       int p = 0;
-      if (in >> p && p > 0) port_ = static_cast<unsigned short>(p);
-      else std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (in >> p && p > 0)
+        port_ = static_cast<unsigned short>(p);
+      else
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     return port_;
   }
