@@ -57,6 +57,8 @@ RUN apt-get update -qq && \
 COPY --from=build /src/build/out/ /usr/local/bin/
 COPY --from=build /src/scenarios/ /opt/drm1/scenarios/
 COPY --from=build /src/bots/ /opt/drm1/bots/
+# The shard and merge steps that deploy/kubernetes and deploy/compose run.
+COPY deploy/montecarlo-shards.sh /usr/local/bin/drm1-montecarlo-shards
 # A library missing from the list above fails the build here, not the first run.
 RUN ! ldd /usr/local/bin/drm1-server /usr/local/bin/drm1-cli | grep 'not found'
 
