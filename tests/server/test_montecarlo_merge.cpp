@@ -201,6 +201,8 @@ TEST_F(MonteCarloMerge, RefusesOverlapsAndGaps) {
   expect_refused(a, "run 3 is in no shard (the last, " + a + ", ends at run 2)", "--runs 4");
   expect_refused(fake_shard("d.json", 1, 3), "run 0 is in no shard (the first shard", "--runs 4");
   expect_refused(a, "holds runs up to 2, past the 2 asked for", "--runs 2");
+  expect_refused(a, "starts at run 0, before the first run 1 of the 2 asked for",
+                 "--runs 2 --first-run 1");
   // The same shards with the right count merge.
   EXPECT_EQ(server("montecarlo-merge --runs 4 --report " + path("ok.json") + " " + a + " " +
                    fake_shard("e.json", 3, 1))
@@ -246,6 +248,11 @@ TEST_F(MonteCarloMerge, RefusesUnreadableAndMalformedReports) {
   expect_refused(edited([](json& j) { j["comment"] = "x"; }),
                  "a field this drm1-server does not write: `comment`");
 
+  const auto alone =
+      server("montecarlo-merge --first-run 2 --report " + path("merged.json") + " " + a);
+  EXPECT_EQ(alone.exit_code, 2) << alone.output;
+  EXPECT_NE(alone.output.find("--first-run says where --runs starts"), std::string::npos)
+      << alone.output;
   const auto usage = server("montecarlo-merge --report " + path("merged.json"));
   EXPECT_EQ(usage.exit_code, 2) << usage.output;
   EXPECT_NE(usage.output.find("no shard reports given"), std::string::npos) << usage.output;
