@@ -65,12 +65,15 @@ build_image() {
   phase "image build"
   local old_image new_image
   old_image=$(docker image inspect -f '{{.Id}}' "$image" 2>/dev/null || true)
-  # The packages stage is tagged so that its cache survives the prune below; the compile and the
-  # unit tests inside (a failing test fails this step) are one build of one snapshot of the tree.
+  # The packages and compile stages are tagged so that their cache survives the prune below: a
+  # second test on the same tree (or a rerun) reuses the compile instead of repeating it. The
+  # compile and the unit tests inside (a failing test fails this step) are one build of one
+  # snapshot of the tree.
   build_log=$work/build.log
   : >"$build_log"
   build_stage 600 --target deps -t "${image%:*}:deps"
-  build_stage 1500 -t "$image"
+  build_stage 1500 --target build -t "${image%:*}:build"
+  build_stage 600 -t "$image"
   grep -E '^[0-9]+% tests passed' "$build_log" | tail -1 | sed "s/^/$test_name: unit tests in the build stage: /"
   # Stale images of this project only: earlier build stages and runtime images no tag names.
   docker image prune -f --filter label=org.drm1.stage >/dev/null 2>&1 || true
