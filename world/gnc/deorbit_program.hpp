@@ -96,6 +96,8 @@ class DeorbitProgram {
   const DeorbitConfig& config() const { return cfg_; }
   /// Changing the glide's angle of attack (the HUD's arrows) re-plans at the next update.
   void set_aoa(double aoa_rad);
+  /// The bank the entry is planned on (each lander's own; see Drm1Lander).
+  void set_planning_bank(double bank_rad) { cfg_.planning_bank_rad = bank_rad; }
 
   /// Outcome of a planned burn starting at t_burn_s from the state (r, v) at nav time.
   struct BurnPlan {

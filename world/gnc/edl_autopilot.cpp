@@ -34,16 +34,6 @@ std::string_view EdlAutopilot::phase_name(Phase p) {
 
 namespace {
 
-// The deorbit is planned on 35 deg of bank, so that guidance has lift in reserve to stretch a
-// steep entry in dense air as well as bank to shorten a shallow one. Planned lift-up, about 3 %
-// of the Monte Carlo's landings (entries 0.16-0.22 deg steep) fell 10-130 km short once the turn
-// to retrograde started on time; 15 and 25 deg still left some short (README, Monte Carlo).
-DeorbitConfig deorbit_config() {
-  DeorbitConfig c;
-  c.planning_bank_rad = 35.0 * kDegToRad;
-  return c;
-}
-
 // Farthest divert the descent is asked to fly (dispersed runs land from up to ~5 km): beyond it the lander lands softly short of the
 // target rather than run out of height trying.
 constexpr double kMaxDivertM = 4000.0;
@@ -58,7 +48,9 @@ constexpr double kReleaseMinDriftMps = 2.0;
 }  // namespace
 
 EdlAutopilot::EdlAutopilot(Drm1Lander& lander)
-    : lander_(lander), descent_(std::make_unique<PoweredDescentGuidance>()), deorbit_(deorbit_config()) {}
+    : lander_(lander),
+      descent_(std::make_unique<PoweredDescentGuidance>()),
+      deorbit_(DeorbitConfig{}) {}
 EdlAutopilot::~EdlAutopilot() = default;
 
 double EdlAutopilot::chute_agl_m() const {
@@ -148,6 +140,7 @@ KeyResult EdlAutopilot::activate_deorbit_program(StepContext& ctx) {
       engine.thrust_n += t.max_thrust_n;
       engine.isp_s = t.isp_s;
     }
+  deorbit_.set_planning_bank(lander_.deorbit_planning_bank_rad());
   deorbit_.activate(nav_, *target_, ctx.world.frames(), engine);
   lander_.set_hud_page('q');
   return KeyResult::ok("deorbit program on");

@@ -94,6 +94,9 @@ class Drm1Lander : public Vessel, public Dispersible {
   /// spread: its mass table (each part's budget; it cannot weigh them), the propellant it gauges,
   /// and its children as loaded. Never the truth parts a Monte Carlo disperses.
   MassProperties flight_computer_mass_properties() const;
+  /// The bank its deorbit plans the entry on: lift held in reserve, so that guidance can
+  /// stretch a steep entry in dense air as well as shorten a shallow one by banking.
+  virtual double deorbit_planning_bank_rad() const = 0;
   /// Target as the flight software sees it: coordinates and the ground elevation there.
   std::optional<GroundTarget> ground_target(const WorldServices& world) const;
 
@@ -187,6 +190,9 @@ class Drm1CargoLander final : public Drm1Lander {
  public:
   using Drm1Lander::Drm1Lander;
   std::string_view class_name() const override { return "DRM1_cargo"; }
+  /// Lift-up, about 3 % of its Monte Carlo landings (entries 0.16-0.22 deg steep) fell 10-130 km
+  /// short; 15 and 25 deg still left some short, 35 none in 200 (README, Monte Carlo).
+  double deorbit_planning_bank_rad() const override { return 35.0 * kDegToRad; }
   bool fuel_flag() const { return fuel_flag_; }
   bool rover_stowed() const { return rover_stowed_; }
   bool mav_stowed() const { return mav_stowed_; }
@@ -224,6 +230,10 @@ class Drm1Habitat final : public Drm1Lander {
  public:
   using Drm1Lander::Drm1Lander;
   std::string_view class_name() const override { return "DRM1_habitat"; }
+  /// Lift-up, the manual's plan. On 35 deg (the cargo lander's) its far-short landings went
+  /// (6 in 200 to none) but its descents crashed as often (8 in 200 against 6), and the Olympus
+  /// habitat's release drift (49 m/s) ended in a crash: its powered descent is the gap (README).
+  double deorbit_planning_bank_rad() const override { return 0.0; }
   bool wheels_stowed() const { return wheels_stowed_; }
   bool passage_stowed() const { return passage_stowed_; }
   std::vector<ReportExtra> report_extras() const override;
