@@ -115,9 +115,9 @@ int run_command(const std::vector<std::string>& args) {
 // One line for the terminal; wall_time_s is a merge's sum of the shards' wall times.
 void print_montecarlo_summary(const nlohmann::json& report) {
   std::cout << "runs " << report["runs"] << ", landed " << report["landed"] << ", crashed "
-            << report["crashed"] << ", touchdown miss p99 " << report["touchdown_miss_m"]["p99"]
-            << " m, release miss p99 " << report["release_miss_m"]["p99"] << " m, "
-            << report["wall_time_s"] << " s wall\n";
+            << report["crashed"] << ", failed " << report["failed"] << ", touchdown miss p99 "
+            << report["touchdown_miss_m"]["p99"] << " m, release miss p99 "
+            << report["release_miss_m"]["p99"] << " m, " << report["wall_time_s"] << " s wall\n";
 }
 
 int montecarlo_command(const std::vector<std::string>& args) {

@@ -83,7 +83,7 @@ MonteCarloResult run_montecarlo(const MonteCarloOptions& options,
                                 const std::function<void(int, int)>& progress = {});
 
 /// The report's JSON: what was flown (scenario, scenario_digest, vessel, dispersions, seed,
-/// first_run, keys, max_mission_time_s), runs, landed, crashed, touchdown_miss_m and
+/// first_run, keys, max_mission_time_s), runs, landed, crashed, failed, touchdown_miss_m and
 /// release_miss_m {p50,p99,max}, peak_g {p50,max}, touchdown_v_*_mps {max}, propellant_left_kg
 /// {min,p1,p50}, wall_time_s, runs_per_second and every sample. The one place the figures are
 /// computed: `montecarlo` and `montecarlo-merge` both write what this returns.

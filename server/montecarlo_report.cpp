@@ -216,6 +216,8 @@ nlohmann::json montecarlo_report(const MonteCarloOptions& options, const MonteCa
           {"runs", static_cast<int>(result.samples.size())},
           {"landed", landed},
           {"crashed", crashed},
+          // Runs that reached max_mission_time_s neither landed nor crashed: failures too.
+          {"failed", static_cast<int>(result.samples.size()) - landed - crashed},
           {"touchdown_miss_m", spread(td)},
           {"release_miss_m", spread(rel)},
           {"peak_g",

@@ -26,6 +26,7 @@ TEST(MonteCarlo, DispersedLandingsReportAndPlot) {
   EXPECT_EQ(j["runs"], 12);
   EXPECT_EQ(j["crashed"], 0);
   EXPECT_EQ(j["landed"], 12);
+  EXPECT_EQ(j["failed"], 0);
   EXPECT_LE(j["touchdown_miss_m"]["max"].get<double>(), 50.0);
   EXPECT_LE(j["release_miss_m"]["max"].get<double>(), 2000.0);
   EXPECT_LE(j["touchdown_v_vertical_mps"]["max"].get<double>(), 1.0);
@@ -88,4 +89,20 @@ TEST(MonteCarlo, ChosenDispersionsAndOneRunFlownAgain) {
   const auto again = drm1::server::fly_dispersed(o, drm1::server::read_text_file(o.scenario_path), 5);
   EXPECT_EQ(again.touchdown_miss_m, all.touchdown_miss_m);
   EXPECT_EQ(again.release_miss_m, all.release_miss_m);
+}
+
+// Every run ends: one that reaches the mission-time bound (here long before the deorbit burn)
+// is neither landed nor crashed, and the report counts it as failed.
+TEST(MonteCarlo, ARunThatReachesItsBoundIsCountedAsFailed) {
+  drm1::server::MonteCarloOptions o;
+  o.scenario_path = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
+  o.vessel = "cargo_lander1";
+  o.runs = 1;
+  o.threads = 1;
+  o.max_mission_time_s = 600.0;
+  const auto result = drm1::server::run_montecarlo(o);
+  const nlohmann::json j = drm1::server::montecarlo_report(o, result);
+  EXPECT_EQ(j["landed"], 0);
+  EXPECT_EQ(j["crashed"], 0);
+  EXPECT_EQ(j["failed"], 1);
 }
