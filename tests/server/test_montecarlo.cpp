@@ -13,6 +13,17 @@
 #include "server/montecarlo.hpp"
 #include "server/runner.hpp"
 
+namespace {
+
+drm1::server::MonteCarloOptions tutorial_options() {
+  drm1::server::MonteCarloOptions o;
+  o.scenario_path = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
+  o.vessel = "cargo_lander1";
+  return o;
+}
+
+}  // namespace
+
 TEST(MonteCarlo, DispersedLandingsReportAndPlot) {
   const auto dir = std::filesystem::temp_directory_path() / ("drm1_mc_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
@@ -46,9 +57,7 @@ TEST(MonteCarlo, DispersedLandingsReportAndPlot) {
 }
 
 TEST(MonteCarlo, SameSeedSameRun) {
-  drm1::server::MonteCarloOptions o;
-  o.scenario_path = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
-  o.vessel = "cargo_lander1";
+  drm1::server::MonteCarloOptions o = tutorial_options();
   o.seed = 3;
   const std::string text = drm1::server::read_text_file(o.scenario_path);
   const auto a = drm1::server::fly_dispersed(o, text, 5);
@@ -60,9 +69,7 @@ TEST(MonteCarlo, SameSeedSameRun) {
 }
 
 TEST(MonteCarlo, ChosenDispersionsAndOneRunFlownAgain) {
-  drm1::server::MonteCarloOptions o;
-  o.scenario_path = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
-  o.vessel = "cargo_lander1";
+  drm1::server::MonteCarloOptions o = tutorial_options();
   o.seed = 3;
   o.runs = 1;
   // Only the chute drag dispersed: the other numbers stay nominal, the chute's is the one a
@@ -94,9 +101,7 @@ TEST(MonteCarlo, ChosenDispersionsAndOneRunFlownAgain) {
 // Every run ends: one that reaches the mission-time bound (here long before the deorbit burn)
 // is neither landed nor crashed, and the report counts it as failed.
 TEST(MonteCarlo, ARunThatReachesItsBoundIsCountedAsFailed) {
-  drm1::server::MonteCarloOptions o;
-  o.scenario_path = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
-  o.vessel = "cargo_lander1";
+  drm1::server::MonteCarloOptions o = tutorial_options();
   o.runs = 1;
   o.threads = 1;
   o.max_mission_time_s = 600.0;
