@@ -75,7 +75,7 @@ class LoadServer {
     std::ofstream(dir / "token") << "load-token\n";
     return drm1::test::ServerProcess(
         o.server, dir / "port",
-        {"serve", "--state-dir", "", "--admin-token-file", (dir / "token").string(), "--scenario", o.scenario,
+        {"--state-dir", "", "--admin-token-file", (dir / "token").string(), "--scenario", o.scenario,
          "--max-clients", std::to_string(o.clients + 16), "--log-level", "warn"});
   }
   std::filesystem::path dir_;
