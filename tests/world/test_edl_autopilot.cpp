@@ -196,3 +196,18 @@ TEST(EdlAutopilot, TheFlightSoftwareCannotSeeTheTruthDryMass) {
   EXPECT_NEAR(acc_a / acc_b, lb.mass_kg() / la.mass_kg(), 1e-4);
   EXPECT_GT(acc_a / acc_b, 1.004);
 }
+
+// The deorbit program counting down without the autopilot decides nothing: once its burn time
+// has passed unflown, the world still coasts in whole chunks instead of single steps.
+TEST(EdlAutopilot, ADeorbitCountdownWithoutTheAutopilotDoesNotHoldTheCoast) {
+  auto w = tutorial();
+  Vessel& l = *w->find_vessel("cargo_lander1");
+  ASSERT_TRUE(w->press_key("cargo_lander1", {"q"}).accepted);
+  auto& lander = static_cast<Drm1Lander&>(l);
+  w->advance(10.0);
+  ASSERT_TRUE(lander.autopilot().deorbit_program().status().solved);
+  const double burn = lander.autopilot().deorbit_program().burn_time_s();
+  w->advance(std::ceil(burn - w->mission_time_s()) + 100.0);
+  EXPECT_FALSE(l.under_thrust());
+  EXPECT_EQ(l.max_coast_step_s(w->mission_time_s()), kMaxCoastChunkS);
+}

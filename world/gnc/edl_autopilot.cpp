@@ -184,16 +184,15 @@ double EdlAutopilot::max_coast_step_s(double now_s) const {
   const double replan = deorbit_.next_replan_s();
   if (replan > now_s + 1e-6) limit = std::min(limit, replan - now_s);
   if (!deorbit_.status().solved) return limit;
-  // The turn and the burn are conditions on the state, not times: close in on their predicted
-  // moments (from the last navigation) in halving coasts, so that the step that first meets each
-  // is stepped to, not coasted past.
+  // Only the autopilot flies the turn and the burn: a deorbit program counting down alone
+  // decides nothing, and a burn time passed without it must not hold the coast to single steps.
+  if (!engaged_ || phase_ != Phase::AwaitBurn) return limit;
+  // The turn is a condition on the state, not a time: close in on its predicted moment (from the
+  // last navigation) in halving coasts, in single steps once the prediction says it is due, so
+  // that the step that first meets it is stepped to, not coasted past; the burn likewise.
   const double to_burn = deorbit_.burn_time_s() - now_s;
-  limit = std::min(limit, to_burn / 2.0);
-  if (engaged_ && phase_ == Phase::AwaitBurn) {
-    const double turn_lead_s = edl::kRetrogradeTurnDistanceM / std::max(nav_.v_N.norm(), 1.0);
-    limit = std::min(limit, (to_burn - turn_lead_s) / 2.0);
-  }
-  return limit;
+  const double to_turn = to_burn - edl::kRetrogradeTurnDistanceM / std::max(nav_.v_N.norm(), 1.0);
+  return std::min({limit, to_burn / 2.0, to_turn / 2.0});
 }
 
 void EdlAutopilot::on_contact() {
