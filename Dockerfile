@@ -35,11 +35,12 @@ COPY --chown=builder:builder . .
 # What the runtime needs and the unit suites; TEST_SUITES=all builds and runs everything
 # (server_tests, the slowest to compile, is the socket and whole-flight suite `make test` runs).
 # -j2: the project's reference machine has two cores. The Docker test itself is not in the
-# context (.dockerignore), and -LE docker would leave it out anyway.
+# context (.dockerignore), and -LE docker would leave it out anyway; the deploy tests check the
+# repository's deploy/ files and Dockerfile, which the context leaves out too (label deploy).
 ARG TEST_SUITES="world_tests client_tests render_tests"
 RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DDRM1_BUILD_BENCH=OFF >/dev/null && \
     cmake --build build -j2 --target drm1-server drm1-cli ${TEST_SUITES} && \
-    ctest --test-dir build -LE docker -E '_NOT_BUILT$' -j2 --timeout 600 --output-on-failure && \
+    ctest --test-dir build -LE 'docker|deploy' -E '_NOT_BUILT$' -j2 --timeout 600 --output-on-failure && \
     mkdir -p build/out && \
     install -s build/server/drm1-server build/client_cli/drm1-cli build/out/
 
