@@ -111,7 +111,8 @@ void RenderService::run() {
     try {
       if (!renderer) throw RenderError("renderer unavailable: " + start_error);
       if (!item.scene) throw RenderError("no scene to draw");
-      const Image img = renderer->render(*item.scene, item.job.camera, item.job.width, item.job.height, item.job.hud);
+      const Image img = renderer->render(*item.scene, item.job.camera, item.job.width,
+                                         item.job.height, item.job.hud);
       r.png = encode_png(img);
       r.ok = true;
     } catch (const std::exception& e) {

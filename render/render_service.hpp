@@ -53,7 +53,8 @@ class RenderService {
 
   /// Queues a job; false at once, queueing nothing, when `capacity` jobs are already waiting or
   /// being drawn (the caller answers "busy"). `done` runs on the render thread.
-  bool submit(std::shared_ptr<const SceneSnapshot> scene, RenderJob job, std::function<void(RenderResult)> done);
+  bool submit(std::shared_ptr<const SceneSnapshot> scene, RenderJob job,
+              std::function<void(RenderResult)> done);
 
   /// Jobs waiting or being drawn now.
   std::size_t pending() const;

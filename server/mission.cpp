@@ -109,7 +109,8 @@ TickStats Mission::tick_stats(std::size_t window) const {
   d.reserve(n);
   cpu.reserve(n);
   // One past the newest entry, counted so that stepping back never goes below zero.
-  const std::size_t end = durations_ms_.size() < kStatsWindow ? durations_ms_.size() : durations_next_ + kStatsWindow;
+  const std::size_t end =
+      durations_ms_.size() < kStatsWindow ? durations_ms_.size() : durations_next_ + kStatsWindow;
   for (std::size_t i = 0; i < n; ++i) {
     d.push_back(durations_ms_[(end - 1 - i) % kStatsWindow]);
     cpu.push_back(cpu_ms_[(end - 1 - i) % kStatsWindow]);
@@ -117,8 +118,8 @@ TickStats Mission::tick_stats(std::size_t window) const {
   s.window = static_cast<std::int64_t>(d.size());
   if (!d.empty()) {
     auto pct = [](std::vector<float>& v, double p) {
-      const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
-                                                               std::floor(p * static_cast<double>(v.size()))));
+      const auto k = static_cast<std::size_t>(std::min<double>(
+          static_cast<double>(v.size() - 1), std::floor(p * static_cast<double>(v.size()))));
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
       return static_cast<double>(v[k]);
     };
@@ -133,7 +134,8 @@ TickStats Mission::tick_stats(std::size_t window) const {
 
 void Mission::run_loop() {
   const double period_s = 1.0 / options_.tick_hz;
-  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
   auto next = Clock::now();
   auto last = next;
   while (running_) {
@@ -208,10 +210,12 @@ void Mission::step_physics(double wall_dt_s, double tick_period_s) {
   }
   const double dt = world_->options().dt_s;
   const bool busy = world_busy();
-  const double cap = busy ? options_.busy_budget / std::max(cost_per_sim_s_, 1e-9) : options_.max_warp;
+  const double cap =
+      busy ? options_.busy_budget / std::max(cost_per_sim_s_, 1e-9) : options_.max_warp;
   warp_effective_ = std::min(warp_requested_, cap);
   sim_owed_s_ += std::max(0.0, wall_dt_s) * warp_effective_;
-  const double max_owed = std::max(dt, warp_effective_ * tick_period_s * options_.max_catchup_ticks);
+  const double max_owed =
+      std::max(dt, warp_effective_ * tick_period_s * options_.max_catchup_ticks);
   if (sim_owed_s_ > max_owed) {
     std::lock_guard lock(stats_mutex_);
     stats_.dropped_sim_s += sim_owed_s_ - max_owed;
@@ -229,7 +233,8 @@ void Mission::step_physics(double wall_dt_s, double tick_period_s) {
     const std::int64_t n = std::min(slice, steps - done);
     world_->advance(static_cast<double>(n) * dt);
     done += n;
-    if (done < steps && seconds_since(t0) > options_.busy_budget * tick_period_s && world_busy()) break;
+    if (done < steps && seconds_since(t0) > options_.busy_budget * tick_period_s && world_busy())
+      break;
   }
   sim_owed_s_ -= static_cast<double>(done) * dt;
   if (busy || world_busy()) {
@@ -263,13 +268,15 @@ void Mission::publish(std::int64_t tick) {
   snap->events = events_;
 
   bool new_class = false;
-  for (const auto& v : world_->vessels()) new_class = new_class || !keys_by_class_->count(std::string(v->class_name()));
+  for (const auto& v : world_->vessels())
+    new_class = new_class || !keys_by_class_->count(std::string(v->class_name()));
   if (new_class) {
     auto next = std::make_shared<std::map<std::string, KeyTable>>(*keys_by_class_);
     for (const auto& v : world_->vessels()) {
       auto& table = (*next)[std::string(v->class_name())];
       if (!table.empty()) continue;
-      for (const auto& b : v->class_keys()) table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
+      for (const auto& b : v->class_keys())
+        table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
       for (const auto& b : Vessel::default_flight_keys())
         table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
     }
@@ -315,7 +322,8 @@ void Mission::autosave_if_due() {
 std::filesystem::path Mission::write_save(const std::string& name) {
   if (options_.save_dir.empty()) throw std::runtime_error("this server has no state directory");
   const auto path = options_.save_dir / (name + ".scn");
-  write_text_file_atomic(path.string(), scenario::write_scenario(scenario::capture_world(*world_, &original_)));
+  write_text_file_atomic(path.string(),
+                         scenario::write_scenario(scenario::capture_world(*world_, &original_)));
   return path;
 }
 

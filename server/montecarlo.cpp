@@ -45,8 +45,8 @@ std::uint64_t run_seed(std::uint64_t seed, int run) {
 }
 
 const std::vector<std::string>& dispersion_names() {
-  static const std::vector<std::string> names = {"density", "wind", "lift", "drag", "chute",
-                                                 "mass", "fpa", "thrust", "isp"};
+  static const std::vector<std::string> names = {"density", "wind", "lift",   "drag", "chute",
+                                                 "mass",    "fpa",  "thrust", "isp"};
   return names;
 }
 
@@ -57,21 +57,24 @@ std::vector<std::string> parse_dispersions(const std::string& list) {
   for (std::string name; std::getline(in, name, ',');) {
     const auto& known = dispersion_names();
     if (std::find(known.begin(), known.end(), name) == known.end())
-      throw std::invalid_argument("unknown dispersion '" + name +
-                                  "' (density, wind, lift, drag, chute, mass, fpa, thrust, isp, or none)");
+      throw std::invalid_argument(
+          "unknown dispersion '" + name +
+          "' (density, wind, lift, drag, chute, mass, fpa, thrust, isp, or none)");
     out.push_back(name);
   }
   return out;
 }
 
-MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::string& scenario_text, int run) {
+MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::string& scenario_text,
+                               int run) {
   MonteCarloSample out;
   out.run = run;
   out.seed = mix(options.seed, static_cast<std::uint64_t>(run));
   std::mt19937_64 rng(out.seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   auto applies = [&](const char* name) {
-    return std::find(options.dispersions.begin(), options.dispersions.end(), name) != options.dispersions.end();
+    return std::find(options.dispersions.begin(), options.dispersions.end(), name) !=
+           options.dispersions.end();
   };
   // Drawn whether applied or not, so that a run's other numbers stay the same.
   auto three_sigma = [&](double bound, const char* name) {
@@ -111,7 +114,8 @@ MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::stri
   for (const auto& k : options.keys) world->press_key(options.vessel, {k});
   bool fpa_applied = false;
   std::optional<mars::Geo> approach_from;  // where the guided entry began
-  while (world->mission_time_s() < options.max_mission_time_s && !lander->landed() && !lander->crashed()) {
+  while (world->mission_time_s() < options.max_mission_time_s && !lander->landed() &&
+         !lander->crashed()) {
     world->advance(lander->telemetry().geo.alt_m < 130e3 ? 1.0 : 10.0);
     if (!fpa_applied) {
       for (const auto& e : world->events())
@@ -153,13 +157,16 @@ MonteCarloSample fly_dispersed(const MonteCarloOptions& options, const std::stri
   return out;
 }
 
-MonteCarloResult run_montecarlo(const MonteCarloOptions& options, const std::function<void(int, int)>& progress) {
+MonteCarloResult run_montecarlo(const MonteCarloOptions& options,
+                                const std::function<void(int, int)>& progress) {
   const auto start = std::chrono::steady_clock::now();
   const std::string text = read_text_file(options.scenario_path);
   MonteCarloResult result;
   result.scenario_digest = scenario_digest(text);
   result.samples.resize(static_cast<std::size_t>(std::max(0, options.runs)));
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int threads = options.threads > 0
+                    ? options.threads
+                    : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::min(threads, std::max(1, options.runs));
   std::atomic<int> next{0}, done{0};
   std::mutex progress_mutex;
@@ -167,7 +174,8 @@ MonteCarloResult run_montecarlo(const MonteCarloOptions& options, const std::fun
   auto worker = [&] {
     for (int i = next++; i < options.runs; i = next++) {
       try {
-        result.samples[static_cast<std::size_t>(i)] = fly_dispersed(options, text, options.first_run + i);
+        result.samples[static_cast<std::size_t>(i)] =
+            fly_dispersed(options, text, options.first_run + i);
       } catch (...) {
         std::lock_guard lock(progress_mutex);
         if (!failure) failure = std::current_exception();
@@ -184,7 +192,8 @@ MonteCarloResult run_montecarlo(const MonteCarloOptions& options, const std::fun
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -46,15 +46,19 @@ bool constant_time_equal(std::string_view a, std::string_view b) {
   return diff == 0;
 }
 
-
 json hud_json(const HudPanel& p) {
   json rows = json::array();
   for (const auto& row : p.rows) {
     json r = json::array();
-    for (const auto& f : row) r.push_back({{"label", f.label}, {"key", f.key}, {"value", f.value}, {"text", f.text}});
+    for (const auto& f : row)
+      r.push_back({{"label", f.label}, {"key", f.key}, {"value", f.value}, {"text", f.text}});
     rows.push_back(std::move(r));
   }
-  return {{"page", p.page}, {"title", p.title}, {"header", p.header}, {"rows", std::move(rows)}, {"footer", p.footer}};
+  return {{"page", p.page},
+          {"title", p.title},
+          {"header", p.header},
+          {"rows", std::move(rows)},
+          {"footer", p.footer}};
 }
 
 const KeyHelp* find_key(const KeyTable& table, const KeyPress& k) {
@@ -70,7 +74,8 @@ std::string key_label(const KeyHelp& h) {
 json keys_json(const KeyTable& table) {
   json keys = json::array();
   for (const auto& h : table)
-    keys.push_back({{"key", h.key}, {"shift", h.shift}, {"ctrl", h.ctrl}, {"description", h.description}});
+    keys.push_back(
+        {{"key", h.key}, {"shift", h.shift}, {"ctrl", h.ctrl}, {"description", h.description}});
   return keys;
 }
 
@@ -78,11 +83,13 @@ json keys_json(const KeyTable& table) {
 Subscription read_selection(const json& m, const MissionSnapshot& snap, bool vessels_required) {
   Subscription sub;
   auto vessels = protocol::optional_string_list(m, "vessels", 256);
-  if (!vessels && vessels_required) throw ProtocolError(ErrorCode::MissingField, "missing field 'vessels' ([\"*\"] or names)");
+  if (!vessels && vessels_required)
+    throw ProtocolError(ErrorCode::MissingField, "missing field 'vessels' ([\"*\"] or names)");
   sub.all_vessels = !vessels || (vessels->size() == 1 && (*vessels)[0] == "*");
   if (!sub.all_vessels) {
     for (const auto& name : *vessels)
-      if (!snap.find(name)) throw ProtocolError(ErrorCode::UnknownVessel, "no vessel '" + name + "' in this mission");
+      if (!snap.find(name))
+        throw ProtocolError(ErrorCode::UnknownVessel, "no vessel '" + name + "' in this mission");
     sub.vessels = *vessels;
   }
   if (auto fields = protocol::optional_string_list(m, "fields", 64)) {
@@ -91,7 +98,8 @@ Subscription read_selection(const json& m, const MissionSnapshot& snap, bool ves
       if (std::find(known.begin(), known.end(), f) == known.end()) {
         std::string names;
         for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
-        throw ProtocolError(ErrorCode::BadValue, "unknown field '" + f + "'; the fields are " + names);
+        throw ProtocolError(ErrorCode::BadValue,
+                            "unknown field '" + f + "'; the fields are " + names);
       }
     sub.fields = *fields;
   }
@@ -104,8 +112,12 @@ Subscription read_selection(const json& m, const MissionSnapshot& snap, bool ves
 }
 
 json snapshot_header(const MissionSnapshot& snap) {
-  return {{"tick", snap.tick}, {"t", snap.t_s}, {"mjd", snap.mjd}, {"warp", snap.warp},
-          {"warp_requested", snap.warp_requested}, {"paused", snap.paused}};
+  return {{"tick", snap.tick},
+          {"t", snap.t_s},
+          {"mjd", snap.mjd},
+          {"warp", snap.warp},
+          {"warp_requested", snap.warp_requested},
+          {"paused", snap.paused}};
 }
 
 }  // namespace
@@ -117,20 +129,26 @@ std::vector<std::string> Server::message_types() {
 }
 
 void Server::on_hello(Session& s, const json& m, const json& id) {
-  if (s.welcomed) throw ProtocolError(ErrorCode::AlreadyWelcomed, "this connection has already said hello");
+  if (s.welcomed)
+    throw ProtocolError(ErrorCode::AlreadyWelcomed, "this connection has already said hello");
   const auto version = protocol::require_integer(m, "protocol", 0, 1000000);
   if (version != protocol::kProtocolVersion)
-    throw ProtocolError(ErrorCode::BadProtocol, "this server speaks protocol " + std::to_string(protocol::kProtocolVersion));
+    throw ProtocolError(ErrorCode::BadProtocol, "this server speaks protocol " +
+                                                    std::to_string(protocol::kProtocolVersion));
   const std::string name = protocol::require_string(m, "name", 64);
   const std::string mission_name =
-      protocol::optional_string(m, "mission", 64).value_or(hubs_.empty() ? std::string() : hubs_.front()->mission->name());
+      protocol::optional_string(m, "mission", 64)
+          .value_or(hubs_.empty() ? std::string() : hubs_.front()->mission->name());
   Mission* mission = find_mission(mission_name);
   if (!mission) throw ProtocolError(ErrorCode::UnknownMission, "no mission '" + mission_name + "'");
   Role role = Role::Pilot;
   if (auto r = protocol::optional_string(m, "role", 16)) {
-    if (*r == "observer") role = Role::Observer;
-    else if (*r == "pilot") role = Role::Pilot;
-    else if (*r != "admin") throw ProtocolError(ErrorCode::BadValue, "field 'role' must be observer or pilot");
+    if (*r == "observer")
+      role = Role::Observer;
+    else if (*r == "pilot")
+      role = Role::Pilot;
+    else if (*r != "admin")
+      throw ProtocolError(ErrorCode::BadValue, "field 'role' must be observer or pilot");
   }
   if (auto token = protocol::optional_string(m, "token", 1024)) {
     if (options_.admin_token.empty() || !constant_time_equal(*token, options_.admin_token))
@@ -143,7 +161,8 @@ void Server::on_hello(Session& s, const json& m, const json& id) {
   if (auto resume = protocol::optional_string(m, "resume", 64)) {
     auto it = held_.find(*resume);
     if (it == held_.end() || it->second.mission != mission_name)
-      throw ProtocolError(ErrorCode::UnknownSession, "no claims are held for session '" + *resume + "' in mission '" + mission_name + "'");
+      throw ProtocolError(ErrorCode::UnknownSession, "no claims are held for session '" + *resume +
+                                                         "' in mission '" + mission_name + "'");
     session_token = *resume;
     held_.erase(it);
   } else {
@@ -161,21 +180,26 @@ void Server::on_hello(Session& s, const json& m, const json& id) {
   for (const auto& v : snap->vessels) vessels.push_back(v.name);
   for (const auto& [vessel, token] : claims_[mission_name])
     if (token == session_token) claims.push_back(vessel);
-  json w = {{"type", "welcome"}, {"protocol", protocol::kProtocolVersion}, {"server", kServerVersion},
-            {"session", session_token}, {"role", to_string(role)}, {"mission", mission_name},
-            {"tick", snap->tick}, {"t", snap->t_s}, {"mjd", snap->mjd},
-            {"tick_hz", mission->options().tick_hz}, {"dt_s", snap->dt_s}, {"vessels", std::move(vessels)},
+  json w = {{"type", "welcome"},          {"protocol", protocol::kProtocolVersion},
+            {"server", kServerVersion},   {"session", session_token},
+            {"role", to_string(role)},    {"mission", mission_name},
+            {"tick", snap->tick},         {"t", snap->t_s},
+            {"mjd", snap->mjd},           {"tick_hz", mission->options().tick_hz},
+            {"dt_s", snap->dt_s},         {"vessels", std::move(vessels)},
             {"claims", std::move(claims)}};
   if (!id.is_null()) w["id"] = id;
   s.send(w);
-  log(LogLevel::Info, "client ", s.remote(), " is ", name, " (", to_string(role), ") in mission ", mission_name);
+  log(LogLevel::Info, "client ", s.remote(), " is ", name, " (", to_string(role), ") in mission ",
+      mission_name);
 }
 
 void Server::on_ping(Session& s, const json&, const json& id) {
   json p = {{"type", "pong"},
             {"server_time_ms", std::chrono::duration_cast<std::chrono::milliseconds>(
-                                   std::chrono::system_clock::now().time_since_epoch()).count()}};
-  if (Mission* mission = s.welcomed ? find_mission(s.mission) : (hubs_.empty() ? nullptr : hubs_.front()->mission.get())) {
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count()}};
+  if (Mission* mission = s.welcomed ? find_mission(s.mission)
+                                    : (hubs_.empty() ? nullptr : hubs_.front()->mission.get())) {
     const auto snap = mission->snapshot();
     p["tick"] = snap->tick;
     p["t"] = snap->t_s;
@@ -208,7 +232,10 @@ void Server::on_list(Session& s, const json&, const json& id) {
   }
   json bases = json::array();
   for (const auto& site : mars::known_sites())
-    bases.push_back({{"name", site.name}, {"lon_deg", site.lon_deg}, {"lat_deg", site.lat_deg}, {"elevation_m", site.elevation_m}});
+    bases.push_back({{"name", site.name},
+                     {"lon_deg", site.lon_deg},
+                     {"lat_deg", site.lat_deg},
+                     {"elevation_m", site.elevation_m}});
   json missions = json::array();
   for (const auto& h : hubs_) missions.push_back(h->mission->name());
   json r = protocol::ok_reply(id);
@@ -221,12 +248,14 @@ void Server::on_list(Session& s, const json&, const json& id) {
 
 void Server::on_claim(Session& s, const json& m, const json& id) {
   const std::string vessel = protocol::require_string(m, "vessel", 128);
-  if (s.role == Role::Observer) throw ProtocolError(ErrorCode::Forbidden, "observers cannot claim vessels");
+  if (s.role == Role::Observer)
+    throw ProtocolError(ErrorCode::Forbidden, "observers cannot claim vessels");
   const auto snap = snapshot_of(s);
   vessel_in(*snap, vessel);
   auto& claims = claims_[s.mission];
   if (auto it = claims.find(vessel); it != claims.end() && it->second != s.token)
-    throw ProtocolError(ErrorCode::Claimed, "vessel '" + vessel + "' is claimed by " + owner_of(s.mission, vessel));
+    throw ProtocolError(ErrorCode::Claimed,
+                        "vessel '" + vessel + "' is claimed by " + owner_of(s.mission, vessel));
   const bool fresh = !claims.count(vessel);
   claims[vessel] = s.token;
   json r = protocol::ok_reply(id);
@@ -234,8 +263,12 @@ void Server::on_claim(Session& s, const json& m, const json& id) {
   r["owner"] = s.name;
   s.send(r);
   if (fresh)
-    broadcast(s.mission, {{"type", "event"}, {"vessel", vessel}, {"event", "claimed"}, {"owner", s.name},
-                          {"t", snap->t_s}, {"tick", snap->tick}});
+    broadcast(s.mission, {{"type", "event"},
+                          {"vessel", vessel},
+                          {"event", "claimed"},
+                          {"owner", s.name},
+                          {"t", snap->t_s},
+                          {"tick", snap->tick}});
 }
 
 void Server::on_release(Session& s, const json& m, const json& id) {
@@ -244,16 +277,22 @@ void Server::on_release(Session& s, const json& m, const json& id) {
   vessel_in(*snap, vessel);
   auto& claims = claims_[s.mission];
   auto it = claims.find(vessel);
-  if (it == claims.end()) throw ProtocolError(ErrorCode::NotOwner, "vessel '" + vessel + "' is not claimed");
+  if (it == claims.end())
+    throw ProtocolError(ErrorCode::NotOwner, "vessel '" + vessel + "' is not claimed");
   if (it->second != s.token && s.role != Role::Admin)
-    throw ProtocolError(ErrorCode::NotOwner, "vessel '" + vessel + "' is owned by " + owner_of(s.mission, vessel));
+    throw ProtocolError(ErrorCode::NotOwner,
+                        "vessel '" + vessel + "' is owned by " + owner_of(s.mission, vessel));
   const std::string owner = owner_of(s.mission, vessel);
   claims.erase(it);
   json r = protocol::ok_reply(id);
   r["vessel"] = vessel;
   s.send(r);
-  broadcast(s.mission, {{"type", "event"}, {"vessel", vessel}, {"event", "released"}, {"owner", owner},
-                        {"t", snap->t_s}, {"tick", snap->tick}});
+  broadcast(s.mission, {{"type", "event"},
+                        {"vessel", vessel},
+                        {"event", "released"},
+                        {"owner", owner},
+                        {"t", snap->t_s},
+                        {"tick", snap->tick}});
 }
 
 void Server::on_key(Session& s, const json& m, const json& id) {
@@ -270,7 +309,8 @@ void Server::on_key(Session& s, const json& m, const json& id) {
     if (table != snap->keys_by_class->end())
       for (const auto& h : table->second) names += (names.empty() ? "" : " ") + key_label(h);
     throw ProtocolError(ErrorCode::UnknownKey, "a " + report.class_name + " has no key '" +
-                                                   key_label({key.key, key.shift, key.ctrl, {}}) + "'; its keys: " + names);
+                                                   key_label({key.key, key.shift, key.ctrl, {}}) +
+                                                   "'; its keys: " + names);
   }
   require_commander(s, vessel);
   auto reply = replier(s);
@@ -325,9 +365,12 @@ ErrorCode error_code_of(Refusal r) {
 
 /// The reply to a world command that names a vessel: its refusal's code, or `ok` {vessel, tick}
 /// plus what `extend` adds from the outcome.
-std::function<void(AppliedCommand)> vessel_reply(std::function<void(json)> reply, json id, std::string vessel,
-                                                  void (*extend)(json&, const CommandOutcome&, const json&)) {
-  return [reply = std::move(reply), id = std::move(id), vessel = std::move(vessel), extend](AppliedCommand a) {
+std::function<void(AppliedCommand)> vessel_reply(std::function<void(json)> reply, json id,
+                                                 std::string vessel,
+                                                 void (*extend)(json&, const CommandOutcome&,
+                                                                const json&)) {
+  return [reply = std::move(reply), id = std::move(id), vessel = std::move(vessel),
+          extend](AppliedCommand a) {
     const auto& r = std::get<CommandOutcome>(a.result);
     if (!r.accepted) {
       reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
@@ -353,7 +396,8 @@ void Server::on_spawn(Session& s, const json& m, const json& id) {
     ok["vessel_id"] = r.vessel_id;
     if (request_id.is_null()) ok["id"] = r.vessel_id;
   };
-  mission_of(s).submit({std::move(command), s.name, vessel_reply(replier(s), id, std::move(name), with_id)});
+  mission_of(s).submit(
+      {std::move(command), s.name, vessel_reply(replier(s), id, std::move(name), with_id)});
 }
 
 void Server::on_delete(Session& s, const json& m, const json& id) {
@@ -363,7 +407,8 @@ void Server::on_delete(Session& s, const json& m, const json& id) {
   // Claims on it end with it: a later vessel of the same name starts unclaimed.
   claims_[s.mission].erase(command.vessel);
   std::string name = command.vessel;
-  mission_of(s).submit({std::move(command), s.name, vessel_reply(replier(s), id, std::move(name), nullptr)});
+  mission_of(s).submit(
+      {std::move(command), s.name, vessel_reply(replier(s), id, std::move(name), nullptr)});
 }
 
 void Server::on_subscribe(Session& s, const json& m, const json& id) {
@@ -455,8 +500,10 @@ void Server::on_warp(Session& s, const json& m, const json& id) {
     return;
   }
   if (!options_.warp_vote || s.role != Role::Pilot)
-    throw ProtocolError(ErrorCode::Forbidden, options_.warp_vote ? "observers do not vote on warp"
-                                                                 : "warp is for the admin (this server has no --warp-vote)");
+    throw ProtocolError(ErrorCode::Forbidden,
+                        options_.warp_vote
+                            ? "observers do not vote on warp"
+                            : "warp is for the admin (this server has no --warp-vote)");
   s.warp_vote = factor;
   int pilots = 0, votes = 0;
   for (const auto& [serial, other] : sessions_)
@@ -478,18 +525,25 @@ void Server::set_paused(Session& s, const json& id, bool paused) {
   r["tick"] = mission.submit({SetPaused{paused}, s.name, {}});
   r["paused"] = paused;
   s.send(r);
-  notify(mission, s.name + (paused ? " paused the mission" : " resumed the mission"), {{"paused", paused}});
+  notify(mission, s.name + (paused ? " paused the mission" : " resumed the mission"),
+         {{"paused", paused}});
 }
 
-void Server::on_pause(Session& s, const json&, const json& id) { set_paused(s, id, true); }
+void Server::on_pause(Session& s, const json&, const json& id) {
+  set_paused(s, id, true);
+}
 
-void Server::on_resume(Session& s, const json&, const json& id) { set_paused(s, id, false); }
+void Server::on_resume(Session& s, const json&, const json& id) {
+  set_paused(s, id, false);
+}
 
 void Server::on_save(Session& s, const json& m, const json& id) {
   require_admin(s, "save");
   const std::string name = protocol::require_string(m, "name", 64);
-  if (!protocol::is_safe_name(name)) throw ProtocolError(ErrorCode::BadName, "save names are 1-64 of A-Z a-z 0-9 _ -");
-  if (options_.state_dir.empty()) throw ProtocolError(ErrorCode::Forbidden, "this server runs without --state-dir");
+  if (!protocol::is_safe_name(name))
+    throw ProtocolError(ErrorCode::BadName, "save names are 1-64 of A-Z a-z 0-9 _ -");
+  if (options_.state_dir.empty())
+    throw ProtocolError(ErrorCode::Forbidden, "this server runs without --state-dir");
   auto reply = replier(s);
   mission_of(s).submit(
       {SaveMission{name}, s.name, [name, reply, id](AppliedCommand a) {
@@ -509,11 +563,13 @@ void Server::on_save(Session& s, const json& m, const json& id) {
 void Server::on_load(Session& s, const json& m, const json& id) {
   require_admin(s, "load");
   const std::string name = protocol::require_string(m, "name", 64);
-  if (!protocol::is_safe_name(name)) throw ProtocolError(ErrorCode::BadName, "save names are 1-64 of A-Z a-z 0-9 _ -");
+  if (!protocol::is_safe_name(name))
+    throw ProtocolError(ErrorCode::BadName, "save names are 1-64 of A-Z a-z 0-9 _ -");
   Mission& mission = mission_of(s);
   const auto path = mission.options().save_dir / (name + ".scn");
   if (mission.options().save_dir.empty() || !std::filesystem::is_regular_file(path))
-    throw ProtocolError(ErrorCode::NotFound, "mission '" + s.mission + "' has no save named '" + name + "'");
+    throw ProtocolError(ErrorCode::NotFound,
+                        "mission '" + s.mission + "' has no save named '" + name + "'");
   // Parse and build here, off the tick thread; a bad file is refused before the mission sees it.
   std::unique_ptr<World> world;
   scenario::ScenarioDoc doc;
@@ -534,14 +590,19 @@ void Server::on_open(Session& s, const json& m, const json& id) {
   require_admin(s, "open");
   const std::string name = protocol::require_string(m, "mission", 64);
   std::string scenario_name = protocol::require_string(m, "scenario", 68);
-  if (scenario_name.size() > 4 && scenario_name.ends_with(".scn")) scenario_name.resize(scenario_name.size() - 4);
+  if (scenario_name.size() > 4 && scenario_name.ends_with(".scn"))
+    scenario_name.resize(scenario_name.size() - 4);
   if (!protocol::is_safe_name(name) || !protocol::is_safe_name(scenario_name))
-    throw ProtocolError(ErrorCode::BadName, "mission and scenario names are 1-64 of A-Z a-z 0-9 _ -");
-  if (find_mission(name)) throw ProtocolError(ErrorCode::BadValue, "mission '" + name + "' exists already");
-  if (options_.state_dir.empty()) throw ProtocolError(ErrorCode::Forbidden, "this server runs without --state-dir");
+    throw ProtocolError(ErrorCode::BadName,
+                        "mission and scenario names are 1-64 of A-Z a-z 0-9 _ -");
+  if (find_mission(name))
+    throw ProtocolError(ErrorCode::BadValue, "mission '" + name + "' exists already");
+  if (options_.state_dir.empty())
+    throw ProtocolError(ErrorCode::Forbidden, "this server runs without --state-dir");
   const auto path = options_.state_dir / "scenarios" / (scenario_name + ".scn");
   if (!std::filesystem::is_regular_file(path))
-    throw ProtocolError(ErrorCode::NotFound, "no scenario '" + scenario_name + ".scn' in the state directory's scenarios/");
+    throw ProtocolError(ErrorCode::NotFound, "no scenario '" + scenario_name +
+                                                 ".scn' in the state directory's scenarios/");
   std::unique_ptr<Mission> mission;
   try {
     mission = make_mission(name, path, false);
@@ -557,7 +618,8 @@ void Server::on_open(Session& s, const json& m, const json& id) {
 void Server::on_stats(Session& s, const json& m, const json& id) {
   Mission& mission = mission_of(s);
   std::size_t window = SIZE_MAX;
-  if (m.contains("window")) window = static_cast<std::size_t>(protocol::require_integer(m, "window", 1, 1000000));
+  if (m.contains("window"))
+    window = static_cast<std::size_t>(protocol::require_integer(m, "window", 1, 1000000));
   const TickStats st = mission.tick_stats(window);
   std::uint64_t bytes = 0;
   for (const auto& [serial, other] : sessions_) bytes += other->bytes_sent();
@@ -567,7 +629,8 @@ void Server::on_stats(Session& s, const json& m, const json& id) {
   r["ticks"] = st.ticks;
   r["overruns"] = st.overruns;
   r["dropped_sim_s"] = st.dropped_sim_s;
-  r["tick_ms"] = {{"p50", st.p50_ms}, {"p99", st.p99_ms}, {"max", st.max_ms}, {"window", st.window}};
+  r["tick_ms"] = {
+      {"p50", st.p50_ms}, {"p99", st.p99_ms}, {"max", st.max_ms}, {"window", st.window}};
   r["tick_cpu_ms"] = {{"p50", st.cpu_p50_ms}, {"p99", st.cpu_p99_ms}};
   r["clients"] = sessions_.size();
   r["bytes_sent"] = bytes;
@@ -577,24 +640,37 @@ void Server::on_stats(Session& s, const json& m, const json& id) {
 void Server::on_render(Session& s, const json& m, const json& id) {
   const auto snap = snapshot_of(s);
   render::RenderJob job;
-  job.width = m.contains("width") ? static_cast<int>(protocol::require_integer(m, "width", 16, render::kMaxImageWidth)) : 640;
-  job.height = m.contains("height") ? static_cast<int>(protocol::require_integer(m, "height", 16, render::kMaxImageHeight)) : 480;
+  job.width =
+      m.contains("width")
+          ? static_cast<int>(protocol::require_integer(m, "width", 16, render::kMaxImageWidth))
+          : 640;
+  job.height =
+      m.contains("height")
+          ? static_cast<int>(protocol::require_integer(m, "height", 16, render::kMaxImageHeight))
+          : 480;
   job.hud = protocol::optional_bool(m, "hud", false);
   render::CameraRequest& cam = job.camera;
   if (auto it = m.find("camera"); it != m.end()) {
-    if (!it->is_object()) throw ProtocolError(ErrorCode::BadType, "field 'camera' must be an object {mode, vessel?, ...}");
+    if (!it->is_object())
+      throw ProtocolError(ErrorCode::BadType,
+                          "field 'camera' must be an object {mode, vessel?, ...}");
     const std::string mode = protocol::require_string(*it, "mode", 16);
     const auto parsed = render::parse_camera_mode(mode);
-    if (!parsed) throw ProtocolError(ErrorCode::BadValue, "camera mode must be chase, target, ground, orbit or free");
+    if (!parsed)
+      throw ProtocolError(ErrorCode::BadValue,
+                          "camera mode must be chase, target, ground, orbit or free");
     cam.mode = *parsed;
-    cam.vessel = protocol::optional_string(*it, "vessel", 128).value_or(protocol::optional_string(m, "vessel", 128).value_or(""));
+    cam.vessel = protocol::optional_string(*it, "vessel", 128)
+                     .value_or(protocol::optional_string(m, "vessel", 128).value_or(""));
     cam.base = protocol::optional_string(*it, "base", 128).value_or("");
     cam.fov_deg = protocol::optional_number(*it, "fov_deg", 0.0, 170.0).value_or(0.0);
     cam.distance_m = protocol::optional_number(*it, "distance_m", 0.0, 1e7).value_or(0.0);
     if (cam.mode == render::CameraRequest::Mode::Free) {
       const auto pos = protocol::optional_vector(*it, "position_N", 3, -1e9, 1e9);
       const auto look = protocol::optional_vector(*it, "look_at_N", 3, -1e9, 1e9);
-      if (!pos || !look) throw ProtocolError(ErrorCode::MissingField, "a free camera needs position_N and look_at_N [x,y,z] in metres");
+      if (!pos || !look)
+        throw ProtocolError(ErrorCode::MissingField,
+                            "a free camera needs position_N and look_at_N [x,y,z] in metres");
       cam.position_N = Vec3((*pos)[0], (*pos)[1], (*pos)[2]);
       cam.look_at_N = Vec3((*look)[0], (*look)[1], (*look)[2]);
     }
@@ -602,11 +678,13 @@ void Server::on_render(Session& s, const json& m, const json& id) {
     cam.mode = render::CameraRequest::Mode::Chase;
     cam.vessel = protocol::require_string(m, "vessel", 128);
   }
-  if (!cam.vessel.empty()) vessel_in(*snap, cam.vessel);
+  if (!cam.vessel.empty())
+    vessel_in(*snap, cam.vessel);
   else if (cam.mode != render::CameraRequest::Mode::Free)
     throw ProtocolError(ErrorCode::MissingField, "this camera follows a vessel: give 'vessel'");
   if (render_->full())
-    throw ProtocolError(ErrorCode::Busy, "the renderer has " + std::to_string(options_.render_queue) +
+    throw ProtocolError(ErrorCode::Busy, "the renderer has " +
+                                             std::to_string(options_.render_queue) +
                                              " pictures to draw: ask again shortly");
   auto reply = replier(s);
   RenderGateway* gateway = render_.get();

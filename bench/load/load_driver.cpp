@@ -45,7 +45,8 @@ struct Options {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), p * static_cast<double>(v.size())));
+  const auto k = static_cast<std::size_t>(
+      std::min<double>(static_cast<double>(v.size() - 1), p * static_cast<double>(v.size())));
   return v[k];
 }
 
@@ -75,8 +76,8 @@ class LoadServer {
     std::ofstream(dir / "token") << "load-token\n";
     return drm1::test::ServerProcess(
         o.server, dir / "port",
-        {"--state-dir", "", "--admin-token-file", (dir / "token").string(), "--scenario", o.scenario,
-         "--max-clients", std::to_string(o.clients + 16), "--log-level", "warn"});
+        {"--state-dir", "", "--admin-token-file", (dir / "token").string(), "--scenario",
+         o.scenario, "--max-clients", std::to_string(o.clients + 16), "--log-level", "warn"});
   }
   std::filesystem::path dir_;
   drm1::test::ServerProcess process_;
@@ -100,10 +101,18 @@ class Client : public std::enable_shared_from_this<Client> {
   void start(unsigned short port) {
     socket_.connect(tcp::endpoint(asio::ip::address_v4::loopback(), port));
     socket_.set_option(tcp::no_delay(true));
-    write(json{{"type", "hello"}, {"protocol", 1}, {"name", "load" + std::to_string(index_)}, {"token", "load-token"},
-               {"id", "hello"}}.dump() + "\n");
+    write(json{{"type", "hello"},
+               {"protocol", 1},
+               {"name", "load" + std::to_string(index_)},
+               {"token", "load-token"},
+               {"id", "hello"}}
+              .dump() +
+          "\n");
     if (options_.rate_hz > 0)
-      write(json{{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", options_.rate_hz}, {"id", "sub"}}.dump() + "\n");
+      write(
+          json{{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", options_.rate_hz}, {"id", "sub"}}
+              .dump() +
+          "\n");
     read();
     if (options_.commands_per_s > 0) schedule();
   }
@@ -111,7 +120,8 @@ class Client : public std::enable_shared_from_this<Client> {
  private:
   void write(std::string line) {
     auto buf = std::make_shared<std::string>(std::move(line));
-    asio::async_write(socket_, asio::buffer(*buf), [buf](boost::system::error_code, std::size_t) {});
+    asio::async_write(socket_, asio::buffer(*buf),
+                      [buf](boost::system::error_code, std::size_t) {});
   }
   void schedule() {
     // Spread the clients' commands over the second instead of sending them in lockstep.
@@ -127,16 +137,19 @@ class Client : public std::enable_shared_from_this<Client> {
   void send_command() {
     const int id = next_id_++;
     sent_at_[id % 64] = Clock::now();
-    write(json{{"type", "control"}, {"vessel", "cargo_lander1"}, {"rcs_mode", 0}, {"id", id}}.dump() + "\n");
+    write(
+        json{{"type", "control"}, {"vessel", "cargo_lander1"}, {"rcs_mode", 0}, {"id", id}}.dump() +
+        "\n");
   }
   void read() {
-    asio::async_read_until(socket_, asio::dynamic_buffer(buffer_), '\n',
-                           [self = shared_from_this()](boost::system::error_code ec, std::size_t n) {
-                             if (ec) return;
-                             self->on_line(std::string_view(self->buffer_.data(), n));
-                             self->buffer_.erase(0, n);
-                             self->read();
-                           });
+    asio::async_read_until(
+        socket_, asio::dynamic_buffer(buffer_), '\n',
+        [self = shared_from_this()](boost::system::error_code ec, std::size_t n) {
+          if (ec) return;
+          self->on_line(std::string_view(self->buffer_.data(), n));
+          self->buffer_.erase(0, n);
+          self->read();
+        });
   }
   void on_line(std::string_view line) {
     if (totals_.measuring) totals_.bytes += line.size();
@@ -146,7 +159,8 @@ class Client : public std::enable_shared_from_this<Client> {
       if (j["type"] == "error") ++totals_.errors;
       if (j["id"].is_number_integer() && totals_.measuring) {
         const int id = j["id"].get<int>();
-        totals_.ack_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - sent_at_[id % 64]).count());
+        totals_.ack_ms.push_back(
+            std::chrono::duration<double, std::milli>(Clock::now() - sent_at_[id % 64]).count());
       }
     } else if (totals_.measuring && line.find("\"type\":\"state\"") != std::string_view::npos) {
       ++totals_.states;
@@ -167,8 +181,9 @@ json stats_of(unsigned short port, int window) {
   asio::io_context io;
   tcp::socket s(io);
   s.connect(tcp::endpoint(asio::ip::address_v4::loopback(), port));
-  const std::string req = json{{"type", "hello"}, {"protocol", 1}, {"name", "stats"}, {"id", 1}}.dump() + "\n" +
-                          json{{"type", "stats"}, {"window", window}, {"id", 2}}.dump() + "\n";
+  const std::string req =
+      json{{"type", "hello"}, {"protocol", 1}, {"name", "stats"}, {"id", 1}}.dump() + "\n" +
+      json{{"type", "stats"}, {"window", window}, {"id", 2}}.dump() + "\n";
   asio::write(s, asio::buffer(req));
   std::string buf;
   for (;;) {
@@ -212,8 +227,10 @@ json measure(const Options& o, int clients) {
           {"commands_per_s", o.commands_per_s},
           {"tick_ms", st["tick_ms"]},
           {"overruns", st["overruns"]},
-          {"ack_ms", {{"p50", percentile(totals.ack_ms, 0.5)}, {"p99", percentile(totals.ack_ms, 0.99)},
-                      {"count", totals.ack_ms.size()}}},
+          {"ack_ms",
+           {{"p50", percentile(totals.ack_ms, 0.5)},
+            {"p99", percentile(totals.ack_ms, 0.99)},
+            {"count", totals.ack_ms.size()}}},
           {"states_per_s", static_cast<double>(totals.states) / wall},
           {"bytes_per_s", static_cast<double>(totals.bytes) / wall},
           {"server_cpu_percent", 100.0 * cpu / wall},
@@ -227,9 +244,11 @@ int main(int argc, char** argv) {
   namespace po = boost::program_options;
   Options o;
   po::options_description desc("load_driver: drm1-server under N clients");
-  desc.add_options()("help", "this text")("clients", po::value(&o.clients)->default_value(o.clients), "clients")(
+  desc.add_options()("help", "this text")(
+      "clients", po::value(&o.clients)->default_value(o.clients), "clients")(
       "rate", po::value(&o.rate_hz)->default_value(o.rate_hz), "state subscription rate, Hz")(
-      "commands", po::value(&o.commands_per_s)->default_value(o.commands_per_s), "commands a second per client")(
+      "commands", po::value(&o.commands_per_s)->default_value(o.commands_per_s),
+      "commands a second per client")(
       "duration", po::value(&o.duration_s)->default_value(o.duration_s), "measured seconds")(
       "warmup", po::value(&o.warmup_s)->default_value(o.warmup_s), "seconds before measuring")(
       "server", po::value(&o.server)->default_value(o.server), "drm1-server binary")(
@@ -255,16 +274,19 @@ int main(int argc, char** argv) {
   const json base = measure(unloaded, 0);
   const json load = measure(o, o.clients);
   const json report = {{"unloaded", base}, {"loaded", load}};
-  std::printf("%-10s %8s %10s %10s %10s %10s %12s %8s %8s\n", "run", "clients", "tick p50", "tick p99", "ack p50",
-              "ack p99", "bytes/s", "cpu %", "rss MiB");
+  std::printf("%-10s %8s %10s %10s %10s %10s %12s %8s %8s\n", "run", "clients", "tick p50",
+              "tick p99", "ack p50", "ack p99", "bytes/s", "cpu %", "rss MiB");
   for (const auto& [name, r] : {std::pair{"unloaded", base}, std::pair{"loaded", load}})
-    std::printf("%-10s %8d %8.3fms %8.3fms %8.3fms %8.3fms %12.0f %8.1f %8.1f\n", name, r["clients"].get<int>(),
-                r["tick_ms"]["p50"].get<double>(), r["tick_ms"]["p99"].get<double>(), r["ack_ms"]["p50"].get<double>(),
-                r["ack_ms"]["p99"].get<double>(), r["bytes_per_s"].get<double>(), r["server_cpu_percent"].get<double>(),
-                r["server_rss_mib"].get<double>());
-  std::printf("tick p99 loaded - unloaded: %+.3f ms (limit +2 ms); ack p99 %.3f ms (limit 2 ms); errors %d\n",
-              load["tick_ms"]["p99"].get<double>() - base["tick_ms"]["p99"].get<double>(),
-              load["ack_ms"]["p99"].get<double>(), load["errors"].get<int>());
+    std::printf("%-10s %8d %8.3fms %8.3fms %8.3fms %8.3fms %12.0f %8.1f %8.1f\n", name,
+                r["clients"].get<int>(), r["tick_ms"]["p50"].get<double>(),
+                r["tick_ms"]["p99"].get<double>(), r["ack_ms"]["p50"].get<double>(),
+                r["ack_ms"]["p99"].get<double>(), r["bytes_per_s"].get<double>(),
+                r["server_cpu_percent"].get<double>(), r["server_rss_mib"].get<double>());
+  std::printf(
+      "tick p99 loaded - unloaded: %+.3f ms (limit +2 ms); ack p99 %.3f ms (limit 2 ms); errors "
+      "%d\n",
+      load["tick_ms"]["p99"].get<double>() - base["tick_ms"]["p99"].get<double>(),
+      load["ack_ms"]["p99"].get<double>(), load["errors"].get<int>());
   if (!o.json_out.empty()) std::ofstream(o.json_out) << report.dump(2) << "\n";
   return 0;
 }

@@ -28,9 +28,11 @@ TEST(MonteCarlo, DispersedLandingsReportAndPlot) {
   const auto dir = std::filesystem::temp_directory_path() / ("drm1_mc_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const std::string report = (dir / "mc.json").string(), plot = (dir / "mc.png").string();
-  const std::string cmd = std::string(DRM1_SERVER_BINARY) + " montecarlo --scenario " + DRM1_SOURCE_DIR +
-                          "/scenarios/deorbit-autopilot.scn --vessel cargo_lander1 --runs 12 --seed 7 --threads 2"
-                          " --report " + report + " --plot " + plot + " 2>&1";
+  const std::string cmd =
+      std::string(DRM1_SERVER_BINARY) + " montecarlo --scenario " + DRM1_SOURCE_DIR +
+      "/scenarios/deorbit-autopilot.scn --vessel cargo_lander1 --runs 12 --seed 7 --threads 2"
+      " --report " +
+      report + " --plot " + plot + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   std::ifstream in(report);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -48,7 +50,8 @@ TEST(MonteCarlo, DispersedLandingsReportAndPlot) {
   EXPECT_TRUE(j["propellant_left_kg"].contains("p1"));
   EXPECT_GT(j["wall_time_s"].get<double>(), 0.0);
   // Dispersions differ between runs, and a PNG was written.
-  EXPECT_NE(j["samples"][0]["dispersions"]["density_scale"], j["samples"][1]["dispersions"]["density_scale"]);
+  EXPECT_NE(j["samples"][0]["dispersions"]["density_scale"],
+            j["samples"][1]["dispersions"]["density_scale"]);
   std::ifstream png(plot, std::ios::binary);
   char magic[8] = {};
   png.read(magic, 8);
@@ -93,7 +96,8 @@ TEST(MonteCarlo, ChosenDispersionsAndOneRunFlownAgain) {
               0.02 * all.release_miss_m + 5.0);
   EXPECT_GT(all.chute_agl_m, 5000.0);
   // --first-run K --runs 1 flies run K exactly as the whole Monte Carlo does.
-  const auto again = drm1::server::fly_dispersed(o, drm1::server::read_text_file(o.scenario_path), 5);
+  const auto again =
+      drm1::server::fly_dispersed(o, drm1::server::read_text_file(o.scenario_path), 5);
   EXPECT_EQ(again.touchdown_miss_m, all.touchdown_miss_m);
   EXPECT_EQ(again.release_miss_m, all.release_miss_m);
 }

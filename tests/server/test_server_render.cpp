@@ -20,7 +20,12 @@ TEST(ServerRender, AVesselPictureComesBackAsAPng) {
   TestServer server(test_options());
   LineClient c(server.port());
   c.hello("painter", {{"role", "observer"}});
-  const json r = c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 320}, {"height", 240}, {"hud", true}}, 60s);
+  const json r = c.request({{"type", "render"},
+                            {"vessel", "cargo_lander1"},
+                            {"width", 320},
+                            {"height", 240},
+                            {"hud", true}},
+                           60s);
   ASSERT_EQ(r["type"], "ok") << r.dump().substr(0, 300);
   EXPECT_EQ(r["width"], 320);
   EXPECT_EQ(r["height"], 240);
@@ -44,10 +49,17 @@ TEST(ServerRender, WhatCannotBeDrawnIsRefused) {
   LineClient c(server.port());
   c.hello("painter");
   EXPECT_EQ(c.request({{"type", "render"}, {"vessel", "ghost"}})["code"], "unknown_vessel");
-  EXPECT_EQ(c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 4000}})["code"], "bad_value");
-  EXPECT_EQ(c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"height", "tall"}})["code"], "bad_type");
-  EXPECT_EQ(c.request({{"type", "render"}, {"camera", {{"mode", "sideways"}}}, {"vessel", "cargo_lander1"}})["code"], "bad_value");
-  EXPECT_EQ(c.request({{"type", "render"}, {"camera", {{"mode", "free"}}}})["code"], "missing_field");
+  EXPECT_EQ(c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 4000}})["code"],
+            "bad_value");
+  EXPECT_EQ(
+      c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"height", "tall"}})["code"],
+      "bad_type");
+  EXPECT_EQ(c.request({{"type", "render"},
+                       {"camera", {{"mode", "sideways"}}},
+                       {"vessel", "cargo_lander1"}})["code"],
+            "bad_value");
+  EXPECT_EQ(c.request({{"type", "render"}, {"camera", {{"mode", "free"}}}})["code"],
+            "missing_field");
   EXPECT_EQ(c.request({{"type", "render"}})["code"], "missing_field");
 }
 
@@ -56,7 +68,10 @@ TEST(ServerRender, ABurstIsRefusedBeyondTheQueueAndLeavesTheTickAlone) {
   LineClient c(server.port());
   c.hello("painter");
   // Warm the renderer (its context and terrain) so the burst measures steady work.
-  ASSERT_EQ(c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 64}, {"height", 48}}, 60s)["type"], "ok");
+  ASSERT_EQ(
+      c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 64}, {"height", 48}},
+                60s)["type"],
+      "ok");
   std::this_thread::sleep_for(3s);
   const json before = c.request({{"type", "stats"}, {"window", 150}});
   // Three seconds of bursts: ten requests at once, every 300 ms, far more than the queue holds.
@@ -65,16 +80,27 @@ TEST(ServerRender, ABurstIsRefusedBeyondTheQueueAndLeavesTheTickAlone) {
   while (std::chrono::steady_clock::now() - t0 < 3s) {
     std::string burst;
     for (int i = 0; i < 10; ++i, ++sent)
-      burst += json({{"type", "render"}, {"id", sent}, {"vessel", "cargo_lander1"}, {"width", 640}, {"height", 480}}).dump() + "\n";
+      burst += json({{"type", "render"},
+                     {"id", sent},
+                     {"vessel", "cargo_lander1"},
+                     {"width", 640},
+                     {"height", 480}})
+                   .dump() +
+               "\n";
     c.send_raw(burst);
     std::this_thread::sleep_for(300ms);
   }
-  const double burst_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double burst_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const json during = c.request({{"type", "stats"}, {"window", static_cast<int>(burst_s * 50)}});
   std::vector<double> draw_cpu_ms;
   std::int64_t drawn_first_tick = INT64_MAX, drawn_last_tick = 0;
   while (ok + busy < sent) {
-    auto m = c.wait_for([](const json& j) { return j.contains("id") && j["id"].is_number_integer() && j["id"] < 1000; }, 60s);
+    auto m = c.wait_for(
+        [](const json& j) {
+          return j.contains("id") && j["id"].is_number_integer() && j["id"] < 1000;
+        },
+        60s);
     ASSERT_TRUE(m) << ok << " ok, " << busy << " busy of " << sent;
     if ((*m)["type"] == "ok") {
       ++ok;
