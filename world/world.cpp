@@ -65,7 +65,8 @@ void World::join_spawned() {
 
 Vessel& World::add_vessel(std::unique_ptr<Vessel> v, bool announce) {
   if (!v) throw std::invalid_argument("null vessel");
-  if (find_vessel(v->name())) throw std::invalid_argument("a vessel named '" + v->name() + "' exists");
+  if (find_vessel(v->name()))
+    throw std::invalid_argument("a vessel named '" + v->name() + "' exists");
   v->set_id(next_id_++);
   install_effectors(*v);
   vessels_.push_back(std::move(v));
@@ -168,7 +169,7 @@ void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
   const Mat3 H = mars::R_PH(t.geo.lon_rad, t.geo.lat_rad);
   t.v_surface_H = H.transpose() * v_P;
   t.v_vertical_mps = t.v_surface_H.z();
-  t.v_horizontal_mps = std::hypot(t.v_surface_H.x(), t.v_surface_H.y());
+  t.v_horizontal_mps = t.v_surface_H.head<2>().norm();
   t.airspeed_mps = v_P.norm();
   const mars::AtmosphereSample air = atmosphere_->sample(t.geo.alt_m, t.geo.lon_rad, t.geo.lat_rad);
   t.dynamic_pressure_pa = 0.5 * air.density_kgm3 * t.airspeed_mps * t.airspeed_mps;

@@ -82,7 +82,13 @@ void World::rebuild_children() {
   for (const auto& [child, j] : joints_) {
     Vessel* p = find_vessel(j.parent);
     Vessel* c = find_vessel(child);
-    if (p && c) p->children().push_back({c, j.docked, j.parent_index, j.child_index});
+    if (!p || !c) continue;
+    Vessel::Child held;
+    held.vessel = c;
+    held.docked = j.docked;
+    held.my_index = j.parent_index;
+    held.their_index = j.child_index;
+    p->children().push_back(held);
   }
 }
 

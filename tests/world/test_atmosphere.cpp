@@ -1,7 +1,9 @@
 // Tests of the Mars atmosphere models against Orbiter's 2006 table and the manual's on-board model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "world/mars/atmosphere.hpp"
@@ -246,6 +248,25 @@ TEST(AtmosphereDispersionTest, NoiseHasRequestedSpreadAndIsSmooth) {
     }
     EXPECT_LT(std::sqrt(diff2 / m), 0.4 * sigma);
   }
+}
+
+TEST(AtmosphereDispersionTest, InterpolatedNoiseIsTheSumOfItsTerms) {
+  // The noise is read from a table for speed; it must be the model's sum of cosines to far
+  // below anything a flight could notice, across the whole column and between the nodes.
+  for (const double corr : {5000.0, 800.0}) {
+    for (std::uint64_t seed : {1ULL, 7ULL, 0xDEADBEEFULL}) {
+      const OrbiterMarsAtmosphere atm({1.0, seed, 0.03, corr});
+      double worst = 0.0;
+      for (double z = -10000.0; z <= 499000.0; z += 3.7)
+        worst = std::max(worst, std::abs(atm.density_factor(z) - atm.exact_density_factor(z)));
+      EXPECT_LT(worst, 1e-11) << "correlation " << corr << " seed " << seed;
+    }
+  }
+  // Above the table, and for a correlation too short to tabulate, the sum is exact.
+  const OrbiterMarsAtmosphere fine({1.0, 3, 0.03, 1.0});
+  EXPECT_EQ(fine.density_factor(1234.5), fine.exact_density_factor(1234.5));
+  const OrbiterMarsAtmosphere high({1.0, 3, 0.03, 5000.0});
+  EXPECT_EQ(high.density_factor(600000.0), high.exact_density_factor(600000.0));
 }
 
 TEST(AtmosphereDispersionTest, FactorNeverBelowFloor) {

@@ -248,7 +248,8 @@ TEST(Relations, BadJointLinesAreRefusedWithTheirLine) {
 
 TEST(Relations, ShippedBaseScenariosSaveAndLoadToTheSameWorld) {
   for (const char* file : {"lander-configurations.scn", "olympus-base.scn"}) {
-    auto w = scenario::load_world(read_file(std::string(DRM1_SOURCE_DIR) + "/scenarios/" + file), file);
+    auto w =
+        scenario::load_world(read_file(std::string(DRM1_SOURCE_DIR) + "/scenarios/" + file), file);
     const std::string text = scenario::write_scenario(scenario::capture_world(*w));
     auto again = scenario::load_world(text, "again.scn");
     ASSERT_EQ(again->vessels().size(), w->vessels().size()) << file;
@@ -275,4 +276,85 @@ TEST(Relations, ShippedBaseScenariosSaveAndLoadToTheSameWorld) {
     const auto landed_part = [](const std::string& t) { return t.substr(0, t.find("habitat1:")); };
     EXPECT_EQ(landed_part(twice), landed_part(text)) << file;
   }
+}
+
+// The mass sum is kept between the changes of what it is made of; each such change must show
+// at once, and the kept sum must be the sum worked out afresh.
+namespace {
+
+MassProperties fresh_mass(const Vessel& v) {
+  MassSum sum;
+  for (const MassPart& p : v.parts())
+    if (p.present) sum.add_part(p.mass_kg, p.position_B, p.gyration_radii_m);
+  sum.add_tanks(v.tanks());
+  for (const Vessel::Child& c : v.children()) sum.add_body(fresh_mass(*c.vessel), v.pose_of(c));
+  return sum.about_centre();
+}
+
+void expect_fresh(const Vessel& v, const char* after) {
+  const MassProperties kept = v.mass_properties();
+  const MassProperties fresh = fresh_mass(v);
+  EXPECT_NEAR(kept.mass_kg, fresh.mass_kg, 1e-9 * fresh.mass_kg) << after;
+  EXPECT_LT((kept.com_B - fresh.com_B).norm(), 1e-9) << after;
+  EXPECT_LT((kept.inertia_B - fresh.inertia_B).norm(), 1e-9 * fresh.inertia_B.norm()) << after;
+}
+
+}  // namespace
+
+TEST(Relations, TheMassFollowsEveryChangeOfPartsTanksAndHeldVessels) {
+  auto w = world_of(kOrbitingCargo);
+  Vessel& lander = *w->find_vessel("c");
+  Vessel& mav = *w->find_vessel("c_MAV");
+  expect_fresh(lander, "loading");
+  const double m0 = lander.mass_kg();
+
+  lander.set_propellant_level(0, 0.5);
+  expect_fresh(lander, "a tank half emptied");
+  EXPECT_LT(lander.mass_kg(), m0);
+
+  const double m1 = lander.mass_kg();
+  MassPart& first = lander.parts().front();
+  const double part_kg = first.mass_kg;
+  first.present = false;
+  expect_fresh(lander, "a part jettisoned");
+  EXPECT_NEAR(lander.mass_kg(), m1 - part_kg, 1e-6);
+
+  const double m2 = lander.mass_kg();
+  mav.parts().front().mass_kg += 250.0;
+  expect_fresh(lander, "a held vessel heavier");
+  EXPECT_NEAR(lander.mass_kg(), m2 + 250.0, 1e-6);
+
+  const Mat3 inertia_before = lander.mass_properties().inertia_B;
+  for (AttachmentPoint& a : lander.attachment_points())
+    if (!a.to_parent) a.position_B += Vec3(0.0, 0.0, 2.0);
+  expect_fresh(lander, "the child points moved");
+  EXPECT_GT((lander.mass_properties().inertia_B - inertia_before).norm(), 1.0);
+
+  const double m3 = lander.mass_kg();
+  const double mav_kg = mav.mass_kg();
+  ASSERT_TRUE(w->detach(mav).ok);
+  expect_fresh(lander, "the MAV detached");
+  EXPECT_NEAR(lander.mass_kg(), m3 - mav_kg, 1e-6);
+}
+
+TEST(Relations, AMassSumIsTheParallelAxisTheorem) {
+  // Two 100 kg parts 2 m either side of x = 1, each with 0.5 m radii of gyration, and a 50 kg
+  // tank at the origin: the centre of mass and the inertia about it, by hand.
+  std::vector<MassPart> parts = {{"a", 100.0, Vec3(3.0, 0, 0), Vec3(0.5, 0.5, 0.5)},
+                                 {"b", 100.0, Vec3(-1.0, 0, 0), Vec3(0.5, 0.5, 0.5)}};
+  std::vector<PropellantTank> tanks = {{"t", 80.0, 50.0, Vec3::Zero()}};
+  MassSum sum = sum_parts(parts);
+  sum.add_tanks(tanks);
+  const MassProperties mp = sum.about_centre();
+  EXPECT_DOUBLE_EQ(mp.mass_kg, 250.0);
+  const double xc = (100.0 * 3.0 - 100.0 * 1.0) / 250.0;
+  EXPECT_NEAR(mp.com_B.x(), xc, 1e-12);
+  const double own = 2 * 100.0 * 0.25;
+  const double about_y =
+      own + 100.0 * (3.0 - xc) * (3.0 - xc) + 100.0 * (1.0 + xc) * (1.0 + xc) + 50.0 * xc * xc;
+  EXPECT_NEAR(mp.inertia_B(0, 0), own, 1e-9);
+  EXPECT_NEAR(mp.inertia_B(1, 1), about_y, 1e-9);
+  EXPECT_NEAR(mp.inertia_B(2, 2), about_y, 1e-9);
+  // A part's own mass table (the flight computer's) replaces what the parts say.
+  EXPECT_DOUBLE_EQ(sum_parts(parts, {10.0, 20.0}).mass_kg, 30.0);
 }

@@ -9,6 +9,7 @@
 #include "world/gnc/powered_descent.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace drm1 {
@@ -55,6 +56,35 @@ struct Plan {
 
 constexpr int kPlanSamples = 8;
 
+// The horizontal half of a plan, which no vertical shape changes: its start and, at each
+// sample, the square and the size of its acceleration.
+struct HorizontalPlan {
+  Vec3 a0 = Vec3::Zero();
+  std::array<double, kPlanSamples + 1> accel2{};
+  std::array<double, kPlanSamples + 1> accel{};
+};
+
+HorizontalPlan plan_horizontal(const Vec3& dr, const Vec3& v, const Vec3& v_f, double t_go) {
+  const double t = t_go;
+  const double t2 = t * t;
+  // a(tau) = a0 + b tau + c tau^2.
+  const Vec3 rem = dr - v * t;  // displacement beyond coasting
+  const Vec3 dv = v_f - v;
+  HorizontalPlan hp;
+  hp.a0 = 12.0 * rem / t2 - 6.0 * dv / t;
+  const Vec3 b = 6.0 * (5.0 * t * dv - 8.0 * rem) / (t2 * t);
+  const Vec3 c = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
+  for (int k = 0; k <= kPlanSamples; ++k) {
+    const double f = static_cast<double>(k) / kPlanSamples;
+    const double tau = f * t;
+    const double ah_x = hp.a0.x() + b.x() * tau + c.x() * tau * tau;
+    const double ah_y = hp.a0.y() + b.y() * tau + c.y() * tau * tau;
+    hp.accel2[k] = ah_x * ah_x + ah_y * ah_y;
+    hp.accel[k] = std::sqrt(hp.accel2[k]);
+  }
+  return hp;
+}
+
 // The polynomial profile from (dr = r_f - r, v) to v_f in t_go, and how far it breaks the limits.
 // Horizontally the acceleration is quadratic and ends at zero (Apollo's form with a target
 // acceleration), so the lander arrives upright and the hand-over to the terminal descent asks for
@@ -66,61 +96,68 @@ constexpr int kPlanSamples = 8;
 // thrust, leaving the most thrust at the start for the horizontal. Which one lights lowest
 // depends on how much turning back the horizontal has to do (a lander released long and
 // drifting away needs a partial flattening), so guidance tries several.
-Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
-                   const PlanLimits& lim, double shape) {
+// What a search needs of a plan: only whether it keeps every limit (it can stop at the first
+// limit broken), or also how far it breaks them (to pick the least-bad plan when none keeps them).
+enum class Judge { Feasibility, Violation };
+
+Plan evaluate_plan(const HorizontalPlan& hp, const Vec3& dr, const Vec3& v, const Vec3& v_f,
+                   double g, double t_go, const PlanLimits& lim, double shape, Judge judge) {
   const double t = t_go;
   const double t2 = t * t;
   // Vertical: linear from az0 to azf, plus shape * mu q(s).
   const double az0 = 6.0 * dr.z() / t2 - 2.0 * (2.0 * v.z() + v_f.z()) / t;
   const double azf = -6.0 * dr.z() / t2 + 2.0 * (v.z() + 2.0 * v_f.z()) / t;
   const double mu = -shape * (az0 - azf) / 3.0;
-  // Horizontal: a(tau) = a0 + b tau + c tau^2.
-  const Vec3 rem = dr - v * t;  // displacement beyond coasting
-  const Vec3 dv = v_f - v;
-  const Vec3 a0 = 12.0 * rem / t2 - 6.0 * dv / t;
-  const Vec3 b = 6.0 * (5.0 * t * dv - 8.0 * rem) / (t2 * t);
-  const Vec3 c = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
 
   Plan p;
   p.n0 = az0 + mu;
   p.n1 = (azf - az0) / t - 6.0 * mu / t;
   p.n2 = 6.0 * mu / t2;
-  p.a0_H = Vec3(a0.x(), a0.y(), p.n0 + g);
+  p.a0_H = Vec3(hp.a0.x(), hp.a0.y(), p.n0 + g);
   p.shape = shape;
+  const double end_viol = std::max(0.0, azf + mu + g - lim.accel_z_end_max);
+  if (judge == Judge::Feasibility && end_viol > 0.0) {
+    p.violation = end_viol;
+    return p;
+  }
   double viol = 0.0;
   const double z0 = -dr.z();  // height above the aim point
   for (int k = 0; k <= kPlanSamples; ++k) {
     const double f = static_cast<double>(k) / kPlanSamples;
     const double tau = f * t;
-    const double ah_x = a0.x() + b.x() * tau + c.x() * tau * tau;
-    const double ah_y = a0.y() + b.y() * tau + c.y() * tau * tau;
-    const double ah2 = ah_x * ah_x + ah_y * ah_y;
-    const double ah = std::sqrt(ah2);
     const double az = p.n0 + p.n1 * tau + p.n2 * tau * tau + g;
     const double z =
         z0 + tau * (v.z() + tau * (p.n0 / 2.0 + tau * (p.n1 / 6.0 + tau * p.n2 / 12.0)));
     const double a_lim = lim.accel_start + f * (lim.accel_end - lim.accel_start);
-    viol += std::max(0.0, std::sqrt(ah2 + az * az) - a_lim);
+    viol += std::max(0.0, std::sqrt(hp.accel2[k] + az * az) - a_lim);
     viol += std::max(0.0, lim.accel_min - az);
-    viol += std::max(0.0, ah - tan_tilt_at(lim, z) * std::max(az, 0.0));
+    viol += std::max(0.0, hp.accel[k] - tan_tilt_at(lim, z) * std::max(az, 0.0));
     // The path must come down onto the aim point from above, never through it.
     viol += 0.05 * std::max(0.0, -0.5 - z);
+    if (judge == Judge::Feasibility && viol > 0.0) break;
   }
-  viol += std::max(0.0, azf + mu + g - lim.accel_z_end_max);
+  viol += end_viol;
   p.violation = viol;
   return p;
+}
+
+Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
+                   const PlanLimits& lim, double shape) {
+  return evaluate_plan(plan_horizontal(dr, v, v_f, t_go), dr, v, v_f, g, t_go, lim, shape,
+                       Judge::Violation);
 }
 
 // Vertical shapes tried, flattest first: it lights lowest in most cases.
 constexpr double kVerticalShapes[] = {1.0, 2.0 / 3.0, 1.0 / 3.0, 0.0};
 
-// The first shape that keeps every limit, else the least-violating one.
+// The first shape that keeps every limit, else the least-violating one (judged by violation).
 Plan evaluate_shapes(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
-                     const PlanLimits& lim) {
+                     const PlanLimits& lim, Judge judge) {
   Plan best;
   best.violation = 1e300;
+  const HorizontalPlan hp = plan_horizontal(dr, v, v_f, t_go);
   for (const double shape : kVerticalShapes) {
-    const Plan p = evaluate_plan(dr, v, v_f, g, t_go, lim, shape);
+    const Plan p = evaluate_plan(hp, dr, v, v_f, g, t_go, lim, shape, judge);
     if (p.violation <= 0.0) return p;
     if (p.violation < best.violation) best = p;
   }
@@ -143,7 +180,7 @@ TgoChoice refine_edge(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
   Plan ph = at_hi;
   while (hi - lo > 0.01) {
     const double mid = 0.5 * (lo + hi);
-    const Plan pm = evaluate_shapes(dr, v, v_f, g, mid, lim);
+    const Plan pm = evaluate_shapes(dr, v, v_f, g, mid, lim, Judge::Feasibility);
     if (pm.violation <= 0.0) {
       hi = mid;
       ph = pm;
@@ -158,23 +195,24 @@ TgoChoice refine_edge(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
 // feasibility a plan may be feasible over less than one step, and a grid that moved with the hint
 // would make the answer (and the ignition height found with it) flicker from cycle to cycle.
 double on_tgo_grid(double t_s) {
-  const double k = std::floor(std::log(std::clamp(t_s, kMinTgoS, kMaxTgoS) / kMinTgoS) /
-                              std::log(kTgoGrowth));
+  const double k =
+      std::floor(std::log(std::clamp(t_s, kMinTgoS, kMaxTgoS) / kMinTgoS) / std::log(kTgoGrowth));
   return kMinTgoS * std::pow(kTgoGrowth, k);
 }
 
 // Shortest feasible time to go: a geometric scan, then bisection on the first feasible step.
 // A hint (last cycle's answer) starts the scan near the edge: scan down while feasible, up while
-// not. Without any feasible time to go it returns the least-violating one.
-TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
-                       const PlanLimits& lim, double hint_s = 0.0) {
+// not. Without any feasible time to go it returns the least-violating one when judged by
+// violation, and an arbitrary infeasible one when judged by feasibility alone.
+TgoChoice scan_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, const PlanLimits& lim,
+                   double hint_s, Judge judge) {
   if (hint_s > kMinTgoS) {
     double t = on_tgo_grid(hint_s);
-    Plan p = evaluate_shapes(dr, v, v_f, g, t, lim);
+    Plan p = evaluate_shapes(dr, v, v_f, g, t, lim, judge);
     if (p.violation <= 0.0) {
       while (t > kMinTgoS) {
         const double lower = std::max(kMinTgoS, t / kTgoGrowth);
-        const Plan pl = evaluate_shapes(dr, v, v_f, g, lower, lim);
+        const Plan pl = evaluate_shapes(dr, v, v_f, g, lower, lim, Judge::Feasibility);
         if (pl.violation > 0.0) return refine_edge(dr, v, v_f, g, lim, lower, t, p);
         t = lower;
         p = pl;
@@ -188,7 +226,7 @@ TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
   Plan best_plan;
   const double t0 = hint_s > kMinTgoS ? on_tgo_grid(hint_s) : kMinTgoS;
   for (double t = t0; t <= kMaxTgoS; t *= kTgoGrowth) {
-    const Plan p = evaluate_shapes(dr, v, v_f, g, t, lim);
+    const Plan p = evaluate_shapes(dr, v, v_f, g, t, lim, judge);
     if (p.violation <= 0.0) {
       if (prev <= 0.0) return {true, t, p};
       return refine_edge(dr, v, v_f, g, lim, prev, t, p);
@@ -200,8 +238,22 @@ TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
     }
     prev = t;
   }
-  if (t0 > kMinTgoS) return shortest_tgo(dr, v, v_f, g, lim);
+  if (t0 > kMinTgoS) return scan_tgo(dr, v, v_f, g, lim, 0.0, judge);
   return {false, best_t, best_plan};
+}
+
+// The scan judged by feasibility (most plans tried break a limit early), and only when no time
+// to go is feasible, again by violation for the least-bad plan: the same answer either way.
+TgoChoice shortest_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
+                       const PlanLimits& lim, double hint_s = 0.0) {
+  const TgoChoice c = scan_tgo(dr, v, v_f, g, lim, hint_s, Judge::Feasibility);
+  return c.feasible ? c : scan_tgo(dr, v, v_f, g, lim, hint_s, Judge::Violation);
+}
+
+// The shortest feasible time to go, or none: the plan of an infeasible answer is not one to fly.
+TgoChoice shortest_feasible_tgo(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
+                                const PlanLimits& lim, double hint_s) {
+  return scan_tgo(dr, v, v_f, g, lim, hint_s, Judge::Feasibility);
 }
 
 constexpr double kTypicalBurnS = 40.0;
@@ -312,7 +364,7 @@ double PoweredDescentGuidance::predict_ignition_alt(const PoweredDescentInput& i
   double feasible_height = -1.0;
   const auto feasible = [&](double height) {
     const Vec3 dr(-in.r_H.x(), -in.r_H.y(), cfg_.aim_height_m - height);
-    const TgoChoice c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
+    const TgoChoice c = shortest_feasible_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
     if (c.feasible) {
       hint = c.t_go;
       // The burn's first thrust direction, from the lowest feasible height tried so far.
@@ -377,7 +429,7 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
     lim.accel_end = cfg_.run_thrust_fraction * thrust_scale_ * in.max_thrust_n / m_end;
     lim.accel_min = cfg_.min_throttle * a_max * 1.05;
     const double hint = t_go_s_ > 0.0 ? t_go_s_ - dt_s : pred_tgo_s_;
-    TgoChoice c = shortest_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
+    TgoChoice c = shortest_feasible_tgo(dr, in.v_H, v_f, in.g_mps2, lim, hint);
     if (!c.feasible) {
       // Behind the plan: allow the full thrust before settling for the least-bad profile.
       lim.accel_start = a_max;
@@ -548,8 +600,9 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
       ignition_alt_m_ = predict_ignition_alt(in);
       // Light on the cycle nearest to where the required height meets the present one: the gap
       // closes by a cycle's fall plus the prediction's own rise.
-      const double closing = std::max(0.0, -in.v_H.z()) * dt_s +
-                             (last_prediction > 0.0 ? std::max(0.0, ignition_alt_m_ - last_prediction) : 0.0);
+      const double closing =
+          std::max(0.0, -in.v_H.z()) * dt_s +
+          (last_prediction > 0.0 ? std::max(0.0, ignition_alt_m_ - last_prediction) : 0.0);
       if (in.r_H.z() - ignition_alt_m_ <= 0.5 * closing) {
         ignited_ = true;
         ignition_t_s_ = in.t_s;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "world/math.hpp"
 
@@ -53,6 +54,17 @@ double unit_interval(std::uint64_t bits) {
   return static_cast<double>(bits >> 11) * 0x1.0p-53;
 }
 
+// The noise table's nodes are this fraction of the correlation length apart. Its highest
+// wavenumber is 2 / L, so the cubic Hermite error (h^4 / 384 times the fourth derivative, at
+// most 12 (2 / L)^4) stays below 4e-10 of a term's amplitude: 4e-12 of the density at 3 %
+// noise, far under any figure the flight depends on, for a few operations a sample instead of
+// twelve cosines.
+constexpr double kNodeSpacingPerCorrelation = 1.0 / 200.0;
+// Above this the air is a vacuum to every vessel; the rare sample up there is summed exactly.
+constexpr double kNoiseTableTopM = 500000.0;
+// A correlation length so short that the table would be large is summed exactly instead.
+constexpr std::size_t kMaxNoiseNodes = std::size_t{1} << 16;
+
 }  // namespace
 
 AtmosphereModel::~AtmosphereModel() = default;
@@ -82,6 +94,10 @@ OrbiterMarsAtmosphere::OrbiterMarsAtmosphere(AtmosphereDispersion d) : dispersio
   std::uint64_t state = dispersion_.seed;
   const double n = static_cast<double>(kNoiseTerms);
   noise_amplitude_ = dispersion_.noise_sigma * std::sqrt(2.0 / n);
+  const double spacing = kNodeSpacingPerCorrelation * dispersion_.noise_correlation_m;
+  if ((kNoiseTableTopM - kMinAltitudeM) / spacing < static_cast<double>(kMaxNoiseNodes)) {
+    node_spacing_m_ = spacing;
+  }
   for (std::size_t i = 0; i < kNoiseTerms; ++i) {
     const double jitter = unit_interval(splitmix64(state));
     const double stratum = (static_cast<double>(i) + jitter) / n;
@@ -96,15 +112,52 @@ double OrbiterMarsAtmosphere::geopotential_altitude_m(double alt_m) {
   return r * (1.0 - r / (r + alt_m));
 }
 
+std::array<double, 2> OrbiterMarsAtmosphere::noise_sum(double z_m) const {
+  std::array<double, 2> sum{0.0, 0.0};
+  for (std::size_t i = 0; i < kNoiseTerms; ++i) {
+    const double k = noise_wavenumber_rad_per_m_[i];
+    const double phase = k * z_m + noise_phase_rad_[i];
+    sum[0] += std::cos(phase);
+    sum[1] -= k * std::sin(phase);
+  }
+  return sum;
+}
+
+double OrbiterMarsAtmosphere::interpolated_noise_sum(double z_m) const {
+  const double h = node_spacing_m_;
+  const double x = (z_m - kMinAltitudeM) / h;
+  if (!(h > 0.0) || !(z_m < kNoiseTableTopM)) return noise_sum(z_m)[0];
+  if (noise_nodes_.empty()) {
+    const auto count = static_cast<std::size_t>((kNoiseTableTopM - kMinAltitudeM) / h) + 2;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    noise_nodes_.assign(count, {nan, nan});
+  }
+  const auto i = static_cast<std::size_t>(x);
+  const auto node = [&](std::size_t j) -> const std::array<double, 2>& {
+    std::array<double, 2>& n = noise_nodes_[j];
+    if (std::isnan(n[0])) n = noise_sum(kMinAltitudeM + static_cast<double>(j) * h);
+    return n;
+  };
+  const std::array<double, 2>& a = node(i);
+  const std::array<double, 2>& b = node(i + 1);
+  const double s = x - static_cast<double>(i);
+  const double s2 = s * s;
+  const double r = 1.0 - s;
+  return (1.0 + 2.0 * s) * r * r * a[0] + s * r * r * h * a[1] + s2 * (3.0 - 2.0 * s) * b[0] -
+         s2 * r * h * b[1];
+}
+
 double OrbiterMarsAtmosphere::density_factor(double alt_m) const {
   const double z = std::max(alt_m, kMinAltitudeM);
   double noise = 0.0;
-  if (noise_amplitude_ > 0.0) {
-    for (std::size_t i = 0; i < kNoiseTerms; ++i) {
-      noise += std::cos(noise_wavenumber_rad_per_m_[i] * z + noise_phase_rad_[i]);
-    }
-    noise *= noise_amplitude_;
-  }
+  if (noise_amplitude_ > 0.0) noise = noise_amplitude_ * interpolated_noise_sum(z);
+  return dispersion_.density_scale * std::max(kMinNoiseFactor, 1.0 + noise);
+}
+
+double OrbiterMarsAtmosphere::exact_density_factor(double alt_m) const {
+  const double z = std::max(alt_m, kMinAltitudeM);
+  double noise = 0.0;
+  if (noise_amplitude_ > 0.0) noise = noise_amplitude_ * noise_sum(z)[0];
   return dispersion_.density_scale * std::max(kMinNoiseFactor, 1.0 + noise);
 }
 

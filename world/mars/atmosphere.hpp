@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <vector>
 
 #include "world/mars/constants.hpp"
 
@@ -70,6 +71,8 @@ class OrbiterMarsAtmosphere final : public AtmosphereModel {
 
   /// The multiplier the dispersion applies to density and pressure at this altitude.
   double density_factor(double alt_m) const;
+  /// The same factor with its noise summed term by term, which density_factor interpolates.
+  double exact_density_factor(double alt_m) const;
 
   std::span<const AtmosphereLayer> layers() const { return layers_; }
   /// As applied: a non-positive scale, sigma or correlation length is raised to a safe minimum.
@@ -81,11 +84,19 @@ class OrbiterMarsAtmosphere final : public AtmosphereModel {
  private:
   static constexpr std::size_t kNoiseTerms = 12;
 
+  /// The sum of the noise terms (before the amplitude) and its slope with altitude, exactly.
+  std::array<double, 2> noise_sum(double z_m) const;
+  /// The same sum from its cubic Hermite interpolant between nodes a small fraction of the
+  /// correlation length apart, filled as altitudes are first flown through.
+  double interpolated_noise_sum(double z_m) const;
+
   std::array<AtmosphereLayer, kLayerCount> layers_{};
   AtmosphereDispersion dispersion_;
   double noise_amplitude_ = 0.0;
   std::array<double, kNoiseTerms> noise_wavenumber_rad_per_m_{};
   std::array<double, kNoiseTerms> noise_phase_rad_{};
+  double node_spacing_m_ = 0.0;                             // zero: no table, every sum is exact
+  mutable std::vector<std::array<double, 2>> noise_nodes_;  // NaN until first needed
 };
 
 /// The flight software's model (DRM1 manual section 11.2): guidance uses this, never the truth.

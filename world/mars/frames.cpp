@@ -2,6 +2,7 @@
 #include "world/mars/frames.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "world/mars/constants.hpp"
 
@@ -21,8 +22,12 @@ double relative_lan(double mjd) {
 
 }  // namespace
 
-Vec3 from_orbiter_axes(const Vec3& v) { return {v.x(), v.z(), v.y()}; }
-Vec3 to_orbiter_axes(const Vec3& v) { return {v.x(), v.z(), v.y()}; }
+Vec3 from_orbiter_axes(const Vec3& v) {
+  return {v.x(), v.z(), v.y()};
+}
+Vec3 to_orbiter_axes(const Vec3& v) {
+  return {v.x(), v.z(), v.y()};
+}
 
 MarsFrames::MarsFrames(double epoch_mjd) : epoch_mjd_(epoch_mjd) {
   const Mat3 R_ref = orbiter_axis_rotation(kPrecessionLanRad, kPrecessionObliquityRad);
@@ -44,15 +49,31 @@ double MarsFrames::rotation_angle_rad(double mjd) const {
                      kTwoPi * (mjd - epoch_mjd_) * 86400.0 / kSiderealPeriodS);
 }
 
-Vec3 MarsFrames::spin_N() { return {0.0, 0.0, kSiderealRateRadS}; }
+Vec3 MarsFrames::spin_N() {
+  return {0.0, 0.0, kSiderealRateRadS};
+}
 
-Mat3 MarsFrames::R_NP(double mjd) const { return rot_z(rotation_angle_rad(mjd)); }
+Mat3 MarsFrames::R_NP(double mjd) const {
+  // Asked several times a step for one instant (telemetry, air, wind). Frames with the same
+  // epoch turn alike, so the epoch and the instant name the answer, whichever object asks.
+  struct Last {
+    double epoch_mjd = std::numeric_limits<double>::quiet_NaN();
+    double mjd = 0.0;
+    Mat3 R = Mat3::Identity();
+  };
+  thread_local Last last;
+  if (last.epoch_mjd != epoch_mjd_ || last.mjd != mjd)
+    last = {epoch_mjd_, mjd, rot_z(rotation_angle_rad(mjd))};
+  return last.R;
+}
 
 Vec3 MarsFrames::position_N_to_P(const Vec3& r_N, double mjd) const {
   return R_NP(mjd).transpose() * r_N;
 }
 
-Vec3 MarsFrames::position_P_to_N(const Vec3& r_P, double mjd) const { return R_NP(mjd) * r_P; }
+Vec3 MarsFrames::position_P_to_N(const Vec3& r_P, double mjd) const {
+  return R_NP(mjd) * r_P;
+}
 
 Vec3 MarsFrames::velocity_N_to_P(const Vec3& r_N, const Vec3& v_N, double mjd) const {
   return R_NP(mjd).transpose() * (v_N - spin_N().cross(r_N));
@@ -69,7 +90,8 @@ Vec3 velocity_over_ground_N(const Vec3& r_N, const Vec3& v_N) {
 }
 
 Geo geo_from_fixed(const Vec3& r_P) {
-  const double rho = std::hypot(r_P.x(), r_P.y());
+  // Not std::hypot: its guard against overflow costs more than the rest of the call.
+  const double rho = std::sqrt(r_P.x() * r_P.x() + r_P.y() * r_P.y());
   return {std::atan2(r_P.y(), r_P.x()), std::atan2(r_P.z(), rho), r_P.norm() - kReferenceRadiusM};
 }
 
@@ -99,8 +121,9 @@ double surface_distance_m(double lon1, double lat1, double lon2, double lat2) {
 
 double initial_bearing_rad(double lon1, double lat1, double lon2, double lat2) {
   const double dlon = lon2 - lon1;
-  return std::atan2(std::sin(dlon) * std::cos(lat2),
-                    std::cos(lat1) * std::sin(lat2) - std::sin(lat1) * std::cos(lat2) * std::cos(dlon));
+  return std::atan2(
+      std::sin(dlon) * std::cos(lat2),
+      std::cos(lat1) * std::sin(lat2) - std::sin(lat1) * std::cos(lat2) * std::cos(dlon));
 }
 
 }  // namespace drm1::mars

@@ -317,7 +317,21 @@ Gradient gradient(double lon_rad, double lat_rad, Vec3& up, Vec3& east, Vec3& no
 }  // namespace
 
 double terrain_elevation_m(double lon_rad, double lat_rad) {
-  return elevation_unit(direction(lon_rad, lat_rad));
+  // The same places are asked for again and again: a step's end is where the next one's air
+  // is sampled, and a target is looked up every cycle. The last few answers, by exact place.
+  struct Remembered {
+    double lon_rad = std::numeric_limits<double>::quiet_NaN();
+    double lat_rad = 0.0;
+    double elevation_m = 0.0;
+  };
+  thread_local std::array<Remembered, 4> recent;
+  thread_local std::size_t next = 0;
+  for (const Remembered& r : recent)
+    if (r.lon_rad == lon_rad && r.lat_rad == lat_rad) return r.elevation_m;
+  const double h = elevation_unit(direction(lon_rad, lat_rad));
+  recent[next] = {lon_rad, lat_rad, h};
+  next = (next + 1) % recent.size();
+  return h;
 }
 
 double terrain_elevation_m(const Vec3& dir_fixed) {

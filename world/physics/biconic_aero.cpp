@@ -6,7 +6,11 @@
 namespace drm1 {
 
 AeroCoefficients biconic_coefficients(double alpha_rad) {
-  const double s = std::sin(alpha_rad), c = std::cos(alpha_rad);
+  return biconic_coefficients(std::sin(alpha_rad), std::cos(alpha_rad));
+}
+
+AeroCoefficients biconic_coefficients(double sin_alpha, double cos_alpha) {
+  const double s = sin_alpha, c = cos_alpha;
   return {0.99 * s * c * c, 0.4 + 2.26 * s * s};
 }
 
@@ -22,8 +26,10 @@ AeroForces biconic_forces(const AeroInput& in, bool flipped, double lift_scale, 
     return out;
   }
   // Angle of attack in the body x-z plane: positive when the nose is above the flight path.
-  const double alpha = std::atan2(v_hat.z(), v_hat.x());
-  const AeroCoefficients k = biconic_coefficients(alpha);
+  // alpha = atan2(z, x): its sine and cosine straight from the components.
+  const double xz = std::sqrt(v_hat.x() * v_hat.x() + v_hat.z() * v_hat.z());
+  const AeroCoefficients k =
+      xz > 0.0 ? biconic_coefficients(v_hat.z() / xz, v_hat.x() / xz) : biconic_coefficients(0.0);
   Vec3 lift_dir = Vec3::UnitY().cross(v_hat);
   if (lift_dir.norm() > 1e-9) lift_dir.normalize();
   // CL is odd in alpha, so a nose-down attitude lifts toward the back of the shell.

@@ -23,6 +23,8 @@ struct AeroCoefficients {
 /// about 0.28 at 40 deg (its HUD examples show 0.26 to 0.31 at 37 to 42 deg).
 /// CL = 0.99 sin(a) cos^2(a), CD = 0.4 + 2.26 sin^2(a), with `a` in radians, symmetric in sign.
 AeroCoefficients biconic_coefficients(double alpha_rad);
+/// The same from the sine and cosine of the angle of attack.
+AeroCoefficients biconic_coefficients(double sin_alpha, double cos_alpha);
 
 /// Lift and drag on the aeroshell (no lift once flipped: `flipped` gives drag only at the
 /// backplate-forward attitude). Scales multiply the coefficients (dispersions).

@@ -41,6 +41,7 @@ constexpr int kMaxGridPoints = 2049;
 // Enough Gauss-Seidel sweeps for a handful of feet and hull points to agree on the load; more
 // change the resting loads by less than a percent.
 constexpr int kSolverIterations = 20;
+constexpr int kContactPoolSize = 256;
 
 btVector3 to_bt(const Vec3& v) {
   return {v.x(), v.y(), v.z()};
@@ -418,7 +419,13 @@ SurfaceContact::SurfaceContact(double anchor_lon_rad, double anchor_lat_rad, dou
   zmin -= 1.0;
   zmax += 1.0;
 
-  m.config = std::make_unique<btDefaultCollisionConfiguration>();
+  // Bullet's default pools hold 4096 manifolds and algorithms, a few MB cleared for every
+  // site made (a landing makes one); a site holds a base's worth of bodies, and a pool that
+  // fills up gives way to the heap.
+  btDefaultCollisionConstructionInfo pools;
+  pools.m_defaultMaxPersistentManifoldPoolSize = kContactPoolSize;
+  pools.m_defaultMaxCollisionAlgorithmPoolSize = kContactPoolSize;
+  m.config = std::make_unique<btDefaultCollisionConfiguration>(pools);
   m.dispatcher = std::make_unique<btCollisionDispatcher>(m.config.get());
   m.broadphase = std::make_unique<btDbvtBroadphase>();
   m.solver = std::make_unique<btSequentialImpulseConstraintSolver>();

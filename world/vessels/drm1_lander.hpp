@@ -20,14 +20,21 @@ enum class AeroshellState { Released = 0, Attached = 1, WithConnector = 2 };
 
 /// Where a lander means to land: a named base or vessel, or a longitude and latitude.
 struct LandingTarget {
-  std::string name;        // empty when given by coordinates
+  std::string name;  // empty when given by coordinates
   double lon_rad = 0.0;
   double lat_rad = 0.0;
-  bool resolved = false;   // coordinates known (a vessel target is resolved by the world)
+  bool resolved = false;  // coordinates known (a vessel target is resolved by the world)
 };
 
 /// What the arrow keys change (key w cycles): section 8 and 9 of the manual.
-enum class ArrowFunction { Camera, CentreOfMass, ChuteAltitude, DescentRate, TargetBase, TargetVessel };
+enum class ArrowFunction {
+  Camera,
+  CentreOfMass,
+  ChuteAltitude,
+  DescentRate,
+  TargetBase,
+  TargetVessel
+};
 std::string_view to_string(ArrowFunction f);
 
 class Drm1Lander : public Vessel, public Dispersible {
@@ -184,6 +191,8 @@ class Drm1Lander : public Vessel, public Dispersible {
   VehicleDispersion dispersion_;
   /// The parts' budgets as built, by part name, kept when a dispersion changes the truth parts.
   std::vector<std::pair<std::string, double>> mass_table_kg_;
+  mutable std::optional<std::pair<std::uint64_t, MassProperties>> flight_computer_mass_;
+  mutable std::optional<std::pair<std::uint64_t, MassSum>> flight_computer_parts_;
 };
 
 class Drm1CargoLander final : public Drm1Lander {

@@ -39,7 +39,9 @@ Mat3 R_composite_lander() {
   return m;
 }
 
-Vec3 air_velocity_N(const RigidState& s) { return mars::velocity_over_ground_N(s.r_N, s.v_N); }
+Vec3 air_velocity_N(const RigidState& s) {
+  return mars::velocity_over_ground_N(s.r_N, s.v_N);
+}
 
 }  // namespace
 
@@ -69,10 +71,15 @@ double Drm1Lander::trim_aoa_for_com(double com) {
   return kTrimAtNominalRad + kTrimPerMetre * (com - kNominalComM);
 }
 double Drm1Lander::com_for_trim_aoa(double aoa) {
-  return std::clamp(kNominalComM + (aoa - kTrimAtNominalRad) / kTrimPerMetre, -kComLimitM, kComLimitM);
+  return std::clamp(kNominalComM + (aoa - kTrimAtNominalRad) / kTrimPerMetre, -kComLimitM,
+                    kComLimitM);
 }
-double Drm1Lander::trim_aoa_rad() const { return trim_aoa_for_com(com_offset_m_); }
-void Drm1Lander::set_com_offset(double m) { com_offset_m_ = std::clamp(m, -kComLimitM, kComLimitM); }
+double Drm1Lander::trim_aoa_rad() const {
+  return trim_aoa_for_com(com_offset_m_);
+}
+void Drm1Lander::set_com_offset(double m) {
+  com_offset_m_ = std::clamp(m, -kComLimitM, kComLimitM);
+}
 
 bool Drm1Lander::backplate_attached() const {
   for (const auto& p : parts())
@@ -109,26 +116,40 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
     return f;
   }
   // Lift and drag blend from the trimmed biconic to the blunt, flipped shell over the flip.
-  const double flip = flipped_                ? 1.0
+  const double flip = flipped_                 ? 1.0
                       : flip_started_s_ >= 0.0 ? edl::backflip_progress(now_s_ - flip_started_s_)
                                                : 0.0;
-  const AeroForces trimmed = biconic_forces(in, false, dispersion_.lift_scale, dispersion_.drag_scale);
-  const AeroForces blunt = biconic_forces(in, true, dispersion_.lift_scale, dispersion_.drag_scale);
-  f.force_B = (1.0 - flip) * trimmed.force_B + flip * blunt.force_B;
+  // Outside the flip one of the two shapes carries no weight: it is not worked out.
+  const auto shape_force = [&](bool blunt) {
+    return biconic_forces(in, blunt, dispersion_.lift_scale, dispersion_.drag_scale).force_B;
+  };
+  if (flip <= 0.0)
+    f.force_B = shape_force(false);
+  else if (flip >= 1.0)
+    f.force_B = shape_force(true);
+  else
+    f.force_B = (1.0 - flip) * shape_force(false) + flip * shape_force(true);
   if (chutes_deployed())
     f.force_B -= in.dynamic_pressure_pa * dispersion_.chute_drag_scale *
                  edl::chute_drag_area_m2(now_s_ - chute_deployed_s_) * v_hat;
 
   // Restoring moments toward the trim: the CoM shift sets the angle; during the flip the
   // shift mechanism walks the trim point round to 180 deg (backplate forward).
-  const double alpha = std::atan2(v_hat.z(), v_hat.x());
-  const double beta = std::asin(std::clamp(v_hat.y(), -1.0, 1.0));
+  // The moments go with sin(alpha - trim) and sin(beta), alpha = atan2(z, x) and
+  // beta = asin(y): both straight from the components, without the angles.
+  const double xz = std::sqrt(v_hat.x() * v_hat.x() + v_hat.z() * v_hat.z());
+  const double sin_alpha = xz > 0.0 ? v_hat.z() / xz : 0.0;
+  const double cos_alpha = xz > 0.0 ? v_hat.x() / xz : 1.0;
+  const double sin_beta = std::clamp(v_hat.y(), -1.0, 1.0);
   const double trim = flipped_ ? kPi : edl::backflip_trim_rad(trim_aoa_rad(), flip);
-  const double stiffness = kMomentCoefficient * in.dynamic_pressure_pa * kBiconicReferenceAreaM2 * kShellLengthM;
+  const double sin_off_trim = sin_alpha * std::cos(trim) - cos_alpha * std::sin(trim);
+  const double stiffness =
+      kMomentCoefficient * in.dynamic_pressure_pa * kBiconicReferenceAreaM2 * kShellLengthM;
   const Mat3& I = in.inertia_B;
-  f.torque_B.y() = -stiffness * std::sin(wrap_pi(alpha - trim)) -
-                   2.0 * kDampingRatio * std::sqrt(stiffness * I(1, 1)) * in.w_B.y();
-  f.torque_B.z() = stiffness * std::sin(beta) - 2.0 * kDampingRatio * std::sqrt(stiffness * I(2, 2)) * in.w_B.z();
+  f.torque_B.y() =
+      -stiffness * sin_off_trim - 2.0 * kDampingRatio * std::sqrt(stiffness * I(1, 1)) * in.w_B.y();
+  f.torque_B.z() =
+      stiffness * sin_beta - 2.0 * kDampingRatio * std::sqrt(stiffness * I(2, 2)) * in.w_B.z();
   return f;
 }
 
@@ -172,7 +193,8 @@ void Drm1Lander::control_attitude(StepContext& ctx) {
     NavInput boosted = in;
     boosted.max_torque_B.x() *= authority;
     boosted.max_torque_B.y() *= authority;
-    const Vec3 cmd = attitude_rcs_command(attitude_command_, Vec3::Zero(), boosted, 15.0 * kDegToRad, 1.0, 0.4);
+    const Vec3 cmd =
+        attitude_rcs_command(attitude_command_, Vec3::Zero(), boosted, 15.0 * kDegToRad, 1.0, 0.4);
     controls().rcs_rotation = cmd;
     if (lit > 0) {
       base /= lit;
@@ -233,8 +255,10 @@ void Drm1Lander::spawn_part(int kind, std::string_view suffix, const Vec3& dv_B,
 }
 
 KeyResult Drm1Lander::jettison_connector(StepContext& ctx) {
-  if (aeroshell() != AeroshellState::WithConnector) return KeyResult::refused("no connector attached");
-  spawn_part(static_cast<int>(JettisonedPart::Kind::Connector), "connector", Vec3(-kSeparationSpeedMps, 0, 0), ctx);
+  if (aeroshell() != AeroshellState::WithConnector)
+    return KeyResult::refused("no connector attached");
+  spawn_part(static_cast<int>(JettisonedPart::Kind::Connector), "connector",
+             Vec3(-kSeparationSpeedMps, 0, 0), ctx);
   set_aeroshell(AeroshellState::Attached);
   ctx.world.emit_event(*this, "connector_jettison");
   return KeyResult::ok("connector jettisoned");
@@ -243,8 +267,10 @@ KeyResult Drm1Lander::jettison_connector(StepContext& ctx) {
 KeyResult Drm1Lander::jettison_backplate(StepContext& ctx) {
   if (aeroshell() == AeroshellState::Released || !backplate_attached())
     return KeyResult::refused("no backplate to jettison");
-  if (!chutes_deployed()) return KeyResult::refused("deploy the parachutes (k) before the backplate");
-  spawn_part(static_cast<int>(JettisonedPart::Kind::Backplate), "backplate", Vec3(-kSeparationSpeedMps, 0, 0), ctx);
+  if (!chutes_deployed())
+    return KeyResult::refused("deploy the parachutes (k) before the backplate");
+  spawn_part(static_cast<int>(JettisonedPart::Kind::Backplate), "backplate",
+             Vec3(-kSeparationSpeedMps, 0, 0), ctx);
   for (auto& p : parts())
     if (p.name == "backplate") p.present = false;
   ctx.world.emit_event(*this, "backplate_jettison");
@@ -252,10 +278,12 @@ KeyResult Drm1Lander::jettison_backplate(StepContext& ctx) {
 }
 
 KeyResult Drm1Lander::release_lander(StepContext& ctx) {
-  if (aeroshell() == AeroshellState::Released) return KeyResult::refused("the lander is already free");
+  if (aeroshell() == AeroshellState::Released)
+    return KeyResult::refused("the lander is already free");
   if (backplate_attached()) return KeyResult::refused("jettison the backplate first");
   // The aeroshell, with the parachutes still on it, flies on as a vessel of its own.
-  spawn_part(static_cast<int>(JettisonedPart::Kind::Aeroshell), "aeroshell", Vec3(kSeparationSpeedMps, 0, 0), ctx);
+  spawn_part(static_cast<int>(JettisonedPart::Kind::Aeroshell), "aeroshell",
+             Vec3(kSeparationSpeedMps, 0, 0), ctx);
   chute_deployed_s_ = -1.0;
   set_aeroshell(AeroshellState::Released);
   rebase_to_lander_axes(true);
@@ -270,7 +298,8 @@ KeyResult Drm1Lander::release_lander(StepContext& ctx) {
 
 KeyResult Drm1Lander::deploy_legs(StepContext& ctx) {
   if (legs_deployed_) return KeyResult::refused("legs already deployed");
-  if (aeroshell() != AeroshellState::Released) return KeyResult::refused("the legs deploy once the lander is released");
+  if (aeroshell() != AeroshellState::Released)
+    return KeyResult::refused("the legs deploy once the lander is released");
   legs_deployed_ = true;
   ctx.world.emit_event(*this, "legs_deploy");
   return KeyResult::ok("legs deployed");
@@ -295,7 +324,8 @@ KeyResult Drm1Lander::start_backflip(StepContext& ctx) {
 }
 
 KeyResult Drm1Lander::deploy_chutes(StepContext& ctx) {
-  if (aeroshell() == AeroshellState::Released) return KeyResult::refused("the parachutes are on the aeroshell");
+  if (aeroshell() == AeroshellState::Released)
+    return KeyResult::refused("the parachutes are on the aeroshell");
   if (chutes_deployed()) return KeyResult::refused("parachutes already deployed");
   chute_deployed_s_ = ctx.world.mission_time_s();
   ctx.world.emit_event(*this, "parachutes_deploy");
@@ -346,7 +376,8 @@ void Drm1Lander::on_touchdown(bool crashed_now, const Telemetry& impact, StepCon
   r.v_vertical_mps = std::abs(impact.v_vertical_mps);
   r.v_horizontal_mps = impact.v_horizontal_mps;
   if (auto t = ground_target(ctx.world))
-    r.miss_m = mars::surface_distance_m(impact.geo.lon_rad, impact.geo.lat_rad, t->lon_rad, t->lat_rad);
+    r.miss_m =
+        mars::surface_distance_m(impact.geo.lon_rad, impact.geo.lat_rad, t->lon_rad, t->lat_rad);
   touchdown_ = r;
   autopilot_->on_touchdown();
 }
@@ -404,7 +435,8 @@ KeyResult Drm1Lander::arrow(int direction, bool horizontal, StepContext& ctx) {
     }
     case ArrowFunction::TargetVessel: {
       (void)ctx;
-      return KeyResult::refused("vessel targets are chosen by name (TARGET) until the server lists vessels");
+      return KeyResult::refused(
+          "vessel targets are chosen by name (TARGET) until the server lists vessels");
     }
   }
   return KeyResult::refused("no arrow function");
@@ -412,11 +444,23 @@ KeyResult Drm1Lander::arrow(int direction, bool horizontal, StepContext& ctx) {
 
 MassProperties Drm1Lander::flight_computer_mass_properties() const {
   if (mass_table_kg_.empty()) return mass_properties();
-  std::vector<MassPart> table = parts();
-  for (MassPart& p : table)
-    for (const auto& [name, kg] : mass_table_kg_)
-      if (name == p.name) p.mass_kg = kg;
-  return with_children(drm1::mass_properties(table, tanks()));
+  const std::uint64_t version = mass_version();
+  if (flight_computer_mass_ && flight_computer_mass_->first == version)
+    return flight_computer_mass_->second;
+  if (!flight_computer_parts_ || flight_computer_parts_->first != parts_generation()) {
+    // The table's figure by part name; a part it does not list weighs what it weighs.
+    std::vector<double> kg;
+    for (const MassPart& p : parts()) {
+      kg.push_back(p.mass_kg);
+      for (const auto& [name, table_kg] : mass_table_kg_)
+        if (name == p.name) kg.back() = table_kg;
+    }
+    flight_computer_parts_.emplace(parts_generation(), sum_parts(parts(), kg));
+  }
+  MassSum own = flight_computer_parts_->second;
+  own.add_tanks(tanks());
+  flight_computer_mass_.emplace(version, with_children(own));
+  return flight_computer_mass_->second;
 }
 
 void Drm1Lander::apply_dispersion(const VehicleDispersion& d) {

@@ -1,6 +1,8 @@
 // Sums mass parts and tanks into mass, centre of mass and inertia (parallel-axis theorem).
 #include "world/vessels/parts.hpp"
 
+#include <algorithm>
+
 namespace drm1 {
 namespace {
 
@@ -10,59 +12,66 @@ void add_point_inertia(Mat3& inertia, double m, const Vec3& d) {
 
 }  // namespace
 
-MassProperties mass_properties(const std::vector<MassPart>& parts,
-                               const std::vector<PropellantTank>& tanks) {
+void MassSum::add_point(double m, const Vec3& p) {
+  mass_kg += m;
+  moment += m * p;
+  add_point_inertia(inertia_origin, m, p);
+}
+
+void MassSum::add_part(double m, const Vec3& p, const Vec3& gyration_radii_m) {
+  add_point(m, p);
+  inertia_origin +=
+      m * gyration_radii_m.cwiseProduct(gyration_radii_m).asDiagonal().toDenseMatrix();
+}
+
+MassProperties MassSum::about_centre() const {
   MassProperties mp;
-  Vec3 moment = Vec3::Zero();
-  for (const auto& p : parts) {
-    if (!p.present) continue;
-    mp.mass_kg += p.mass_kg;
-    moment += p.mass_kg * p.position_B;
-  }
-  for (const auto& t : tanks) {
-    if (!t.present) continue;
-    mp.mass_kg += t.mass_kg;
-    moment += t.mass_kg * t.position_B;
-  }
-  if (mp.mass_kg <= 0.0) {
+  if (mass_kg <= 0.0) {
     mp.mass_kg = 1.0;  // a vessel with nothing left still needs a finite body to integrate
     return mp;
   }
-  mp.com_B = moment / mp.mass_kg;
-  Mat3 inertia = Mat3::Zero();
-  for (const auto& p : parts) {
-    if (!p.present) continue;
-    const Vec3 k2 = p.gyration_radii_m.cwiseProduct(p.gyration_radii_m);
-    inertia += p.mass_kg * k2.asDiagonal().toDenseMatrix();
-    add_point_inertia(inertia, p.mass_kg, p.position_B - mp.com_B);
-  }
-  for (const auto& t : tanks) {
-    if (!t.present) continue;
-    add_point_inertia(inertia, t.mass_kg, t.position_B - mp.com_B);
-  }
+  mp.mass_kg = mass_kg;
+  mp.com_B = moment / mass_kg;
+  // Parallel axes, the other way: from the origin to the centre of mass.
+  Mat3 inertia = inertia_origin;
+  add_point_inertia(inertia, -mass_kg, mp.com_B);
   // Keep the tensor invertible for point-like vessels (a lone parachute, a crew member).
-  const double floor = 1e-3 * mp.mass_kg;
+  const double floor = 1e-3 * mass_kg;
   for (int i = 0; i < 3; ++i) inertia(i, i) = std::max(inertia(i, i), floor);
   mp.inertia_B = inertia;
   return mp;
 }
 
-MassProperties combine_mass_properties(const std::vector<PlacedMass>& bodies) {
-  MassProperties sum;
-  sum.mass_kg = 0.0;
-  Vec3 moment = Vec3::Zero();
-  for (const auto& b : bodies) {
-    sum.mass_kg += b.mp.mass_kg;
-    moment += b.mp.mass_kg * (b.pose.p_P + b.pose.R_PC * b.mp.com_B);
-  }
-  sum.com_B = moment / sum.mass_kg;
-  Mat3 inertia = Mat3::Zero();
-  for (const auto& b : bodies) {
-    inertia += b.pose.R_PC * b.mp.inertia_B * b.pose.R_PC.transpose();
-    add_point_inertia(inertia, b.mp.mass_kg, b.pose.p_P + b.pose.R_PC * b.mp.com_B - sum.com_B);
-  }
-  sum.inertia_B = inertia;
+MassSum sum_parts(const std::vector<MassPart>& parts) {
+  MassSum sum;
+  for (const MassPart& p : parts)
+    if (p.present) sum.add_part(p.mass_kg, p.position_B, p.gyration_radii_m);
   return sum;
+}
+
+MassSum sum_parts(const std::vector<MassPart>& parts, const std::vector<double>& part_mass_kg) {
+  MassSum sum;
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    if (parts[i].present)
+      sum.add_part(part_mass_kg[i], parts[i].position_B, parts[i].gyration_radii_m);
+  return sum;
+}
+
+void MassSum::add_tanks(const std::vector<PropellantTank>& tanks) {
+  for (const PropellantTank& t : tanks)
+    if (t.present) add_point(t.mass_kg, t.position_B);
+}
+
+void MassSum::add(const MassSum& other) {
+  mass_kg += other.mass_kg;
+  moment += other.moment;
+  inertia_origin += other.inertia_origin;
+}
+
+void MassSum::add_body(const MassProperties& body, const RelativePose& pose) {
+  const Vec3 centre = pose.p_P + pose.R_PC * body.com_B;
+  add_point(body.mass_kg, centre);
+  inertia_origin += pose.R_PC * body.inertia_B * pose.R_PC.transpose();
 }
 
 }  // namespace drm1

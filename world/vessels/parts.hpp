@@ -38,8 +38,8 @@ struct Thruster {
   Vec3 direction_B = Vec3::UnitX();
   double max_thrust_n = 0.0;
   double isp_s = 0.0;
-  double level = 0.0;     // commanded throttle 0..1
-  bool enabled = true;    // engine doors, staging
+  double level = 0.0;         // commanded throttle 0..1
+  bool enabled = true;        // engine doors, staging
   double thrust_scale = 1.0;  // dispersion of thrust (Monte Carlo); Isp scaled separately
   double isp_scale = 1.0;
 };
@@ -66,15 +66,28 @@ struct MassProperties {
   Mat3 inertia_B = Mat3::Identity();  // about the centre of mass
 };
 
-MassProperties mass_properties(const std::vector<MassPart>& parts,
-                               const std::vector<PropellantTank>& tanks);
+/// Mass, first moment and inertia about the frame's origin: the form in which bodies add. The
+/// parts of a vessel change seldom and its tanks every step under thrust, so the parts' sum is
+/// kept and only the tanks are added to it again.
+struct MassSum {
+  double mass_kg = 0.0;
+  Vec3 moment = Vec3::Zero();
+  Mat3 inertia_origin = Mat3::Zero();
 
-/// A body's mass properties in its own frame, and where that frame sits in the sum's frame.
-struct PlacedMass {
-  MassProperties mp;
-  RelativePose pose;
+  void add_point(double m, const Vec3& p);
+  /// A part: a point mass with its own inertia m k^2 about its centre on each axis.
+  void add_part(double m, const Vec3& p, const Vec3& gyration_radii_m);
+  /// A whole body (its mass properties in its own frame), whose frame sits at `pose` in this one.
+  void add_body(const MassProperties& body, const RelativePose& pose);
+  /// The present tanks, as point masses.
+  void add_tanks(const std::vector<PropellantTank>& tanks);
+  void add(const MassSum& other);
+  /// About the centre of mass, the inertia kept invertible; a massless sum weighs 1 kg.
+  MassProperties about_centre() const;
 };
-/// The sum of several bodies (parallel-axis theorem), in the frame of the poses.
-MassProperties combine_mass_properties(const std::vector<PlacedMass>& bodies);
+
+/// The present parts, each weighing what it says, or part i weighing part_mass_kg[i].
+MassSum sum_parts(const std::vector<MassPart>& parts);
+MassSum sum_parts(const std::vector<MassPart>& parts, const std::vector<double>& part_mass_kg);
 
 }  // namespace drm1

@@ -34,7 +34,7 @@ bool Vessel::load_state_line(std::string_view, std::string_view, std::optional<S
 }
 void Vessel::set_propellant_level(int tank, double level) {
   if (tank < 0 || tank >= static_cast<int>(tanks_.size())) return;
-  auto& t = tanks_[static_cast<std::size_t>(tank)];
+  auto& t = tanks()[static_cast<std::size_t>(tank)];
   t.mass_kg = std::clamp(level, 0.0, 1.0) * t.capacity_kg;
 }
 
@@ -62,7 +62,9 @@ double Vessel::max_coast_step_s(double) const {
 }
 void Vessel::on_touchdown(bool, const Telemetry&, StepContext&) {}
 void Vessel::on_ground_contact(StepContext&) {}
-AeroForces Vessel::aerodynamics(const AeroInput&) const { return {}; }
+AeroForces Vessel::aerodynamics(const AeroInput&) const {
+  return {};
+}
 
 void Vessel::pre_step(StepContext&) {
   // Orbiter's attitude modes act through the RCS whatever the vessel class does on top.
@@ -94,19 +96,45 @@ FlightStatus Vessel::status() const {
   return rp - mars::kReferenceRadiusM > 100e3 ? FlightStatus::Orbiting : FlightStatus::Flying;
 }
 
+MassSum Vessel::own_mass_sum() const {
+  if (!parts_sum_ || parts_sum_->first != parts_generation_)
+    parts_sum_.emplace(parts_generation_, sum_parts(parts_));
+  MassSum sum = parts_sum_->second;
+  sum.add_tanks(tanks_);
+  return sum;
+}
+
 MassProperties Vessel::own_mass_properties() const {
-  return drm1::mass_properties(parts_, tanks_);
+  return own_mass_sum().about_centre();
 }
 
 MassProperties Vessel::mass_properties() const {
-  return with_children(own_mass_properties());
+  const std::uint64_t version = mass_version();
+  if (!mass_memo_ || mass_memo_->first != version)
+    mass_memo_.emplace(version, with_children(own_mass_sum()));
+  return mass_memo_->second;
 }
 
-MassProperties Vessel::with_children(const MassProperties& own) const {
-  if (children_.empty()) return own;
-  std::vector<PlacedMass> placed{{own, RelativePose{}}};
-  for (const Child& c : children_) placed.push_back({c.vessel->mass_properties(), pose_of(c)});
-  return combine_mass_properties(placed);
+std::uint64_t Vessel::mass_version() const {
+  // Each term only grows, so the sum changes whenever any of them does.
+  std::uint64_t v = mass_generation_;
+  for (const Child& c : children_) v += c.vessel->mass_version();
+  return v;
+}
+
+MassProperties Vessel::with_children(const MassSum& own) const {
+  if (children_.empty()) return own.about_centre();
+  // Held vessels change far less often than this one's tanks: their sum is kept.
+  std::uint64_t key = joint_generation_;
+  for (const Child& c : children_) key += c.vessel->mass_version();
+  if (!children_sum_ || children_sum_->first != key) {
+    MassSum held;
+    for (const Child& c : children_) held.add_body(c.vessel->mass_properties(), pose_of(c));
+    children_sum_.emplace(key, held);
+  }
+  MassSum sum = own;
+  sum.add(children_sum_->second);
+  return sum.about_centre();
 }
 
 const AttachmentPoint* Vessel::attachment_point(bool to_parent, int index) const {
@@ -117,11 +145,29 @@ const AttachmentPoint* Vessel::attachment_point(bool to_parent, int index) const
 }
 
 RelativePose Vessel::pose_of(const Child& c) const {
-  if (c.docked)
-    return dock_pose(docking_ports_.at(static_cast<std::size_t>(c.my_index)),
-                     c.vessel->docking_ports().at(static_cast<std::size_t>(c.their_index)));
-  return attachment_pose(*attachment_point(false, c.my_index),
-                         *c.vessel->attachment_point(true, c.their_index));
+  // Asked every step for every held vessel, and its points almost never move: the last
+  // answer stands while their geometry is the same.
+  std::array<double, 18> geometry;
+  const auto record = [&](const auto& mine, const auto& theirs) {
+    std::size_t n = 0;
+    for (const auto* p : {&mine, &theirs})
+      for (const Vec3* x : {&p->position_B, &p->direction_B, &p->rotation_B})
+        for (int k = 0; k < 3; ++k) geometry[n++] = (*x)[k];
+  };
+  if (c.docked) {
+    const DockingPort& mine = docking_ports_.at(static_cast<std::size_t>(c.my_index));
+    const DockingPort& theirs =
+        c.vessel->docking_ports().at(static_cast<std::size_t>(c.their_index));
+    record(mine, theirs);
+    if (!c.pose || geometry != c.pose_geometry) c.pose = dock_pose(mine, theirs);
+  } else {
+    const AttachmentPoint& mine = *attachment_point(false, c.my_index);
+    const AttachmentPoint& theirs = *c.vessel->attachment_point(true, c.their_index);
+    record(mine, theirs);
+    if (!c.pose || geometry != c.pose_geometry) c.pose = attachment_pose(mine, theirs);
+  }
+  c.pose_geometry = geometry;
+  return *c.pose;
 }
 
 double Vessel::propellant_kg() const {
@@ -145,7 +191,8 @@ double Vessel::group_level(ThrusterGroup g) const {
 bool Vessel::under_thrust() const {
   for (const auto& t : thrusters_)
     if (t.level > 0.0 && t.enabled) return true;
-  return controls_.rcs_rotation.squaredNorm() > 0.0 || controls_.rcs_translation.squaredNorm() > 0.0;
+  return controls_.rcs_rotation.squaredNorm() > 0.0 ||
+         controls_.rcs_translation.squaredNorm() > 0.0;
 }
 
 namespace {
@@ -169,7 +216,8 @@ KeyResult step_group(Vessel& v, ThrusterGroup g, double delta) {
 const std::array<KeyBinding, 14> kDefaultKeys = {{
     {"d", false, true, "undock every docking port (Orbiter's ctrl+D)",
      [](Vessel& v, StepContext& ctx) {
-       if (v.docking_ports().empty()) return KeyResult::refused("a " + std::string(v.class_name()) + " has no docking port");
+       if (v.docking_ports().empty())
+         return KeyResult::refused("a " + std::string(v.class_name()) + " has no docking port");
        const int n = ctx.world.undock_all(v);
        return n > 0 ? KeyResult::ok("undocked " + std::to_string(n) + (n == 1 ? " port" : " ports"))
                     : KeyResult::refused("nothing is docked");
@@ -204,7 +252,9 @@ const std::array<KeyBinding, 14> kDefaultKeys = {{
 
 }  // namespace
 
-std::span<const KeyBinding> Vessel::default_flight_keys() { return kDefaultKeys; }
+std::span<const KeyBinding> Vessel::default_flight_keys() {
+  return kDefaultKeys;
+}
 
 KeyResult Vessel::consume_key(const KeyPress& key, StepContext& ctx) {
   if (!is_valid_key_name(key.key)) return KeyResult::refused("unknown key name '" + key.key + "'");

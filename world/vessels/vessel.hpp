@@ -2,6 +2,8 @@
 // pre/post step, buffered key, dock event), and the 6-DOF rigid body every vessel carries.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -58,8 +60,8 @@ struct AeroInput {
   double speed_of_sound_mps = 1.0;
   double dynamic_pressure_pa = 0.0;
   double mach = 0.0;
-  Vec3 w_B = Vec3::Zero();         // body rates, for aerodynamic damping
-  Vec3 up_B = Vec3::Zero();        // local vertical in body axes
+  Vec3 w_B = Vec3::Zero();            // body rates, for aerodynamic damping
+  Vec3 up_B = Vec3::Zero();           // local vertical in body axes
   Mat3 inertia_B = Mat3::Identity();  // the vessel's, this step (no need to sum the parts again)
 };
 struct AeroForces {
@@ -71,15 +73,15 @@ struct AeroForces {
 struct Telemetry {
   mars::Geo geo;
   double agl_m = 0.0;
-  double v_vertical_mps = 0.0;    // relative to the surface, up positive
-  double v_horizontal_mps = 0.0;  // relative to the surface
+  double v_vertical_mps = 0.0;      // relative to the surface, up positive
+  double v_horizontal_mps = 0.0;    // relative to the surface
   Vec3 v_surface_H = Vec3::Zero();  // north, east, up
   double airspeed_mps = 0.0;
   double dynamic_pressure_pa = 0.0;
   double mach = 0.0;
-  double acceleration_g = 0.0;    // non-gravitational, as an accelerometer reads it
+  double acceleration_g = 0.0;  // non-gravitational, as an accelerometer reads it
   Vec3 accel_nongrav_N = Vec3::Zero();
-  double peak_g = 0.0;            // the largest acceleration_g so far
+  double peak_g = 0.0;  // the largest acceleration_g so far
   double peak_g_t_s = 0.0;
 };
 
@@ -220,9 +222,19 @@ class Vessel {
   Telemetry& telemetry() { return telemetry_; }
 
   // ---- mass and propulsion ---------------------------------------------------------------
-  std::vector<MassPart>& parts() { return parts_; }
+  // The mutable accessors of what the mass sum is made of (parts, tanks, held vessels, points
+  // and ports) mark it stale: change them through the accessor, and keep no reference to them
+  // past a call that reads the mass.
+  std::vector<MassPart>& parts() {
+    ++mass_generation_;
+    ++parts_generation_;
+    return parts_;
+  }
   const std::vector<MassPart>& parts() const { return parts_; }
-  std::vector<PropellantTank>& tanks() { return tanks_; }
+  std::vector<PropellantTank>& tanks() {
+    ++mass_generation_;
+    return tanks_;
+  }
   const std::vector<PropellantTank>& tanks() const { return tanks_; }
   std::vector<Thruster>& thrusters() { return thrusters_; }
   const std::vector<Thruster>& thrusters() const { return thrusters_; }
@@ -232,10 +244,17 @@ class Vessel {
   const Controls& controls() const { return controls_; }
   /// The vessel's own parts and tanks.
   MassProperties own_mass_properties() const;
+  /// The same summed about the vessel's origin (kept for the parts, which seldom change).
+  MassSum own_mass_sum() const;
   /// Own parts plus every vessel attached or docked below it: what the vessel weighs and flies as.
   MassProperties mass_properties() const;
   /// `own` combined with every vessel held below this one, where each sits now.
-  MassProperties with_children(const MassProperties& own) const;
+  MassProperties with_children(const MassSum& own) const;
+  /// Changes whenever anything the mass sum depends on may have changed, here or in a vessel
+  /// held below (the mass is asked for several times a step and changes at most once).
+  std::uint64_t mass_version() const;
+  /// Changes whenever the parts may have changed.
+  std::uint64_t parts_generation() const { return parts_generation_; }
   double mass_kg() const { return mass_properties().mass_kg; }
   double propellant_kg() const;
   /// Sets every thruster of a group to `level` (clamped to 0..1).
@@ -251,9 +270,17 @@ class Vessel {
   const std::vector<std::unique_ptr<Effector>>& effectors() const { return effectors_; }
 
   // ---- joints ----------------------------------------------------------------------------
-  std::vector<AttachmentPoint>& attachment_points() { return attachment_points_; }
+  std::vector<AttachmentPoint>& attachment_points() {
+    ++mass_generation_;
+    ++joint_generation_;
+    return attachment_points_;
+  }
   const std::vector<AttachmentPoint>& attachment_points() const { return attachment_points_; }
-  std::vector<DockingPort>& docking_ports() { return docking_ports_; }
+  std::vector<DockingPort>& docking_ports() {
+    ++mass_generation_;
+    ++joint_generation_;
+    return docking_ports_;
+  }
   const std::vector<DockingPort>& docking_ports() const { return docking_ports_; }
   /// The `index`-th point of one kind (to_parent or not), or null.
   const AttachmentPoint* attachment_point(bool to_parent, int index) const;
@@ -263,9 +290,16 @@ class Vessel {
     bool docked = false;
     int my_index = 0;     // child point or port of this vessel
     int their_index = 0;  // to-parent point or port of the child
+    /// pose_of's last answer and the points' geometry it was made from.
+    mutable std::array<double, 18> pose_geometry{};
+    mutable std::optional<RelativePose> pose;
   };
   const std::vector<Child>& children() const { return children_; }
-  std::vector<Child>& children() { return children_; }
+  std::vector<Child>& children() {
+    ++mass_generation_;
+    ++joint_generation_;
+    return children_;
+  }
   /// Where a child sits in this vessel's body frame, from the joint's points as they are now.
   RelativePose pose_of(const Child& c) const;
 
@@ -295,6 +329,13 @@ class Vessel {
   Telemetry telemetry_;
   std::vector<MassPart> parts_;
   std::vector<PropellantTank> tanks_;
+  std::uint64_t mass_generation_ = 0;
+  std::uint64_t parts_generation_ = 0;
+  std::uint64_t joint_generation_ = 0;  // points, ports and held vessels
+  // The held vessels summed about this one's origin, by their versions and the joints'.
+  mutable std::optional<std::pair<std::uint64_t, MassSum>> children_sum_;
+  mutable std::optional<std::pair<std::uint64_t, MassSum>> parts_sum_;  // parts generation, sum
+  mutable std::optional<std::pair<std::uint64_t, MassProperties>> mass_memo_;  // version, sum
   std::vector<Thruster> thrusters_;
   RcsSystem rcs_;
   Controls controls_;
