@@ -16,8 +16,10 @@ namespace {
 
 json run_report(const std::string& args, int& exit_code, std::string& output) {
   const std::string report = (std::filesystem::temp_directory_path() /
-                              ("drm1_tutorial_" + std::to_string(getpid()) + ".json")).string();
-  const std::string cmd = std::string(DRM1_SERVER_BINARY) + " run " + args + " --report " + report + " 2>&1";
+                              ("drm1_tutorial_" + std::to_string(getpid()) + ".json"))
+                                 .string();
+  const std::string cmd =
+      std::string(DRM1_SERVER_BINARY) + " run " + args + " --report " + report + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];
   size_t n;
@@ -36,17 +38,24 @@ const json* vessel(const json& report, const std::string& name) {
   return nullptr;
 }
 
-// Section 10.4's events in order, with the manual's heights (alt_m above 20 km, agl_m below).
+// Section 10.4's events in order, with the manual's heights (alt_m above 20 km, agl_m below),
+// met within 10 %. The engines may light up to 20 % higher than the manual's 2.5 km, never
+// above the legs' 3 km: where the predicted ignition height meets the lander, raised by its fall
+// while the engines turn from engines-up to the burn (the heavier habitat turns slower).
 struct Expected {
   const char* event;
   double height_m;
   bool above_ground;
+  double below = 0.1;  // fractions of height_m allowed below and above
+  double above = 0.1;
 };
 constexpr Expected kSequence[] = {
-    {"deorbit_burn_start", -1, false}, {"deorbit_burn_end", -1, false}, {"entry_interface", 120000, false},
-    {"hold_level", 100000, false},     {"trim_release", 50000, false},  {"backflip_start", 12500, true},
-    {"parachutes_deploy", 10000, true}, {"backplate_jettison", 9000, true}, {"lander_release", 4000, true},
-    {"legs_deploy", 3000, true},       {"engines_ignite", 2500, true},  {"touchdown", -1, true},
+    {"deorbit_burn_start", -1, false},        {"deorbit_burn_end", -1, false},
+    {"entry_interface", 120000, false},       {"hold_level", 100000, false},
+    {"trim_release", 50000, false},           {"backflip_start", 12500, true},
+    {"parachutes_deploy", 10000, true},       {"backplate_jettison", 9000, true},
+    {"lander_release", 4000, true},           {"legs_deploy", 3000, true},
+    {"engines_ignite", 2500, true, 0.1, 0.2}, {"touchdown", -1, true},
 };
 
 void expect_tutorial_landing(const json& report, const std::string& name) {
@@ -78,18 +87,22 @@ void expect_tutorial_landing(const json& report, const std::string& name) {
     last_t = events[i]["t_s"].get<double>();
     if (x.height_m > 0) {
       const double h = events[i][x.above_ground ? "agl_m" : "alt_m"].get<double>();
-      EXPECT_NEAR(h, x.height_m, 0.1 * x.height_m);
+      EXPECT_GE(h, (1.0 - x.below) * x.height_m);
+      EXPECT_LE(h, (1.0 + x.above) * x.height_m);
     }
   }
 }
 
-std::string scenario(const char* f) { return std::string(DRM1_SOURCE_DIR) + "/scenarios/" + f; }
+std::string scenario(const char* f) {
+  return std::string(DRM1_SOURCE_DIR) + "/scenarios/" + f;
+}
 
 // Flies a shipped scenario with the given keys until the lander is down, and checks it.
 json fly(const char* file, const std::string& keys, const std::string& lander) {
   int rc = -1;
   std::string out;
-  const json r = run_report("--scenario " + scenario(file) + " " + keys + " --until landed", rc, out);
+  const json r =
+      run_report("--scenario " + scenario(file) + " " + keys + " --until landed", rc, out);
   EXPECT_EQ(rc, 0) << out;
   expect_tutorial_landing(r, lander);
   return r;
@@ -98,14 +111,17 @@ json fly(const char* file, const std::string& keys, const std::string& lander) {
 }  // namespace
 
 TEST(Tutorial, CargoLanderPressQThenULandsOnTheBase) {
-  const json r = fly("deorbit-autopilot.scn", "--key cargo_lander1:q --key cargo_lander1:u", "cargo_lander1");
+  const json r =
+      fly("deorbit-autopilot.scn", "--key cargo_lander1:q --key cargo_lander1:u", "cargo_lander1");
   // The jettisoned parts became vessels named after the lander.
-  for (const char* part : {"cargo_lander1_backplate", "cargo_lander1_aeroshell"}) EXPECT_NE(vessel(r, part), nullptr) << part;
+  for (const char* part : {"cargo_lander1_backplate", "cargo_lander1_aeroshell"})
+    EXPECT_NE(vessel(r, part), nullptr) << part;
 }
 
 TEST(Tutorial, QTheManualsWayAtTheTargetLatitudeOneOrbitBefore) {
   // The lander crosses 2.59 N northbound about 750 s in, one orbit before the pass.
-  fly("deorbit-autopilot.scn", "--key cargo_lander1:q@750 --key cargo_lander1:u@760", "cargo_lander1");
+  fly("deorbit-autopilot.scn", "--key cargo_lander1:q@750 --key cargo_lander1:u@760",
+      "cargo_lander1");
 }
 
 TEST(Tutorial, HabitatLanderLandsOnTheBaseToo) {

@@ -64,6 +64,7 @@ struct Result {
   std::string stages;
   std::vector<double> hud_ignition_alts;  // "eng ign@" through stage A
   std::vector<double> hud_heights;
+  std::vector<double> light_ats;  // "eng ign@" raised by the turn still to make
 };
 
 // Rotates `from` toward `to` by at most `angle` (both unit).
@@ -115,6 +116,7 @@ Result fly(const Case& c, PoweredDescentGuidance& gd, const Hook& hook = {}) {
     if (!gd.ignited()) {
       res.hud_ignition_alts.push_back(cmd.ignition_alt_m);
       res.hud_heights.push_back(r.z());
+      res.light_ats.push_back(cmd.light_at_m);
     }
 
     const double lag_step = std::acos(std::clamp(axis.dot(cmd.thrust_dir_H), -1.0, 1.0)) * kDt;
@@ -196,14 +198,16 @@ TEST(PoweredDescent, IgnitionAltitudeGrowsToMeetTheLander) {
   for (size_t i = 1; i < r.hud_ignition_alts.size(); ++i) {
     EXPECT_GE(r.hud_ignition_alts[i], r.hud_ignition_alts[i - 1] - 1.0) << i;
   }
-  // The engines light on the cycle nearest to where the two lines meet: the last cycle before
-  // it is at most one and a half cycles' closing (the fall plus the prediction's rise) above.
+  // They light where the lander meets that height raised by its fall while the engines turn
+  // to the burn (never below the prediction), on the cycle nearest to it: the last cycle
+  // before is at most one and a half cycles' closing (the fall plus the rise) above.
   const size_t n = r.hud_heights.size();
   const double closing = (r.hud_heights[n - 2] - r.hud_heights[n - 1]) +
-                         (r.hud_ignition_alts[n - 1] - r.hud_ignition_alts[n - 2]);
-  EXPECT_GT(r.hud_heights.back(), r.hud_ignition_alts.back());
-  EXPECT_LT(r.hud_heights.back() - r.hud_ignition_alts.back(), 1.5 * closing + 0.1);
-  EXPECT_NEAR(r.ignition_alt_m, r.hud_ignition_alts.back(), 1.5 * closing + 0.1);
+                         std::max(0.0, r.light_ats[n - 1] - r.light_ats[n - 2]);
+  EXPECT_GE(r.light_ats.back(), r.hud_ignition_alts.back());
+  EXPECT_GT(r.hud_heights.back(), r.light_ats.back());
+  EXPECT_LT(r.hud_heights.back() - r.light_ats.back(), 1.5 * closing + 0.1);
+  EXPECT_NEAR(r.ignition_alt_m, r.light_ats.back(), 1.5 * closing + 0.1);
 }
 
 TEST(PoweredDescent, ThrustEstimateFindsAWeakEngine) {
@@ -422,21 +426,60 @@ TEST(PoweredDescent, ATumblingLanderTurnsBeforeItPushes) {
   }
 }
 
+TEST(PoweredDescent, EnginesStillTurningOverLightHigher) {
+  // At 3 km, falling at 100 m/s: an upright lander waits for the predicted height, one hanging
+  // engines-up lights now, for it falls on while it turns and pushes only once turned.
+  PoweredDescentInput in = lander_input(Vec3(0.0, 0.0, 3000.0), Vec3(0.0, 0.0, -100.0));
+  PoweredDescentGuidance upright;
+  const PoweredDescentCommand c_up = upright.update(in, kDt);
+  EXPECT_FALSE(c_up.engines_on);
+  EXPECT_LT(c_up.ignition_alt_m, 3000.0);
+  EXPECT_NEAR(c_up.light_at_m, c_up.ignition_alt_m, 1e-6);
+  in.thrust_axis_H = -Vec3::UnitZ();
+  PoweredDescentGuidance hanging;
+  const PoweredDescentCommand c_hang = hanging.update(in, kDt);
+  // 180 deg at the allowed 10 deg/s is 18 s of fall, well over the kilometre to the prediction.
+  EXPECT_TRUE(c_hang.engines_on);
+  EXPECT_DOUBLE_EQ(c_hang.ignition_alt_m, 3000.0);                         // lit where it is
+  EXPECT_DOUBLE_EQ(c_hang.throttle, PoweredDescentConfig{}.min_throttle);  // until turned
+}
+
+TEST(PoweredDescent, TheNoseTurnsToTheTargetNoFasterThanTheSlew) {
+  // Programme 3 alone, the target due east: the nose starts north and swings at 5 deg/s.
+  PoweredDescentGuidance gd;
+  gd.set_autopilot(false);
+  gd.set_programmes(false, false, true, false);
+  PoweredDescentInput in = lander_input(Vec3(0.0, -500.0, 1000.0), Vec3::Zero());
+  in.heading_rad = 0.0;
+  double heading = 0.0;
+  for (int i = 1; i <= 50; ++i) {  // one second
+    in.t_s = i * kDt;
+    heading = gd.update(in, kDt).heading_rad;
+  }
+  EXPECT_NEAR(heading * kRadToDeg, 5.0, 0.2);
+  for (int i = 51; i <= 1000; ++i) {
+    in.t_s = i * kDt;
+    heading = gd.update(in, kDt).heading_rad;
+  }
+  EXPECT_NEAR(heading * kRadToDeg, 90.0, 1e-6);
+}
+
 TEST(PoweredDescent, StageATurnsTheEnginesToTheBurnsFirstDirectionBeforeIgnition) {
   // The nominal case crosses the approach at 20 m/s: the burn starts tilted. The last command
   // before ignition already points where the first one after it does.
   PoweredDescentGuidance gd;
   Vec3 last_a = Vec3::Zero(), first_burn = Vec3::Zero();
   bool lit = false;
-  const Result r = fly(Case{}, gd, [&](const PoweredDescentGuidance& g, const Vec3&,
-                                       const PoweredDescentCommand& cmd) {
-    if (!g.ignited()) {
-      last_a = cmd.thrust_dir_H;
-    } else if (!lit) {
-      lit = true;
-      first_burn = cmd.thrust_dir_H;
-    }
-  });
+  const Result r =
+      fly(Case{}, gd,
+          [&](const PoweredDescentGuidance& g, const Vec3&, const PoweredDescentCommand& cmd) {
+            if (!g.ignited()) {
+              last_a = cmd.thrust_dir_H;
+            } else if (!lit) {
+              lit = true;
+              first_burn = cmd.thrust_dir_H;
+            }
+          });
   ASSERT_TRUE(r.touched_down);
   ASSERT_TRUE(lit);
   EXPECT_GT(std::acos(std::clamp(last_a.z(), -1.0, 1.0)), 5.0 * kDegToRad);

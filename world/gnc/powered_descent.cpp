@@ -275,6 +275,12 @@ double horizontal_norm(const Vec3& a) {
   return std::hypot(a.x(), a.y());
 }
 
+// The turn rate the ignition height allows for, from where the engines point to where the burn
+// will first push: the attitude loop's 15 deg/s, less for the start and the stop of the turn.
+constexpr double kTurnAllowanceRadS = 10.0 * kDegToRad;
+// The nose follows the bearing to the target no faster than this.
+constexpr double kHeadingSlewRadS = 5.0 * kDegToRad;
+
 // Below this the polynomial's gains grow too stiff for the attitude loop: stop re-planning.
 constexpr double kFreezeTgoS = 4.0;
 // Stage A turns the engines to the burn's first direction this far above the ignition height.
@@ -504,6 +510,15 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::manual_programmes(
   return {a, rate};
 }
 
+void PoweredDescentGuidance::turn_heading_toward(double bearing_rad, double dt_s) {
+  // The nose follows the bearing at a slew the attitude loop keeps up with under thrust. Passing
+  // near the target the bearing can swing by a right angle in a second; a yaw that large, flown
+  // while tilted, throws the engines' axis tens of degrees off the thrust it must give.
+  const double most = kHeadingSlewRadS * dt_s;
+  const double step = std::clamp(wrap_pi(bearing_rad - hold_heading_rad_), -most, most);
+  hold_heading_rad_ = wrap_two_pi(hold_heading_rad_ + step);
+}
+
 void PoweredDescentGuidance::advance_stage(const PoweredDescentInput& in) {
   // One stage per cycle at most, so the sequence is always A, B, C, D, E, F in order.
   const double in_stage = in.t_s - stage_t_s_;
@@ -596,14 +611,22 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
 
   if (autopilot_) {
     if (!ignited_) {
-      const double last_prediction = ignition_alt_m_;
+      const double last_light_at = light_at_m_;
       ignition_alt_m_ = predict_ignition_alt(in);
+      // The prediction is for a burn lit now along its first direction; engines pointing
+      // elsewhere (a lander let go still hanging engines-up) push only once turned, and the
+      // lander falls on meanwhile. They light that much higher.
+      const double axis_error =
+          std::acos(std::clamp(in.thrust_axis_H.normalized().dot(ignition_dir_H_), -1.0, 1.0));
+      const double t_turn = axis_error / kTurnAllowanceRadS;
+      light_at_m_ = ignition_alt_m_ +
+                    (std::max(0.0, -in.v_H.z()) * t_turn + 0.5 * in.g_mps2 * t_turn * t_turn);
       // Light on the cycle nearest to where the required height meets the present one: the gap
-      // closes by a cycle's fall plus the prediction's own rise.
+      // closes by a cycle's fall plus the requirement's own rise.
       const double closing =
           std::max(0.0, -in.v_H.z()) * dt_s +
-          (last_prediction > 0.0 ? std::max(0.0, ignition_alt_m_ - last_prediction) : 0.0);
-      if (in.r_H.z() - ignition_alt_m_ <= 0.5 * closing) {
+          (last_light_at > 0.0 ? std::max(0.0, light_at_m_ - last_light_at) : 0.0);
+      if (in.r_H.z() - light_at_m_ <= 0.5 * closing) {
         ignited_ = true;
         ignition_t_s_ = in.t_s;
         ignition_alt_m_ = in.r_H.z();
@@ -614,11 +637,12 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
       // Stage A: level the lander, nose held, engines cold. Near the ignition height the
       // engines turn to where the burn will first push, so that it does not start with seconds
       // of turning (up to the 30 deg tilt) while the plan, at the edge of feasibility, runs on.
-      const bool near = in.r_H.z() < ignition_alt_m_ + kPreTiltAboveIgnitionM;
+      const bool near = in.r_H.z() < light_at_m_ + kPreTiltAboveIgnitionM;
       cmd.thrust_dir_H = near && ignition_dir_H_.z() > 0.0 ? ignition_dir_H_ : Vec3::UnitZ();
       cmd.heading_rad = hold_heading_rad_;
       cmd.stage = stage_;
       cmd.ignition_alt_m = ignition_alt_m_;
+      cmd.light_at_m = light_at_m_;
       cmd.set_descent_rate_mps = -in.v_H.z();
       last_throttle_ = 0.0;
       return cmd;
@@ -634,7 +658,7 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
     cmd.p2 = stage_ == 'C' || stage_ == 'D';
     cmd.p3 = stage_ == 'D' || stage_ == 'E';
     cmd.p4 = stage_ == 'E' || stage_ == 'F';
-    if (cmd.p3 && range > kHeadingRangeM) hold_heading_rad_ = bearing;
+    if (cmd.p3 && range > kHeadingRangeM) turn_heading_toward(bearing, dt_s);
     cmd.heading_rad = hold_heading_rad_;
   } else {
     const bool thrusting = pilot_p1_ || pilot_p2_ || pilot_p4_;
@@ -649,7 +673,7 @@ PoweredDescentCommand PoweredDescentGuidance::update(const PoweredDescentInput& 
       // Nothing of ours acts: the engines are the pilot's.
       cmd.set_descent_rate_mps = set_rate_mps_;
     }
-    if (pilot_p3_ && range > kHeadingRangeM) hold_heading_rad_ = bearing;
+    if (pilot_p3_ && range > kHeadingRangeM) turn_heading_toward(bearing, dt_s);
     cmd.heading_rad = hold_heading_rad_;
     cmd.p1 = pilot_p1_;
     cmd.p2 = pilot_p2_;

@@ -16,8 +16,8 @@ struct PoweredDescentInput {
   double max_thrust_n = 0.0;  // all hover engines at full throttle, nominal
   double isp_s = 0.0;
   double g_mps2 = 3.71;
-  Vec3 accel_meas_H = Vec3::Zero();  // accelerometer: thrust and drag, no gravity
-  double heading_rad = 0.0;          // nose direction, clockwise from north
+  Vec3 accel_meas_H = Vec3::Zero();    // accelerometer: thrust and drag, no gravity
+  double heading_rad = 0.0;            // nose direction, clockwise from north
   Vec3 thrust_axis_H = Vec3::UnitZ();  // unit: the way the engines push now (attitude)
   double t_s = 0.0;
 };
@@ -30,6 +30,8 @@ struct PoweredDescentCommand {
   char stage = 'A';                   // the manual's stages 'A'..'F'
   bool p1 = false, p2 = false, p3 = false, p4 = false;  // programmes acting this cycle
   double ignition_alt_m = 0.0;                          // HUD "eng ign@"
+  /// Where the engines light: "eng ign@" raised by the fall while they turn to the burn.
+  double light_at_m = 0.0;
   double set_descent_rate_mps = 0.0;                    // HUD "set@", positive down
   bool touchdown_imminent = false;  // the last half metre: the contact model should cut
 };
@@ -107,6 +109,7 @@ class PoweredDescentGuidance {
   Accel terminal_guidance(const PoweredDescentInput& in) const;
   Accel manual_programmes(const PoweredDescentInput& in) const;
   void advance_stage(const PoweredDescentInput& in);
+  void turn_heading_toward(double bearing_rad, double dt_s);
   double tilt_limit(double height_m) const;
   PoweredDescentCommand to_command(const PoweredDescentInput& in, const Accel& a,
                                    double tilt_max_rad) const;
@@ -122,10 +125,11 @@ class PoweredDescentGuidance {
   bool landed_ = false;
   double ignition_t_s_ = 0.0;
   double ignition_alt_m_ = 0.0;  // predicted, then where the engines lit
+  double light_at_m_ = 0.0;      // the prediction raised by the fall while the engines turn
   double pred_alt_m_ = 0.0;      // last prediction and its time to go: next cycle's warm start
   double pred_tgo_s_ = 0.0;
   Vec3 ignition_dir_H_ = Vec3::UnitZ();  // the predicted burn's first thrust direction
-  double stage_t_s_ = 0.0;  // when the current stage began
+  double stage_t_s_ = 0.0;               // when the current stage began
   double t_go_s_ = 0.0;
   double plan_shape_ = 0.0;  // the last plan's vertical shape, kept once it is frozen
   double thrust_scale_ = 1.0;

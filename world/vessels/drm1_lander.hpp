@@ -239,10 +239,9 @@ class Drm1Habitat final : public Drm1Lander {
  public:
   using Drm1Lander::Drm1Lander;
   std::string_view class_name() const override { return "DRM1_habitat"; }
-  /// Lift-up, the manual's plan. On 35 deg (the cargo lander's) its far-short landings went
-  /// (6 in 200 to none) but its descents crashed as often (8 in 200 against 6), and the Olympus
-  /// habitat's release drift (49 m/s) ended in a crash: its powered descent is the gap (README).
-  double deorbit_planning_bank_rad() const override { return 0.0; }
+  /// 35 deg, as the cargo lander: lift-up (the manual's plan) left 6 in 200 dispersed entries
+  /// 40-134 km short. Its crashes on 35 deg were its powered descent's, since fixed (README).
+  double deorbit_planning_bank_rad() const override { return 35.0 * kDegToRad; }
   bool wheels_stowed() const { return wheels_stowed_; }
   bool passage_stowed() const { return passage_stowed_; }
   std::vector<ReportExtra> report_extras() const override;
