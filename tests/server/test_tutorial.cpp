@@ -39,23 +39,19 @@ const json* vessel(const json& report, const std::string& name) {
 }
 
 // Section 10.4's events in order, with the manual's heights (alt_m above 20 km, agl_m below),
-// met within 10 %. The engines may light up to 20 % higher than the manual's 2.5 km, never
-// above the legs' 3 km: where the predicted ignition height meets the lander, raised by its fall
-// while the engines turn from engines-up to the burn (the heavier habitat turns slower).
+// met within 10 %.
 struct Expected {
   const char* event;
   double height_m;
   bool above_ground;
-  double below = 0.1;  // fractions of height_m allowed below and above
-  double above = 0.1;
 };
 constexpr Expected kSequence[] = {
-    {"deorbit_burn_start", -1, false},        {"deorbit_burn_end", -1, false},
-    {"entry_interface", 120000, false},       {"hold_level", 100000, false},
-    {"trim_release", 50000, false},           {"backflip_start", 12500, true},
-    {"parachutes_deploy", 10000, true},       {"backplate_jettison", 9000, true},
-    {"lander_release", 4000, true},           {"legs_deploy", 3000, true},
-    {"engines_ignite", 2500, true, 0.1, 0.2}, {"touchdown", -1, true},
+    {"deorbit_burn_start", -1, false},  {"deorbit_burn_end", -1, false},
+    {"entry_interface", 120000, false}, {"hold_level", 100000, false},
+    {"trim_release", 50000, false},     {"backflip_start", 12500, true},
+    {"parachutes_deploy", 10000, true}, {"backplate_jettison", 9000, true},
+    {"lander_release", 4000, true},     {"legs_deploy", 3000, true},
+    {"engines_ignite", 2500, true},     {"touchdown", -1, true},
 };
 
 void expect_tutorial_landing(const json& report, const std::string& name) {
@@ -87,8 +83,14 @@ void expect_tutorial_landing(const json& report, const std::string& name) {
     last_t = events[i]["t_s"].get<double>();
     if (x.height_m > 0) {
       const double h = events[i][x.above_ground ? "agl_m" : "alt_m"].get<double>();
-      EXPECT_GE(h, (1.0 - x.below) * x.height_m);
-      EXPECT_LE(h, (1.0 + x.above) * x.height_m);
+      // The habitat's engines light up to 20 % higher, never above the legs' 3 km: where the
+      // predicted ignition height meets it, raised by its fall while the engines turn from
+      // engines-up to the burn, and the heavier lander turns slower. The tutorial (the cargo
+      // lander) keeps the manual's 10 %.
+      const bool habitat_engines =
+          (*v)["class"] == "DRM1_habitat" && std::string(x.event) == "engines_ignite";
+      EXPECT_GE(h, 0.9 * x.height_m);
+      EXPECT_LE(h, (habitat_engines ? 1.2 : 1.1) * x.height_m);
     }
   }
 }

@@ -464,6 +464,26 @@ TEST(PoweredDescent, TheNoseTurnsToTheTargetNoFasterThanTheSlew) {
   EXPECT_NEAR(heading * kRadToDeg, 90.0, 1e-6);
 }
 
+TEST(PoweredDescent, APlanThatStopsShorteningNearTheAimHandsOverToTheTerminalDescent) {
+  // The same state cycle after cycle: the time to go never falls, as for a lander circling the
+  // aim point. Near the aim's height the terminal descent takes over after 5 s; high up never.
+  const auto first_terminal_s = [](double height_m, double sink_mps) {
+    PoweredDescentGuidance gd;
+    PoweredDescentInput in = lander_input(Vec3(60.0, 0.0, height_m), Vec3(0.0, 8.0, -sink_mps));
+    for (int i = 0; i < 500; ++i) {
+      in.t_s = i * kDt;
+      const PoweredDescentCommand c = gd.update(in, kDt);
+      EXPECT_TRUE(c.engines_on);
+      if (c.stage == 'F') return in.t_s;
+    }
+    return -1.0;
+  };
+  const double low = first_terminal_s(30.0, 15.0);
+  EXPECT_GE(low, 5.0);
+  EXPECT_LT(low, 6.0);
+  EXPECT_LT(first_terminal_s(400.0, 80.0), 0.0);
+}
+
 TEST(PoweredDescent, StageATurnsTheEnginesToTheBurnsFirstDirectionBeforeIgnition) {
   // The nominal case crosses the approach at 20 m/s: the burn starts tilted. The last command
   // before ignition already points where the first one after it does.

@@ -287,6 +287,11 @@ constexpr double kFreezeTgoS = 4.0;
 constexpr double kPreTiltAboveIgnitionM = 400.0;
 // Hand over to the terminal descent this close to the aim point.
 constexpr double kTerminalTgoS = 1.0;
+// ... or this long after the time to go last fell (by more than the margin), within this height
+// above the aim point.
+constexpr double kTgoStallS = 5.0;
+constexpr double kTgoStallMarginS = 0.5;
+constexpr double kStallHandOverM = 30.0;
 // Stage B lasts while the engines come up to thrust.
 constexpr double kStageBS = 2.0;
 constexpr double kStageCMaxS = 15.0;
@@ -327,6 +332,7 @@ void PoweredDescentGuidance::set_autopilot(bool on) {
     // Re-engaging: the polynomial picks up from wherever the pilot left the lander.
     terminal_ = false;
     t_go_s_ = 0.0;
+    tgo_low_s_ = 0.0;
   }
   autopilot_ = on;
 }
@@ -447,6 +453,16 @@ PoweredDescentGuidance::Accel PoweredDescentGuidance::polynomial_guidance(
     plan_shape_ = plan.shape;
   }
   if (t_go_s_ <= kTerminalTgoS) terminal_ = true;
+  // A plan that no longer shortens is circling the aim point: a lander drifting past the target
+  // low down, its tilt held to the low limit, re-plans about it without reaching the last
+  // second, and hovers there until it runs dry. Near the aim's height the terminal descent takes
+  // it from there, holding position while it comes down.
+  if (t_go_s_ < tgo_low_s_ - kTgoStallMarginS || tgo_low_s_ <= 0.0) {
+    tgo_low_s_ = t_go_s_;
+    tgo_low_t_s_ = in.t_s;
+  }
+  if (in.t_s - tgo_low_t_s_ >= kTgoStallS && in.r_H.z() < cfg_.aim_height_m + kStallHandOverM)
+    terminal_ = true;
   // "set@": the descent rate the plan holds a second from now.
   const double tau = std::min(1.0, t_go_s_);
   const double vz = plan.vertical_speed(in.v_H.z(), tau);

@@ -32,8 +32,8 @@ struct PoweredDescentCommand {
   double ignition_alt_m = 0.0;                          // HUD "eng ign@"
   /// Where the engines light: "eng ign@" raised by the fall while they turn to the burn.
   double light_at_m = 0.0;
-  double set_descent_rate_mps = 0.0;                    // HUD "set@", positive down
-  bool touchdown_imminent = false;  // the last half metre: the contact model should cut
+  double set_descent_rate_mps = 0.0;  // HUD "set@", positive down
+  bool touchdown_imminent = false;    // the last half metre: the contact model should cut
 };
 
 /// Tuning of the descent software. The defaults fly the DRM1 landers.
@@ -131,6 +131,8 @@ class PoweredDescentGuidance {
   Vec3 ignition_dir_H_ = Vec3::UnitZ();  // the predicted burn's first thrust direction
   double stage_t_s_ = 0.0;               // when the current stage began
   double t_go_s_ = 0.0;
+  double tgo_low_s_ = 0.0;  // the lowest time to go so far, and when it was planned
+  double tgo_low_t_s_ = 0.0;
   double plan_shape_ = 0.0;  // the last plan's vertical shape, kept once it is frozen
   double thrust_scale_ = 1.0;
   double last_throttle_ = 0.0;
