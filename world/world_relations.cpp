@@ -2,6 +2,7 @@
 // placement of every held vessel where its joint puts it.
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "world/mars/frames.hpp"
 #include "world/surface_site.hpp"
@@ -94,7 +95,7 @@ void World::rebuild_children() {
 
 void World::place_children(Vessel& parent) {
   const RigidState& s = parent.state();
-  for (const Vessel::Child& c : parent.children()) {
+  for (const Vessel::Child& c : std::as_const(parent).children()) {
     const RelativePose pose = parent.pose_of(c);
     RigidState cs;
     const Vec3 offset_N = s.q_NB * pose.p_P;
@@ -273,9 +274,10 @@ void World::capture_docks() {
   std::vector<PortAt> ports;
   for (auto& vp : vessels_) {
     Vessel& v = *vp;
-    for (int p = 0; p < static_cast<int>(v.docking_ports().size()); ++p) {
+    const std::vector<DockingPort>& its_ports = std::as_const(v).docking_ports();
+    for (int p = 0; p < static_cast<int>(its_ports.size()); ++p) {
       if (std::find(taken.begin(), taken.end(), std::pair{v.id(), p}) != taken.end()) continue;
-      const DockingPort& d = v.docking_ports()[static_cast<std::size_t>(p)];
+      const DockingPort& d = its_ports[static_cast<std::size_t>(p)];
       const Vec3 off = v.state().q_NB * d.position_B;
       ports.push_back({&v, p, v.state().r_N + off, point_velocity_N(v.state(), off),
                        (v.state().q_NB * d.direction_B).normalized()});

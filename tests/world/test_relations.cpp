@@ -283,9 +283,7 @@ TEST(Relations, ShippedBaseScenariosSaveAndLoadToTheSameWorld) {
 namespace {
 
 MassProperties fresh_mass(const Vessel& v) {
-  MassSum sum;
-  for (const MassPart& p : v.parts())
-    if (p.present) sum.add_part(p.mass_kg, p.position_B, p.gyration_radii_m);
+  MassSum sum = sum_parts(v.parts());
   sum.add_tanks(v.tanks());
   for (const Vessel::Child& c : v.children()) sum.add_body(fresh_mass(*c.vessel), v.pose_of(c));
   return sum.about_centre();

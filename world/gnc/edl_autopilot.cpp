@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "world/gnc/nav_modes.hpp"
 #include "world/gnc/powered_descent.hpp"
@@ -336,7 +337,7 @@ void EdlAutopilot::sequence(StepContext& ctx) {
       const double full_step = burn_level_ > 0.0 ? sensed / burn_level_ : 0.0;
       const double to_go = burn_dv_goal_mps_ - burn_dv_sensed_mps_;
       const bool done = to_go <= 1e-6 || burn_level_ < 1.0 || nav_.t_s >= burn_end_time_s_ - 1e-9 ||
-                        lander_.tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0;
+                        std::as_const(lander_).tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0;
       if (!done) {
         // The last step runs at the fraction of full thrust that ends on the goal.
         if (full_step > to_go) burn_level_ = std::clamp(to_go / full_step, 0.0, 1.0);
@@ -364,7 +365,8 @@ void EdlAutopilot::sequence(StepContext& ctx) {
       }
       return;
     case Phase::HoldLevel:
-      if (alt < edl::kTrimReleaseAltM || lander_.tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0) {
+      if (alt < edl::kTrimReleaseAltM ||
+          std::as_const(lander_).tanks()[Drm1Lander::kAeroshellTank].mass_kg <= 0.0) {
         lander_.set_nav_mode(NavMode::None);
         lander_.set_com_offset(Drm1Lander::com_for_trim_aoa(edl::kNominalEntryAoaRad));
         lander_.set_bank_command(0.0);

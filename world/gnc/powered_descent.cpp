@@ -85,6 +85,10 @@ HorizontalPlan plan_horizontal(const Vec3& dr, const Vec3& v, const Vec3& v_f, d
   return hp;
 }
 
+// What a search needs of a plan: only whether it keeps every limit (it can stop at the first
+// limit broken), or also how far it breaks them (to pick the least-bad plan when none keeps them).
+enum class Judge { Feasibility, Violation };
+
 // The polynomial profile from (dr = r_f - r, v) to v_f in t_go, and how far it breaks the limits.
 // Horizontally the acceleration is quadratic and ends at zero (Apollo's form with a target
 // acceleration), so the lander arrives upright and the hand-over to the terminal descent asks for
@@ -96,10 +100,6 @@ HorizontalPlan plan_horizontal(const Vec3& dr, const Vec3& v, const Vec3& v_f, d
 // thrust, leaving the most thrust at the start for the horizontal. Which one lights lowest
 // depends on how much turning back the horizontal has to do (a lander released long and
 // drifting away needs a partial flattening), so guidance tries several.
-// What a search needs of a plan: only whether it keeps every limit (it can stop at the first
-// limit broken), or also how far it breaks them (to pick the least-bad plan when none keeps them).
-enum class Judge { Feasibility, Violation };
-
 Plan evaluate_plan(const HorizontalPlan& hp, const Vec3& dr, const Vec3& v, const Vec3& v_f,
                    double g, double t_go, const PlanLimits& lim, double shape, Judge judge) {
   const double t = t_go;

@@ -125,8 +125,8 @@ std::array<double, 2> OrbiterMarsAtmosphere::noise_sum(double z_m) const {
 
 double OrbiterMarsAtmosphere::interpolated_noise_sum(double z_m) const {
   const double h = node_spacing_m_;
-  const double x = (z_m - kMinAltitudeM) / h;
   if (!(h > 0.0) || !(z_m < kNoiseTableTopM)) return noise_sum(z_m)[0];
+  const double x = (z_m - kMinAltitudeM) / h;
   if (noise_nodes_.empty()) {
     const auto count = static_cast<std::size_t>((kNoiseTableTopM - kMinAltitudeM) / h) + 2;
     const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -147,18 +147,19 @@ double OrbiterMarsAtmosphere::interpolated_noise_sum(double z_m) const {
          s2 * r * h * b[1];
 }
 
-double OrbiterMarsAtmosphere::density_factor(double alt_m) const {
+template <class NoiseSum>
+double OrbiterMarsAtmosphere::factor(double alt_m, NoiseSum&& noise_sum_at) const {
   const double z = std::max(alt_m, kMinAltitudeM);
-  double noise = 0.0;
-  if (noise_amplitude_ > 0.0) noise = noise_amplitude_ * interpolated_noise_sum(z);
+  const double noise = noise_amplitude_ > 0.0 ? noise_amplitude_ * noise_sum_at(z) : 0.0;
   return dispersion_.density_scale * std::max(kMinNoiseFactor, 1.0 + noise);
 }
 
+double OrbiterMarsAtmosphere::density_factor(double alt_m) const {
+  return factor(alt_m, [&](double z) { return interpolated_noise_sum(z); });
+}
+
 double OrbiterMarsAtmosphere::exact_density_factor(double alt_m) const {
-  const double z = std::max(alt_m, kMinAltitudeM);
-  double noise = 0.0;
-  if (noise_amplitude_ > 0.0) noise = noise_amplitude_ * noise_sum(z)[0];
-  return dispersion_.density_scale * std::max(kMinNoiseFactor, 1.0 + noise);
+  return factor(alt_m, [&](double z) { return noise_sum(z)[0]; });
 }
 
 AtmosphereSample OrbiterMarsAtmosphere::at_altitude(double alt_m) const {

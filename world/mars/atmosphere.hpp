@@ -89,6 +89,9 @@ class OrbiterMarsAtmosphere final : public AtmosphereModel {
   /// The same sum from its cubic Hermite interpolant between nodes a small fraction of the
   /// correlation length apart, filled as altitudes are first flown through.
   double interpolated_noise_sum(double z_m) const;
+  /// The dispersion's factor at an altitude, with the noise sum that `noise_sum_at` gives.
+  template <class NoiseSum>
+  double factor(double alt_m, NoiseSum&& noise_sum_at) const;
 
   std::array<AtmosphereLayer, kLayerCount> layers_{};
   AtmosphereDispersion dispersion_;

@@ -14,6 +14,12 @@ AeroCoefficients biconic_coefficients(double sin_alpha, double cos_alpha) {
   return {0.99 * s * c * c, 0.4 + 2.26 * s * s};
 }
 
+AngleOfAttack angle_of_attack(const Vec3& v_hat_B) {
+  const double xz = std::sqrt(v_hat_B.x() * v_hat_B.x() + v_hat_B.z() * v_hat_B.z());
+  if (!(xz > 0.0)) return {};
+  return {v_hat_B.z() / xz, v_hat_B.x() / xz};
+}
+
 AeroForces biconic_forces(const AeroInput& in, bool flipped, double lift_scale, double drag_scale) {
   AeroForces out;
   const double speed = in.airspeed_B.norm();
@@ -26,10 +32,8 @@ AeroForces biconic_forces(const AeroInput& in, bool flipped, double lift_scale, 
     return out;
   }
   // Angle of attack in the body x-z plane: positive when the nose is above the flight path.
-  // alpha = atan2(z, x): its sine and cosine straight from the components.
-  const double xz = std::sqrt(v_hat.x() * v_hat.x() + v_hat.z() * v_hat.z());
-  const AeroCoefficients k =
-      xz > 0.0 ? biconic_coefficients(v_hat.z() / xz, v_hat.x() / xz) : biconic_coefficients(0.0);
+  const AngleOfAttack aoa = angle_of_attack(v_hat);
+  const AeroCoefficients k = biconic_coefficients(aoa.sin_alpha, aoa.cos_alpha);
   Vec3 lift_dir = Vec3::UnitY().cross(v_hat);
   if (lift_dir.norm() > 1e-9) lift_dir.normalize();
   // CL is odd in alpha, so a nose-down attitude lifts toward the back of the shell.

@@ -26,6 +26,14 @@ AeroCoefficients biconic_coefficients(double alpha_rad);
 /// The same from the sine and cosine of the angle of attack.
 AeroCoefficients biconic_coefficients(double sin_alpha, double cos_alpha);
 
+/// The sine and cosine of the angle of attack, alpha = atan2(z, x) of the air-relative unit
+/// velocity in body axes, straight from its components (alpha 0 along the axis).
+struct AngleOfAttack {
+  double sin_alpha = 0.0;
+  double cos_alpha = 1.0;
+};
+AngleOfAttack angle_of_attack(const Vec3& v_hat_B);
+
 /// Lift and drag on the aeroshell (no lift once flipped: `flipped` gives drag only at the
 /// backplate-forward attitude). Scales multiply the coefficients (dispersions).
 AeroForces biconic_forces(const AeroInput& in, bool flipped, double lift_scale = 1.0,

@@ -191,8 +191,8 @@ class Drm1Lander : public Vessel, public Dispersible {
   VehicleDispersion dispersion_;
   /// The parts' budgets as built, by part name, kept when a dispersion changes the truth parts.
   std::vector<std::pair<std::string, double>> mass_table_kg_;
-  mutable std::optional<std::pair<std::uint64_t, MassProperties>> flight_computer_mass_;
-  mutable std::optional<std::pair<std::uint64_t, MassSum>> flight_computer_parts_;
+  mutable Kept<MassProperties> flight_computer_mass_;  // by mass_version()
+  mutable Kept<MassSum> flight_computer_parts_;        // the table's parts, by parts_generation()
 };
 
 class Drm1CargoLander final : public Drm1Lander {

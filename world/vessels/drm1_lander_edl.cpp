@@ -135,14 +135,12 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
 
   // Restoring moments toward the trim: the CoM shift sets the angle; during the flip the
   // shift mechanism walks the trim point round to 180 deg (backplate forward).
-  // The moments go with sin(alpha - trim) and sin(beta), alpha = atan2(z, x) and
-  // beta = asin(y): both straight from the components, without the angles.
-  const double xz = std::sqrt(v_hat.x() * v_hat.x() + v_hat.z() * v_hat.z());
-  const double sin_alpha = xz > 0.0 ? v_hat.z() / xz : 0.0;
-  const double cos_alpha = xz > 0.0 ? v_hat.x() / xz : 1.0;
+  // The moments go with sin(alpha - trim) and sin(beta), beta = asin(y): both straight from
+  // the components, without the angles.
+  const AngleOfAttack aoa = angle_of_attack(v_hat);
   const double sin_beta = std::clamp(v_hat.y(), -1.0, 1.0);
   const double trim = flipped_ ? kPi : edl::backflip_trim_rad(trim_aoa_rad(), flip);
-  const double sin_off_trim = sin_alpha * std::cos(trim) - cos_alpha * std::sin(trim);
+  const double sin_off_trim = aoa.sin_alpha * std::cos(trim) - aoa.cos_alpha * std::sin(trim);
   const double stiffness =
       kMomentCoefficient * in.dynamic_pressure_pa * kBiconicReferenceAreaM2 * kShellLengthM;
   const Mat3& I = in.inertia_B;
@@ -444,23 +442,20 @@ KeyResult Drm1Lander::arrow(int direction, bool horizontal, StepContext& ctx) {
 
 MassProperties Drm1Lander::flight_computer_mass_properties() const {
   if (mass_table_kg_.empty()) return mass_properties();
-  const std::uint64_t version = mass_version();
-  if (flight_computer_mass_ && flight_computer_mass_->first == version)
-    return flight_computer_mass_->second;
-  if (!flight_computer_parts_ || flight_computer_parts_->first != parts_generation()) {
-    // The table's figure by part name; a part it does not list weighs what it weighs.
-    std::vector<double> kg;
-    for (const MassPart& p : parts()) {
-      kg.push_back(p.mass_kg);
-      for (const auto& [name, table_kg] : mass_table_kg_)
-        if (name == p.name) kg.back() = table_kg;
-    }
-    flight_computer_parts_.emplace(parts_generation(), sum_parts(parts(), kg));
-  }
-  MassSum own = flight_computer_parts_->second;
-  own.add_tanks(tanks());
-  flight_computer_mass_.emplace(version, with_children(own));
-  return flight_computer_mass_->second;
+  return flight_computer_mass_.get(mass_version(), [&] {
+    MassSum own = flight_computer_parts_.get(parts_generation(), [&] {
+      // The table's figure by part name; a part it does not list weighs what it weighs.
+      std::vector<double> kg;
+      for (const MassPart& p : parts()) {
+        kg.push_back(p.mass_kg);
+        for (const auto& [name, table_kg] : mass_table_kg_)
+          if (name == p.name) kg.back() = table_kg;
+      }
+      return sum_parts(parts(), kg);
+    });
+    own.add_tanks(tanks());
+    return with_children(own);
+  });
 }
 
 void Drm1Lander::apply_dispersion(const VehicleDispersion& d) {

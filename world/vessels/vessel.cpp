@@ -97,9 +97,7 @@ FlightStatus Vessel::status() const {
 }
 
 MassSum Vessel::own_mass_sum() const {
-  if (!parts_sum_ || parts_sum_->first != parts_generation_)
-    parts_sum_.emplace(parts_generation_, sum_parts(parts_));
-  MassSum sum = parts_sum_->second;
+  MassSum sum = parts_sum_.get(parts_generation_, [&] { return sum_parts(parts_); });
   sum.add_tanks(tanks_);
   return sum;
 }
@@ -109,10 +107,7 @@ MassProperties Vessel::own_mass_properties() const {
 }
 
 MassProperties Vessel::mass_properties() const {
-  const std::uint64_t version = mass_version();
-  if (!mass_memo_ || mass_memo_->first != version)
-    mass_memo_.emplace(version, with_children(own_mass_sum()));
-  return mass_memo_->second;
+  return mass_sum_.get(mass_version(), [&] { return with_children(own_mass_sum()); });
 }
 
 std::uint64_t Vessel::mass_version() const {
@@ -125,15 +120,14 @@ std::uint64_t Vessel::mass_version() const {
 MassProperties Vessel::with_children(const MassSum& own) const {
   if (children_.empty()) return own.about_centre();
   // Held vessels change far less often than this one's tanks: their sum is kept.
-  std::uint64_t key = joint_generation_;
-  for (const Child& c : children_) key += c.vessel->mass_version();
-  if (!children_sum_ || children_sum_->first != key) {
+  std::uint64_t version = joint_generation_;
+  for (const Child& c : children_) version += c.vessel->mass_version();
+  MassSum sum = own;
+  sum.add(children_sum_.get(version, [&] {
     MassSum held;
     for (const Child& c : children_) held.add_body(c.vessel->mass_properties(), pose_of(c));
-    children_sum_.emplace(key, held);
-  }
-  MassSum sum = own;
-  sum.add(children_sum_->second);
+    return held;
+  }));
   return sum.about_centre();
 }
 
@@ -145,29 +139,15 @@ const AttachmentPoint* Vessel::attachment_point(bool to_parent, int index) const
 }
 
 RelativePose Vessel::pose_of(const Child& c) const {
-  // Asked every step for every held vessel, and its points almost never move: the last
-  // answer stands while their geometry is the same.
-  std::array<double, 18> geometry;
-  const auto record = [&](const auto& mine, const auto& theirs) {
-    std::size_t n = 0;
-    for (const auto* p : {&mine, &theirs})
-      for (const Vec3* x : {&p->position_B, &p->direction_B, &p->rotation_B})
-        for (int k = 0; k < 3; ++k) geometry[n++] = (*x)[k];
-  };
-  if (c.docked) {
-    const DockingPort& mine = docking_ports_.at(static_cast<std::size_t>(c.my_index));
-    const DockingPort& theirs =
-        c.vessel->docking_ports().at(static_cast<std::size_t>(c.their_index));
-    record(mine, theirs);
-    if (!c.pose || geometry != c.pose_geometry) c.pose = dock_pose(mine, theirs);
-  } else {
-    const AttachmentPoint& mine = *attachment_point(false, c.my_index);
-    const AttachmentPoint& theirs = *c.vessel->attachment_point(true, c.their_index);
-    record(mine, theirs);
-    if (!c.pose || geometry != c.pose_geometry) c.pose = attachment_pose(mine, theirs);
-  }
-  c.pose_geometry = geometry;
-  return *c.pose;
+  // Asked every step for every held vessel; it moves only with the joint's points.
+  const Vessel& held = *c.vessel;
+  return c.pose.get(joint_generation_ + held.joint_generation_, [&] {
+    if (c.docked)
+      return dock_pose(docking_ports_.at(static_cast<std::size_t>(c.my_index)),
+                       held.docking_ports().at(static_cast<std::size_t>(c.their_index)));
+    return attachment_pose(*attachment_point(false, c.my_index),
+                           *held.attachment_point(true, c.their_index));
+  });
 }
 
 double Vessel::propellant_kg() const {

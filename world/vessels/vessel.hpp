@@ -2,7 +2,6 @@
 // pre/post step, buffered key, dock event), and the 6-DOF rigid body every vessel carries.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -18,6 +17,7 @@
 #include "world/physics/surface_contact.hpp"
 #include "world/vessels/description.hpp"
 #include "world/vessels/joints.hpp"
+#include "world/vessels/kept.hpp"
 #include "world/vessels/keys.hpp"
 #include "world/vessels/parts.hpp"
 
@@ -224,7 +224,8 @@ class Vessel {
   // ---- mass and propulsion ---------------------------------------------------------------
   // The mutable accessors of what the mass sum is made of (parts, tanks, held vessels, points
   // and ports) mark it stale: change them through the accessor, and keep no reference to them
-  // past a call that reads the mass.
+  // past a call that reads the mass. Read them through a const reference (std::as_const), or
+  // the sums kept are made again: a read on the step's path costs the whole cache.
   std::vector<MassPart>& parts() {
     ++mass_generation_;
     ++parts_generation_;
@@ -288,11 +289,9 @@ class Vessel {
   struct Child {
     Vessel* vessel = nullptr;
     bool docked = false;
-    int my_index = 0;     // child point or port of this vessel
-    int their_index = 0;  // to-parent point or port of the child
-    /// pose_of's last answer and the points' geometry it was made from.
-    mutable std::array<double, 18> pose_geometry{};
-    mutable std::optional<RelativePose> pose;
+    int my_index = 0;                 // child point or port of this vessel
+    int their_index = 0;              // to-parent point or port of the child
+    mutable Kept<RelativePose> pose;  // pose_of's, by the joint's points
   };
   const std::vector<Child>& children() const { return children_; }
   std::vector<Child>& children() {
@@ -331,11 +330,10 @@ class Vessel {
   std::vector<PropellantTank> tanks_;
   std::uint64_t mass_generation_ = 0;
   std::uint64_t parts_generation_ = 0;
-  std::uint64_t joint_generation_ = 0;  // points, ports and held vessels
-  // The held vessels summed about this one's origin, by their versions and the joints'.
-  mutable std::optional<std::pair<std::uint64_t, MassSum>> children_sum_;
-  mutable std::optional<std::pair<std::uint64_t, MassSum>> parts_sum_;  // parts generation, sum
-  mutable std::optional<std::pair<std::uint64_t, MassProperties>> mass_memo_;  // version, sum
+  std::uint64_t joint_generation_ = 0;     // points, ports and held vessels
+  mutable Kept<MassSum> parts_sum_;        // by the parts generation
+  mutable Kept<MassSum> children_sum_;     // about this origin, by the joints and held vessels
+  mutable Kept<MassProperties> mass_sum_;  // by mass_version()
   std::vector<Thruster> thrusters_;
   RcsSystem rcs_;
   Controls controls_;
