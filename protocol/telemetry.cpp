@@ -29,6 +29,7 @@ const std::vector<std::string>& vessel_field_names() {
                                                   "target",
                                                   "release_miss_m",
                                                   "touchdown",
+                                                  "crew",
                                                   "extras"};
   return kNames;
 }
@@ -48,6 +49,24 @@ void to_json(nlohmann::json& j, const EventReport& r) {
        {"agl_m", r.agl_m},
        {"speed_mps", r.speed_mps}};
   if (!r.other.empty()) j["other"] = r.other;
+  if (!r.crew.empty()) j["crew"] = r.crew;
+  if (!r.reason.empty()) j["reason"] = r.reason;
+}
+
+void to_json(nlohmann::json& j, const CrewReport& r) {
+  nlohmann::json members = nlohmann::json::array();
+  for (const CrewMemberReport& m : r.members)
+    members.push_back({{"name", m.name},
+                       {"age", m.age},
+                       {"pulse", m.pulse},
+                       {"weight_kg", m.weight_kg},
+                       {"role", m.role}});
+  j = {{"seats", r.seats},
+       {"airlock_open", r.airlock_open},
+       {"selected", r.selected ? nlohmann::json(*r.selected) : nlohmann::json(nullptr)},
+       {"members", std::move(members)},
+       {"oxygen_kg", r.oxygen_kg},
+       {"airlock", {{"lon_deg", r.airlock_lon_deg}, {"lat_deg", r.airlock_lat_deg}}}};
 }
 
 void to_json(nlohmann::json& j, const TargetReport& r) {
@@ -91,6 +110,7 @@ void to_json(nlohmann::json& j, const VesselReport& r) {
   if (r.target) j["target"] = *r.target;
   if (r.release_miss_m) j["release_miss_m"] = *r.release_miss_m;
   if (r.touchdown) j["touchdown"] = *r.touchdown;
+  if (r.crew) j["crew"] = *r.crew;
   if (!r.extras.empty()) {
     nlohmann::json extras = nlohmann::json::object();
     for (const auto& [name, value] : r.extras)

@@ -29,6 +29,8 @@ struct EventReport {
   double agl_m = 0.0;
   double speed_mps = 0.0;  // over the ground, when it happened
   std::string other;       // the second vessel of attached/detached/docked/undocked; "" if none
+  std::string crew;        // the crew member of a crew event; "" if none
+  std::string reason;      // why (crew_died); "" if none
 };
 
 /// Which way a vessel points against its local horizon: the nose's heading from north (east
@@ -65,6 +67,26 @@ struct TouchdownReport {
   double v_horizontal_mps = 0.0;
 };
 
+struct CrewMemberReport {
+  std::string name;
+  int age = 0;
+  int pulse = 0;
+  double weight_kg = 0.0;
+  std::string role;
+};
+
+/// Who is aboard a vessel with seats, and its airlock.
+struct CrewReport {
+  int seats = 0;
+  bool airlock_open = false;
+  std::optional<std::string> selected;  // the selected member's name; none when nobody is aboard
+  std::vector<CrewMemberReport> members;
+  double oxygen_kg = 0.0;
+  /// Where the airlock's door is on the ground (a walker boards within 3 m of it).
+  double airlock_lon_deg = 0.0;
+  double airlock_lat_deg = 0.0;
+};
+
 /// One value of a vessel record's class-specific `extras` object.
 using ExtraValue = std::variant<double, std::string, bool>;
 
@@ -92,6 +114,7 @@ struct VesselReport {
   std::optional<TargetReport> target;
   std::optional<double> release_miss_m;
   std::optional<TouchdownReport> touchdown;
+  std::optional<CrewReport> crew;  // vessels with seats
   /// The class's own configuration (`extras`), in the order the class lists it; none: omitted.
   std::vector<std::pair<std::string, ExtraValue>> extras;
 };
@@ -112,6 +135,7 @@ void to_json(nlohmann::json& j, const ElementsReport& r);
 void to_json(nlohmann::json& j, const EventReport& r);
 void to_json(nlohmann::json& j, const TargetReport& r);
 void to_json(nlohmann::json& j, const TouchdownReport& r);
+void to_json(nlohmann::json& j, const CrewReport& r);
 void to_json(nlohmann::json& j, const VesselReport& r);
 void to_json(nlohmann::json& j, const RunReport& r);
 

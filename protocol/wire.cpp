@@ -39,6 +39,7 @@ constexpr std::array kCodes = {
     std::pair{ErrorCode::NameTaken, "name_taken"},
     std::pair{ErrorCode::BadConfig, "bad_config"},
     std::pair{ErrorCode::BadPlace, "bad_place"},
+    std::pair{ErrorCode::Refused, "refused"},
     std::pair{ErrorCode::Internal, "internal"},
 };
 

@@ -48,6 +48,7 @@ enum class ErrorCode {
   NameTaken,
   BadConfig,
   BadPlace,
+  Refused,
   Internal,
 };
 

@@ -55,7 +55,7 @@ void capture_description(const World& world, const Vessel& v, VesselSnapshot& s,
     s.target = std::move(ts);
   }
   if (!options.hud_for.empty() && options.hud_for == v.name()) {
-    for (const HudPanel& p : v.hud_panels(world)) {
+    for (const HudPanel& p : v.hud(world)) {
       if (!s.hud_text.empty()) s.hud_text += "\n";
       s.hud_text += format_hud(p);
     }

@@ -31,7 +31,32 @@ json encode(const ControlCommand& c) {
   if (c.rcs_lin) j["rcs_lin"] = *c.rcs_lin;
   if (c.rcs_mode) j["rcs_mode"] = *c.rcs_mode;
   if (c.nav) j["nav"] = std::string(to_string(*c.nav));
+  if (c.walk) j["walk"] = {{"forward", (*c.walk)[0]}, {"turn", (*c.walk)[1]}};
   return j;
+}
+
+json encode(const CrewAddCommand& c) {
+  json j = {{"type", "crew_add"}, {"vessel", c.vessel}};
+  if (c.name) j["name"] = *c.name;
+  if (c.age) j["age"] = *c.age;
+  if (c.pulse) j["pulse"] = *c.pulse;
+  if (c.weight_kg) j["weight_kg"] = *c.weight_kg;
+  if (c.role) j["role"] = *c.role;
+  return j;
+}
+
+json encode(const EvaCommand& c) {
+  json j = {{"type", "eva"}, {"vessel", c.vessel}};
+  if (c.name) j["name"] = *c.name;
+  return j;
+}
+
+json encode(const BoardCommand& c) {
+  return {{"type", "board"}, {"vessel", c.vessel}, {"into", c.into}};
+}
+
+json encode(const TransferCommand& c) {
+  return {{"type", "transfer"}, {"from", c.from}, {"to", c.to}, {"name", c.name}};
 }
 
 json encode(const SpawnCommand& c) {
@@ -95,10 +120,19 @@ ControlCommand control_command_from_json(const json& m) {
           "field 'nav' must be none, killrot, prograde, retrograde, normal+, normal-, radial+, "
           "radial- or holdlevel");
   }
-  if (!c.main && !c.hover && !c.retro && !c.rcs_rot && !c.rcs_lin && !c.rcs_mode && !c.nav)
+  if (m.contains("walk")) {
+    const json& w = m["walk"];
+    if (!w.is_object())
+      throw ProtocolError(ErrorCode::BadType,
+                          "field 'walk' must be an object {forward -1..1, turn -1..1}");
+    c.walk = std::array<double, 2>{protocol::optional_number(w, "forward", -1.0, 1.0).value_or(0.0),
+                                   protocol::optional_number(w, "turn", -1.0, 1.0).value_or(0.0)};
+  }
+  if (!c.main && !c.hover && !c.retro && !c.rcs_rot && !c.rcs_lin && !c.rcs_mode && !c.nav &&
+      !c.walk)
     throw ProtocolError(
         ErrorCode::MissingField,
-        "control needs at least one of main, hover, retro, rcs_rot, rcs_lin, rcs_mode, nav");
+        "control needs at least one of main, hover, retro, rcs_rot, rcs_lin, rcs_mode, nav, walk");
   return c;
 }
 
@@ -141,6 +175,31 @@ DeleteCommand delete_command_from_json(const json& m) {
   return {protocol::require_string(m, "vessel", 128)};
 }
 
+CrewAddCommand crew_add_command_from_json(const json& m) {
+  CrewAddCommand c;
+  c.vessel = protocol::require_string(m, "vessel", 128);
+  c.name = protocol::optional_string(m, "name", 32);
+  c.role = protocol::optional_string(m, "role", 32);
+  if (m.contains("age")) c.age = static_cast<int>(protocol::require_integer(m, "age", 18, 99));
+  if (m.contains("pulse"))
+    c.pulse = static_cast<int>(protocol::require_integer(m, "pulse", 1, 220));
+  c.weight_kg = protocol::optional_number(m, "weight_kg", 30.0, 200.0);
+  return c;
+}
+
+EvaCommand eva_command_from_json(const json& m) {
+  return {protocol::require_string(m, "vessel", 128), protocol::optional_string(m, "name", 32)};
+}
+
+BoardCommand board_command_from_json(const json& m) {
+  return {protocol::require_string(m, "vessel", 128), protocol::require_string(m, "into", 128)};
+}
+
+TransferCommand transfer_command_from_json(const json& m) {
+  return {protocol::require_string(m, "from", 128), protocol::require_string(m, "to", 128),
+          protocol::require_string(m, "name", 32)};
+}
+
 WorldCommand world_command_from_json(const json& m) {
   if (!m.is_object()) throw ProtocolError(ErrorCode::NotObject, "a world command is a JSON object");
   const std::string type = protocol::require_string(m, "type", 32);
@@ -153,9 +212,14 @@ WorldCommand world_command_from_json(const json& m) {
   if (type == "control") return control_command_from_json(m);
   if (type == "spawn") return spawn_command_from_json(m);
   if (type == "delete") return delete_command_from_json(m);
-  throw ProtocolError(
-      ErrorCode::UnknownType,
-      "'" + type + "' is not a world command; they are key, control, spawn, delete");
+  if (type == "crew_add") return crew_add_command_from_json(m);
+  if (type == "eva") return eva_command_from_json(m);
+  if (type == "board") return board_command_from_json(m);
+  if (type == "transfer") return transfer_command_from_json(m);
+  throw ProtocolError(ErrorCode::UnknownType,
+                      "'" + type +
+                          "' is not a world command; they are key, control, spawn, delete, "
+                          "crew_add, eva, board, transfer");
 }
 
 }  // namespace drm1::server

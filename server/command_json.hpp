@@ -23,6 +23,10 @@ ControlCommand control_command_from_json(const nlohmann::json& m);
 /// `spawn` {class, name, config?, at? | near?}: exactly one place.
 SpawnCommand spawn_command_from_json(const nlohmann::json& m);
 DeleteCommand delete_command_from_json(const nlohmann::json& m);
+CrewAddCommand crew_add_command_from_json(const nlohmann::json& m);
+EvaCommand eva_command_from_json(const nlohmann::json& m);
+BoardCommand board_command_from_json(const nlohmann::json& m);
+TransferCommand transfer_command_from_json(const nlohmann::json& m);
 /// The refusal of a key name that no keyboard has.
 std::string not_a_key_name(const std::string& key);
 /// Any world command, by its "type"; a key must also be a key name. Throws

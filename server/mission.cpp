@@ -196,6 +196,7 @@ void Mission::replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc 
 
 bool Mission::world_busy() const {
   for (const auto& v : world_->vessels()) {
+    if (v->moving_on_surface()) return true;
     if (v->landed() || v->crashed()) continue;
     if (v->under_thrust() || v->nav_mode() != NavMode::None) return true;
     if (v->telemetry().geo.alt_m < kDragCeilingM) return true;
@@ -260,7 +261,9 @@ void Mission::publish(std::int64_t tick) {
     auto next = std::make_shared<std::vector<MissionEvent>>(*events_);
     for (std::size_t i = world_events_seen_; i < world_events.size(); ++i) {
       const WorldEvent& e = world_events[i];
-      next->push_back({tick, e.vessel, {e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other}});
+      next->push_back({tick,
+                       e.vessel,
+                       {e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other, e.crew, e.reason}});
     }
     world_events_seen_ = world_events.size();
     events_ = std::move(next);
@@ -277,6 +280,9 @@ void Mission::publish(std::int64_t tick) {
       if (!table.empty()) continue;
       for (const auto& b : v->class_keys())
         table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
+      if (v->cabin())
+        for (const auto& b : Vessel::cabin_keys())
+          table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
       for (const auto& b : Vessel::default_flight_keys())
         table.push_back({std::string(b.key), b.shift, b.ctrl, std::string(b.description)});
     }

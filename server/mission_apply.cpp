@@ -47,7 +47,7 @@ CommandResult Mission::apply(const HudRequest& c, std::int64_t) {
   if (!v) return r;
   r.vessel_found = true;
   r.class_name = std::string(v->class_name());
-  r.panels = v->hud_panels(*world_);
+  r.panels = v->hud(*world_);
   r.has_hud = !r.panels.empty();
   return r;
 }

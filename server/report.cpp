@@ -48,7 +48,8 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
   }
   for (const WorldEvent& e : world.events())
     if (e.vessel == v.name())
-      r.events.push_back({e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other});
+      r.events.push_back(
+          {e.t_s, e.event, e.alt_m, e.agl_m, e.speed_mps, e.other, e.crew, e.reason});
   r.peak_g = t.peak_g;
   // What only some classes have, as each class describes it.
   const LandingReport landing = v.landing_report(world);
@@ -64,6 +65,21 @@ protocol::VesselReport vessel_report(const World& world, const Vessel& v) {
   r.release_miss_m = landing.release_miss_m;
   if (const auto& td = landing.touchdown)
     r.touchdown = protocol::TouchdownReport{td->miss_m, td->v_vertical_mps, td->v_horizontal_mps};
+  if (const CrewCabin* c = v.cabin()) {
+    protocol::CrewReport cr;
+    cr.seats = c->seats;
+    cr.airlock_open = c->airlock_open;
+    if (const CrewMember* m = c->selected_member()) cr.selected = m->name;
+    for (const CrewMember& m : c->members)
+      cr.members.push_back({m.name, m.age, m.pulse, m.weight_kg, std::string(to_string(m.role))});
+    cr.oxygen_kg = c->oxygen_kg;
+    if (const auto door = world.airlock_fixed(v)) {
+      const mars::Geo g = mars::geo_from_fixed(*door);
+      cr.airlock_lon_deg = g.lon_rad * kRadToDeg;
+      cr.airlock_lat_deg = g.lat_rad * kRadToDeg;
+    }
+    r.crew = std::move(cr);
+  }
   for (const ReportExtra& e : v.report_extras())
     r.extras.emplace_back(
         e.name, std::visit([](const auto& x) { return protocol::ExtraValue(x); }, e.value));

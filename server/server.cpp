@@ -233,6 +233,8 @@ void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
                  {"tick", e.tick},         {"alt_m", e.event.alt_m},
                  {"agl_m", e.event.agl_m}, {"speed_mps", e.event.speed_mps}};
     if (!e.event.other.empty()) line["other"] = e.event.other;
+    if (!e.event.crew.empty()) line["crew"] = e.event.crew;
+    if (!e.event.reason.empty()) line["reason"] = e.event.reason;
     f->event_lines.push_back(std::make_shared<const std::string>(protocol::to_line(line)));
   }
   f->snap = std::move(snap);
@@ -305,6 +307,11 @@ const std::map<std::string, Server::Handler, std::less<>>& Server::handlers() {
       {"render", &Server::on_render},
       {"spawn", &Server::on_spawn},
       {"delete", &Server::on_delete},
+      {"crew", &Server::on_crew},
+      {"crew_add", &Server::on_crew_add},
+      {"eva", &Server::on_eva},
+      {"board", &Server::on_board},
+      {"transfer", &Server::on_transfer},
   };
   return kHandlers;
 }

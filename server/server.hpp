@@ -124,6 +124,12 @@ class Server {
   void on_render(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_spawn(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_delete(Session&, const nlohmann::json&, const nlohmann::json&);
+  // Crew (server_crew.cpp).
+  void on_crew(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_crew_add(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_eva(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_board(Session&, const nlohmann::json&, const nlohmann::json&);
+  void on_transfer(Session&, const nlohmann::json&, const nlohmann::json&);
 
   // Checks shared by handlers; each throws ProtocolError.
   Mission& mission_of(const Session& s);

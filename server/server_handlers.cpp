@@ -10,6 +10,7 @@
 #include "render/image.hpp"
 #include "render/render_service.hpp"
 #include "server/command_json.hpp"
+#include "server/command_reply.hpp"
 #include "server/log.hpp"
 #include "server/render_gateway.hpp"
 #include "server/runner.hpp"
@@ -340,51 +341,6 @@ void Server::on_control(Session& s, const json& m, const json& id) {
   r["tick"] = mission_of(s).submit({std::move(command), s.name, {}});
   s.send(r);
 }
-
-namespace {
-
-ErrorCode error_code_of(Refusal r) {
-  switch (r) {
-    case Refusal::UnknownVessel:
-      return ErrorCode::UnknownVessel;
-    case Refusal::UnknownClass:
-      return ErrorCode::UnknownClass;
-    case Refusal::BadName:
-      return ErrorCode::BadName;
-    case Refusal::NameTaken:
-      return ErrorCode::NameTaken;
-    case Refusal::BadConfig:
-      return ErrorCode::BadConfig;
-    case Refusal::BadPlace:
-      return ErrorCode::BadPlace;
-    case Refusal::Refused:
-      break;
-  }
-  return ErrorCode::BadValue;
-}
-
-/// The reply to a world command that names a vessel: its refusal's code, or `ok` {vessel, tick}
-/// plus what `extend` adds from the outcome.
-std::function<void(AppliedCommand)> vessel_reply(std::function<void(json)> reply, json id,
-                                                 std::string vessel,
-                                                 void (*extend)(json&, const CommandOutcome&,
-                                                                const json&)) {
-  return [reply = std::move(reply), id = std::move(id), vessel = std::move(vessel),
-          extend](AppliedCommand a) {
-    const auto& r = std::get<CommandOutcome>(a.result);
-    if (!r.accepted) {
-      reply(protocol::error_reply(id, error_code_of(r.refusal), r.message));
-      return;
-    }
-    json ok = protocol::ok_reply(id);
-    ok["vessel"] = vessel;
-    ok["tick"] = a.tick;
-    if (extend) extend(ok, r, id);
-    reply(std::move(ok));
-  };
-}
-
-}  // namespace
 
 void Server::on_spawn(Session& s, const json& m, const json& id) {
   require_admin(s, "spawn");

@@ -1,6 +1,8 @@
 // Applying world commands: one case per kind, dispatched on the variant.
 #include "world/commands.hpp"
 
+#include <utility>
+
 #include "world/gnc/nav_modes.hpp"
 #include "world/scenario/spawn.hpp"
 #include "world/world.hpp"
@@ -21,6 +23,11 @@ CommandOutcome apply_one(World& world, const KeyCommand& c) {
 CommandOutcome apply_one(World& world, const ControlCommand& c) {
   Vessel* v = world.find_vessel(c.vessel);
   if (!v) return {false, "no vessel named '" + c.vessel + "'", Refusal::UnknownVessel};
+  // First, so that a refused walk changes nothing else.
+  if (c.walk) {
+    const KeyResult r = v->walk((*c.walk)[0], (*c.walk)[1]);
+    if (!r.accepted) return {false, r.message};
+  }
   if (c.main) v->set_group_level(ThrusterGroup::Main, *c.main);
   if (c.hover) v->set_group_level(ThrusterGroup::Hover, *c.hover);
   if (c.retro) v->set_group_level(ThrusterGroup::Retro, *c.retro);
@@ -29,6 +36,75 @@ CommandOutcome apply_one(World& world, const ControlCommand& c) {
   if (c.rcs_mode) v->set_rcs_mode(*c.rcs_mode);
   if (c.nav) v->set_nav_mode(*c.nav);
   return {true, {}};
+}
+
+CommandOutcome outcome(const CrewResult& r) {
+  CommandOutcome o{r.ok, r.message};
+  if (!r.ok) {
+    o.refusal = Refusal::CrewRefused;
+    o.reason = r.reason;
+  }
+  return o;
+}
+
+CommandOutcome no_vessel(const std::string& name) {
+  return {false, "no vessel named '" + name + "'", Refusal::UnknownVessel};
+}
+
+CommandOutcome apply_one(World& world, const CrewAddCommand& c) {
+  Vessel* v = world.find_vessel(c.vessel);
+  if (!v) return no_vessel(c.vessel);
+  const CrewCabin* cabin = std::as_const(*v).cabin();
+  CrewMember m;
+  if (cabin)
+    if (auto next = cabin->next_from_roster()) m = *next;
+  if (c.name) m.name = *c.name;
+  if (c.age) m.age = *c.age;
+  if (c.pulse) m.pulse = *c.pulse;
+  if (c.weight_kg) m.weight_kg = *c.weight_kg;
+  if (c.role) {
+    const auto role = crew_role_from_string(*c.role);
+    if (!role)
+      return outcome(CrewResult::refused(
+          "bad_member",
+          "role '" + *c.role +
+              "' is not one of Commander, Pilot, Engineer, Scientist, Doctor, Geologist"));
+    m.role = *role;
+  }
+  if (m.name.empty())
+    return outcome(CrewResult::refused("bad_member", "the whole roster is aboard: give a name"));
+  return outcome(world.crew_add(*v, m));
+}
+
+CommandOutcome apply_one(World& world, const EvaCommand& c) {
+  Vessel* v = world.find_vessel(c.vessel);
+  if (!v) return no_vessel(c.vessel);
+  std::string name;
+  if (c.name) {
+    name = *c.name;
+  } else if (const CrewCabin* cabin = std::as_const(*v).cabin();
+             cabin && cabin->selected_member()) {
+    name = cabin->selected_member()->name;
+  }
+  if (name.empty() && std::as_const(*v).cabin())
+    return outcome(CrewResult::refused("nobody_aboard", "nobody aboard '" + c.vessel + "'"));
+  return outcome(world.crew_eva(*v, name));
+}
+
+CommandOutcome apply_one(World& world, const BoardCommand& c) {
+  Vessel* w = world.find_vessel(c.vessel);
+  if (!w) return no_vessel(c.vessel);
+  Vessel* into = world.find_vessel(c.into);
+  if (!into) return no_vessel(c.into);
+  return outcome(world.crew_board(*w, *into));
+}
+
+CommandOutcome apply_one(World& world, const TransferCommand& c) {
+  Vessel* from = world.find_vessel(c.from);
+  if (!from) return no_vessel(c.from);
+  Vessel* to = world.find_vessel(c.to);
+  if (!to) return no_vessel(c.to);
+  return outcome(world.crew_transfer(*from, *to, c.name));
 }
 
 Refusal refusal_of(scenario::SpawnRefusal r) {

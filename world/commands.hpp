@@ -36,6 +36,7 @@ struct ControlCommand {
   std::optional<std::array<double, 3>> rcs_rot, rcs_lin;  // body axes, each -1..1
   std::optional<int> rcs_mode;                            // 0 off, 1 rotation, 2 translation
   std::optional<NavMode> nav;
+  std::optional<std::array<double, 2>> walk;  // a walker's forward and turn, each -1..1
   friend bool operator==(const ControlCommand&, const ControlCommand&) = default;
 };
 
@@ -65,9 +66,39 @@ struct DeleteCommand {
   friend bool operator==(const DeleteCommand&, const DeleteCommand&) = default;
 };
 
+/// Seats a crew member; the fields left out come from the roster's next member.
+struct CrewAddCommand {
+  std::string vessel;
+  std::optional<std::string> name, role;
+  std::optional<int> age, pulse;
+  std::optional<double> weight_kg;
+  friend bool operator==(const CrewAddCommand&, const CrewAddCommand&) = default;
+};
+
+/// A member goes out (or across to a docked vessel); the selected one when no name is given.
+struct EvaCommand {
+  std::string vessel;
+  std::optional<std::string> name;
+  friend bool operator==(const EvaCommand&, const EvaCommand&) = default;
+};
+
+/// A walker climbs into a vessel through its open airlock.
+struct BoardCommand {
+  std::string vessel;  // the walker
+  std::string into;
+  friend bool operator==(const BoardCommand&, const BoardCommand&) = default;
+};
+
+/// A member crosses between two docked vessels.
+struct TransferCommand {
+  std::string from, to, name;
+  friend bool operator==(const TransferCommand&, const TransferCommand&) = default;
+};
+
 /// Every command the world takes. New kinds (attach, dock, surface actions) are added as
 /// further alternatives, each with its case in apply_command and in the JSON codec.
-using WorldCommand = std::variant<KeyCommand, ControlCommand, SpawnCommand, DeleteCommand>;
+using WorldCommand = std::variant<KeyCommand, ControlCommand, SpawnCommand, DeleteCommand,
+                                  CrewAddCommand, EvaCommand, BoardCommand, TransferCommand>;
 
 /// Why a command was refused, where a caller may want to tell kinds apart.
 enum class Refusal {
@@ -77,15 +108,24 @@ enum class Refusal {
   BadName,
   NameTaken,
   BadConfig,
-  BadPlace
+  BadPlace,
+  CrewRefused  // a crew action UMMu would refuse: `reason` names which
 };
 
 /// What became of a command; `message` says why when it was refused (a key's KeyResult).
 struct CommandOutcome {
+  CommandOutcome() = default;
+  CommandOutcome(bool accepted_, std::string message_, Refusal refusal_ = Refusal::Refused,
+                 int vessel_id_ = 0)
+      : accepted(accepted_),
+        message(std::move(message_)),
+        refusal(refusal_),
+        vessel_id(vessel_id_) {}
   bool accepted = false;
   std::string message;
   Refusal refusal = Refusal::Refused;  // when not accepted
   int vessel_id = 0;                   // the vessel a spawn made
+  std::string reason;                  // a crew refusal's reason (CrewResult::reason)
   friend bool operator==(const CommandOutcome&, const CommandOutcome&) = default;
 };
 

@@ -26,6 +26,7 @@ struct SiteMember {
   Telemetry impact;             // telemetry at the first contact
   Vec3 accel_N = Vec3::Zero();  // non-gravitational acceleration over the last step
   bool moved = false;           // Bullet moved it in this chunk (it was awake)
+  bool kinematic = false;       // a walker: it stands here and moves itself, without a body
   /// The force (L axes) last applied for gravity: what a sleeping body gets, so that one woken
   /// in mid-step by a body landing on it still weighs what it did.
   Vec3 weight_L = Vec3::Zero();

@@ -34,6 +34,8 @@ void World::emit_event(const Vessel& v, std::string_view event) {
                      v.telemetry().geo.alt_m,
                      v.telemetry().agl_m,
                      v.telemetry().v_surface_H.norm(),
+                     {},
+                     {},
                      {}});
 }
 
@@ -81,6 +83,7 @@ KeyResult World::press_key(std::string_view vessel, const KeyPress& key) {
   if (!v) return KeyResult::refused("no vessel named '" + std::string(vessel) + "'");
   StepContext ctx{*this, options_.dt_s};
   KeyResult r = v->consume_key(key, ctx);
+  delete_boarded();
   join_spawned();
   return r;
 }
@@ -185,7 +188,9 @@ void World::update_telemetry(Vessel& v, const Vec3& accel_nongrav_N) {
 void World::update_telemetry() {
   for (auto& v : vessels_)
     // A vessel standing in a site is where its body is; a pinned one is put back on its pin.
-    if (v->landed() && !joints_.contains(v->id()) && !sites_->find(*v)) hold_landed(*v);
+    if (const SurfaceSites::Place p = sites_->find(*v);
+        v->landed() && !joints_.contains(v->id()) && (!p || p.member->body < 0))
+      hold_landed(*v);
   place_all_children();
   for (auto& v : vessels_) update_telemetry(*v, Vec3::Zero());
 }

@@ -53,6 +53,27 @@ class World final : public WorldServices {
   Vessel* find_vessel(std::string_view name) override;
   const Vessel* vessel_named(std::string_view name) const override;
   void spawn(std::unique_ptr<Vessel> v) override;
+  void emit_crew_event(const Vessel& v, std::string_view event, std::string_view crew,
+                       std::string_view other = {}, std::string_view reason = {}) override;
+  CrewResult crew_eva(Vessel& from, std::string_view member) override;
+  CrewResult crew_board_nearest(Vessel& walker) override;
+  CrewResult crew_refill(Vessel& walker) override;
+
+  // ---- crew (world_crew.cpp): UMMu's actions, each refused with its reason -----------------
+  /// Seats a member (every field checked); `crew_added`.
+  CrewResult crew_add(Vessel& v, const CrewMember& m);
+  /// Opens or closes the airlock; `airlock_opened` / `airlock_closed` when it changes.
+  CrewResult set_airlock(Vessel& v, bool open);
+  /// A walker climbs in through `into`'s open airlock, within kAirlockReachM of it; `boarded`.
+  CrewResult crew_board(Vessel& walker, Vessel& into);
+  /// A member crosses to a vessel docked to `from`, both airlocks open; `crew_transferred`.
+  CrewResult crew_transfer(Vessel& from, Vessel& to, std::string_view member);
+  /// A member of that name is aboard some vessel, or a vessel has the name.
+  bool crew_name_taken(std::string_view name) const;
+  /// Where a vessel's airlock door is, planet-fixed; nothing for a vessel without a cabin.
+  std::optional<Vec3> airlock_fixed(const Vessel& v) const;
+  /// Horizontal distance from a walker to a vessel's airlock door (infinite without one).
+  double reach_to_airlock(const Vessel& walker, const Vessel& v) const;
 
   // ---- building --------------------------------------------------------------------------
   /// Adds a vessel and gives it the next id; throws std::invalid_argument when the name is
@@ -186,6 +207,17 @@ class World final : public WorldServices {
   /// Sets the root of `a`'s tree to the common velocity of it and `b`'s tree (about to join).
   void merge_momentum(Vessel& a_root, const Vessel& b_root);
   bool port_free(const Vessel& v, int port) const;
+  /// A walker for `m` out of `from`'s airlock, standing beside it in `from`'s site.
+  CrewResult step_out(Vessel& from, const CrewMember& m);
+  /// Boarding without the walker's deletion, which delete_boarded does once no key of the
+  /// walker's own is running.
+  CrewResult board_checked(Vessel& walker, Vessel& into);
+  void delete_boarded();
+  /// The vessel whose open airlock is nearest a walker, within kAirlockReachM; null if none.
+  Vessel* nearest_open_airlock(const Vessel& walker);
+  /// A walker stands in the site that covers it, without a Bullet body.
+  void stand_in_site(Vessel& v);
+
   /// Two vessels of different trees with free ports are close enough to meet within a chunk.
   bool free_ports_near() const;
 
@@ -198,6 +230,7 @@ class World final : public WorldServices {
   std::vector<WorldEvent> events_;
   std::int64_t step_count_ = 0;
   std::map<int, Joint> joints_;  // by child id
+  std::vector<std::string> boarded_;  // walkers that have boarded, deleted by delete_boarded
   int next_id_ = 1;
   bool children_telemetry_stale_ = false;
   std::unique_ptr<SurfaceSites> sites_;

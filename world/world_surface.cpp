@@ -110,7 +110,7 @@ ContactBodyState stand(const ContactBodyShape& shape, const SurfaceContact& site
 
 std::optional<std::string> World::site_of(const Vessel& v) const {
   const SurfaceSites::Place p = sites_->find(v);
-  if (!p || p.member->body < 0) return std::nullopt;
+  if (!p || (p.member->body < 0 && !p.member->kinematic)) return std::nullopt;
   return p.site->name();
 }
 
@@ -127,8 +127,27 @@ bool World::sites_at_rest() const {
 void World::land_vessel(Vessel& v, double lon_rad, double lat_rad, double heading_rad) {
   v.set_landed({lon_rad, lat_rad, heading_rad});
   hold_landed(v);
-  if (auto shape = v.contact_shape()) place_in_site(v, *shape);
+  if (auto shape = v.contact_shape())
+    place_in_site(v, *shape);
+  else if (v.walks())
+    stand_in_site(v);
   update_telemetry(v, Vec3::Zero());
+}
+
+void World::stand_in_site(Vessel& v) {
+  const Vec3 r_P = frames_.position_N_to_P(v.state().r_N, mjd());
+  SurfaceSite* site = sites_->covering(r_P, false);
+  SurfaceSites::Place p = sites_->find(v);
+  if (!site) {
+    if (p) p.member->leaving = true;
+    return;
+  }
+  if (!p)
+    p = sites_->join(*site, v);
+  else if (p.site != site)
+    p = sites_->move(v, *site);
+  p.member->kinematic = true;
+  p.member->leaving = false;
 }
 
 void World::place_at_rest(Vessel& v, double lon_rad, double lat_rad, double heading_rad,
@@ -151,6 +170,8 @@ void World::leave_site(const Vessel& v) {
   if (const SurfaceSites::Place p = sites_->find(v); p && p.member->body >= 0) {
     p.site->contact().remove_body(p.member->body);
     p.member->body = -1;
+    p.member->leaving = true;
+  } else if (p && p.member->kinematic) {
     p.member->leaving = true;
   }
 }

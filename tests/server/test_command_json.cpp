@@ -27,9 +27,15 @@ namespace {
 // One of each kind, and each field of a control on its own and all together.
 std::vector<WorldCommand> every_kind() {
   using Axes = std::array<double, 3>;
-  ControlCommand all{
-      "cargo_lander1",   0.25, 0.5, 1.0, Axes{0.1, -0.2, 0.3}, Axes{-1.0, 0.0, 1.0}, 2,
-      NavMode::HoldLevel};
+  ControlCommand all{"cargo_lander1",
+                     0.25,
+                     0.5,
+                     1.0,
+                     Axes{0.1, -0.2, 0.3},
+                     Axes{-1.0, 0.0, 1.0},
+                     2,
+                     NavMode::HoldLevel,
+                     std::array<double, 2>{0.5, -0.25}};
   ControlCommand main_only;
   main_only.vessel = "cargo_lander1";
   main_only.main = 0.1;
@@ -52,7 +58,13 @@ std::vector<WorldCommand> every_kind() {
           nav_only,
           at,
           near,
-          drm1::DeleteCommand{"crate1"}};
+          drm1::DeleteCommand{"crate1"},
+          drm1::CrewAddCommand{"habitat1", "Ada", "Engineer", 40, 66, 58.5},
+          drm1::CrewAddCommand{"habitat1", {}, {}, {}, {}, {}},
+          drm1::EvaCommand{"habitat1", "Ada"},
+          drm1::EvaCommand{"habitat1", {}},
+          drm1::BoardCommand{"Ada", "habitat2"},
+          drm1::TransferCommand{"mav1", "mav2", "Ada"}};
 }
 
 ErrorCode refusal(const json& j) {

@@ -77,6 +77,32 @@ constexpr std::array<std::pair<int, NavMode>, 8> kOrbiterNavIds = {{
 double single(const Line& line, std::string_view file) {
   return parse_numbers(line, 1, 1, file)[0];
 }
+
+// UMMu's crew in the vessel's block: CREW name age pulse weight_kg role (one a member),
+// AIRLOCK 0|1, OXYGEN kg aboard.
+void load_cabin_line(Vessel& v, const Line& line, std::string_view file) {
+  CrewCabin* c = v.cabin();
+  if (!c) fail(file, line, line.key + ": a " + std::string(v.class_name()) + " carries no crew");
+  if (key_equals(line.key, "AIRLOCK")) {
+    const double open = single(line, file);
+    if (open != 0.0 && open != 1.0) fail(file, line, "AIRLOCK: expected 0 (closed) or 1 (open)");
+    c->airlock_open = open == 1.0;
+  } else if (key_equals(line.key, "OXYGEN")) {
+    const double kg = single(line, file);
+    if (!(kg >= 0.0) || kg > 1e6)
+      fail(file, line, "OXYGEN: expected the oxygen aboard in kg, 0 to 1e6");
+    c->oxygen_kg = kg;
+  } else {
+    const CrewLine l = parse_crew_line(line.value);
+    if (!l.member) fail(file, line, l.error);
+    if (c->full())
+      fail(file, line,
+           "CREW: a " + std::string(v.class_name()) + " has " + std::to_string(c->seats) +
+               " seats, all taken");
+    if (c->find(l.member->name)) fail(file, line, "CREW: '" + l.member->name + "' is aboard twice");
+    c->members.push_back(*l.member);
+  }
+}
 Vec3 triple(const Line& line, std::string_view file) {
   const auto n = parse_numbers(line, 3, 3, file);
   return {n[0], n[1], n[2]};
@@ -215,6 +241,8 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
       if (!known) fail(file, line, "NAVMODE: expected Orbiter's mode ids 1-6 (or 8, 9 for radial)");
     } else if (key_equals(k, "CRASHED")) {
       crashed = single(line, file) != 0.0;
+    } else if (key_equals(k, "CREW") || key_equals(k, "AIRLOCK") || key_equals(k, "OXYGEN")) {
+      load_cabin_line(v, line, file);
     } else {
       std::optional<StateLineError> err;
       const bool consumed = v.load_state_line(k, line.value, err);
@@ -403,6 +431,11 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
     std::vector<std::pair<std::string, std::string>> class_lines;
     v.save_state(class_lines);
     for (auto& [k, val] : class_lines) add(k, val);
+    if (const CrewCabin* c = v.cabin()) {
+      add("AIRLOCK", c->airlock_open ? "1" : "0");
+      add("OXYGEN", fmt(c->oxygen_kg, 15));
+      for (const CrewMember& m : c->members) add("CREW", format_crew_line(m));
+    }
     for (const auto& [k, val] : v.preserved_lines()) add(k, val);
     if (const auto a = world.attachment_of(v))
       add("ATTACHED", std::to_string(a->child_point) + ":" + std::to_string(a->parent_point) + "," +

@@ -63,6 +63,19 @@ struct RenderPart {
   Quat q_BP = Quat::Identity();      // part axes into body axes
   double r = 0.6, g = 0.6, b = 0.6;  // colour, 0..1
 
+  /// A box, cylinder or cone of `size` centred `at` (body axes), coloured `rgb`.
+  static RenderPart primitive(Shape shape, const Vec3& size, const Vec3& at, const Vec3& rgb,
+                              const Quat& q_BP = Quat::Identity()) {
+    RenderPart p;
+    p.shape = shape;
+    p.size_m = size;
+    p.position_B = at;
+    p.q_BP = q_BP;
+    p.r = rgb.x();
+    p.g = rgb.y();
+    p.b = rgb.z();
+    return p;
+  }
   static RenderPart named(std::string mesh_name) {
     RenderPart p;
     p.shape = Shape::Mesh;

@@ -338,6 +338,15 @@ double Drm1CargoLander::lander_tank_capacity_kg() const {
 
 void Drm1Habitat::add_payload_parts() {
   parts().push_back({"habitat lander", budget::kHabitatDryKg, Vec3(0.5, 0, 0), Vec3(3.2, 3.2, 2.8)});
+  // Six seats (section 2). Aeroshell axes (the lander's vertical along x): the airlock's door
+  // is 4 m out along the lander's nose, 2 m below its centre of mass, 1 m over the ground once
+  // it stands on its legs.
+  CrewCabin cabin;
+  cabin.seats = 6;
+  cabin.airlock_B = Vec3(-2.0, 0, 4.0);
+  cabin.cabin_B = Vec3(0.5, 0, 0);
+  cabin.oxygen_kg = budget::kHabitatOxygenKg;
+  enable_cabin(std::move(cabin));
 }
 
 void Drm1Habitat::apply_config(const std::array<int, 4>& v) {

@@ -348,6 +348,10 @@ void Drm1Lander::rebase_to_lander_axes(bool rotate_state) {
     a.direction_B = Rt * a.direction_B;
     a.rotation_B = Rt * a.rotation_B;
   }
+  if (CrewCabin* c = cabin()) {
+    c->airlock_B = Rt * c->airlock_B;
+    c->cabin_B = Rt * c->cabin_B;
+  }
   // The hover engines are defined in lander axes from the start (set_class_caps).
   rcs().moment_arm_m = Vec3(3.0, 3.0, 3.0);
 }

@@ -25,6 +25,11 @@ inline constexpr double kConnectorKg = kCargoLanderAtEntryKg - kCargoLanderTotal
 // Lander 2, the habitat lander.
 inline constexpr double kHabitatDryKg = 60710.0;
 inline constexpr double kHabitatPropellantKg = 11970.0;
+/// Not in the manual: breathing oxygen aboard, part of the dry mass above, from which suits are
+/// refilled (a 90-minute suit takes 51 g). The consumables work books the rest of the stores.
+inline constexpr double kHabitatOxygenKg = 1000.0;
+inline constexpr double kMavOxygenKg = 100.0;
+inline constexpr double kRoverOxygenKg = 50.0;
 
 /// Not in the manual's budget: the retro rockets it added to the aeroshell need propellant. The
 /// tutorial's HUD shows 3.42 t in the main tank before the deorbit burn.

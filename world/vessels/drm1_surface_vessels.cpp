@@ -40,6 +40,13 @@ void Drm1Mav::set_class_caps() {
   attachment_points().push_back(
       {std::string(kMavPointId), Vec3::Zero(), Vec3::UnitX(), Vec3::UnitZ(), true});
   docking_ports().push_back({Vec3(4.0, 0, 0), Vec3::UnitX(), Vec3::UnitZ()});
+  // The crew of six rides the capsule up to the ERV; the hatch is on the capsule's side.
+  CrewCabin cabin;
+  cabin.seats = 6;
+  cabin.airlock_B = Vec3(2.5, 0, 2.0);
+  cabin.cabin_B = Vec3(3.0, 0, 0);
+  cabin.oxygen_kg = budget::kMavOxygenKg;
+  enable_cabin(std::move(cabin));
 }
 
 void Drm1Rover::set_class_caps() {
@@ -48,6 +55,12 @@ void Drm1Rover::set_class_caps() {
   // Hangs by its roof (body -z up) from the lander's rover point.
   attachment_points().push_back(
       {std::string(kRoverPointId), Vec3::Zero(), Vec3::UnitZ(), Vec3::UnitY(), true});
+  // Two seats, the airlock at the rear (the figure; the manual gives none).
+  CrewCabin cabin;
+  cabin.seats = 2;
+  cabin.airlock_B = Vec3(-3.0, 0, 0.5);
+  cabin.oxygen_kg = budget::kRoverOxygenKg;
+  enable_cabin(std::move(cabin));
 }
 
 double Drm1Rover::contact_height_m() const {
@@ -117,45 +130,30 @@ std::optional<ContactBodyShape> Drm1Crate::contact_shape() const {
   return s;
 }
 
-namespace {
-
-RenderPart primitive(RenderPart::Shape shape, const Vec3& size, const Vec3& at, const Vec3& rgb,
-                     const Quat& q_BP = Quat::Identity()) {
-  RenderPart p;
-  p.shape = shape;
-  p.size_m = size;
-  p.position_B = at;
-  p.q_BP = q_BP;
-  p.r = rgb.x();
-  p.g = rgb.y();
-  p.b = rgb.z();
-  return p;
-}
-
-}  // namespace
-
 std::vector<RenderPart> Drm1Mav::render_parts(const WorldServices&) const {
   // Nose up along body x: a white ascent stage under a grey conical capsule.
   const Quat along_x(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()));
-  return {primitive(RenderPart::Shape::Cylinder, Vec3(4.0, 4.0, 5.0), Vec3(-1.0, 0, 0),
-                    Vec3(0.9, 0.9, 0.88), along_x),
-          primitive(RenderPart::Shape::Cone, Vec3(4.0, 4.0, 3.0), Vec3(3.0, 0, 0),
-                    Vec3(0.55, 0.55, 0.6), along_x)};
+  return {RenderPart::primitive(RenderPart::Shape::Cylinder, Vec3(4.0, 4.0, 5.0), Vec3(-1.0, 0, 0),
+                                Vec3(0.9, 0.9, 0.88), along_x),
+          RenderPart::primitive(RenderPart::Shape::Cone, Vec3(4.0, 4.0, 3.0), Vec3(3.0, 0, 0),
+                                Vec3(0.55, 0.55, 0.6), along_x)};
 }
 
 std::vector<RenderPart> Drm1Rover::render_parts(const WorldServices&) const {
-  std::vector<RenderPart> parts = {primitive(RenderPart::Shape::Box, Vec3(6.0, 3.4, 2.2),
-                                             Vec3(0, 0, -0.1), Vec3(0.85, 0.85, 0.8))};
+  std::vector<RenderPart> parts = {RenderPart::primitive(
+      RenderPart::Shape::Box, Vec3(6.0, 3.4, 2.2), Vec3(0, 0, -0.1), Vec3(0.85, 0.85, 0.8))};
   const Quat axle(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()));
   for (double x : {-kRoverWheelbaseHalfM, kRoverWheelbaseHalfM})
     for (double y : {-kRoverTrackHalfM, kRoverTrackHalfM})
-      parts.push_back(primitive(RenderPart::Shape::Cylinder, Vec3(1.0, 1.0, 0.4),
-                                Vec3(x, y, kRoverComHeightM - 0.5), Vec3(0.2, 0.2, 0.2), axle));
+      parts.push_back(RenderPart::primitive(RenderPart::Shape::Cylinder, Vec3(1.0, 1.0, 0.4),
+                                            Vec3(x, y, kRoverComHeightM - 0.5), Vec3(0.2, 0.2, 0.2),
+                                            axle));
   return parts;
 }
 
 std::vector<RenderPart> Drm1Crate::render_parts(const WorldServices&) const {
-  return {primitive(RenderPart::Shape::Box, size_m_, Vec3::Zero(), Vec3(0.75, 0.55, 0.3))};
+  return {
+      RenderPart::primitive(RenderPart::Shape::Box, size_m_, Vec3::Zero(), Vec3(0.75, 0.55, 0.3))};
 }
 
 std::vector<ReportExtra> Drm1Crate::report_extras() const {

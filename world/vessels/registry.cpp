@@ -4,6 +4,7 @@
 #include <array>
 #include <functional>
 
+#include "world/vessels/drm1_crew.hpp"
 #include "world/vessels/drm1_lander.hpp"
 #include "world/vessels/drm1_surface_vessels.hpp"
 #include "world/vessels/jettisoned_part.hpp"
@@ -28,7 +29,7 @@ struct Entry {
 };
 
 // The manual's classes; the rest (ERV, balloons ...) join with their issues.
-constexpr std::array<Entry, 9> kClasses = {{
+constexpr std::array<Entry, 10> kClasses = {{
     {"DRM1_cargo", &make<Drm1CargoLander>},
     {"DRM1_habitat", &make<Drm1Habitat>},
     {"DRM1_connector", &make_part<JettisonedPart::Kind::Connector>},
@@ -38,6 +39,7 @@ constexpr std::array<Entry, 9> kClasses = {{
     {"DRM1_MAV", &make<Drm1Mav>},
     {"DRM1_rover", &make<Drm1Rover>},
     {"DRM1_crate", &make<Drm1Crate>},
+    {"DRM1_crew", &make<Drm1Walker>},
 }};
 
 }  // namespace

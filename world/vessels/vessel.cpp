@@ -99,7 +99,22 @@ FlightStatus Vessel::status() const {
 MassSum Vessel::own_mass_sum() const {
   MassSum sum = parts_sum_.get(parts_generation_, [&] { return sum_parts(parts_); });
   sum.add_tanks(tanks_);
+  add_crew_mass(sum);
   return sum;
+}
+
+void Vessel::add_crew_mass(MassSum& sum) const {
+  if (cabin_ && !cabin_->members.empty()) sum.add_point(cabin_->weight_kg(), cabin_->cabin_B);
+}
+
+KeyResult Vessel::walk(double, double) {
+  return KeyResult::refused("a " + std::string(class_name()) + " does not walk");
+}
+
+std::vector<HudPanel> Vessel::hud(const WorldServices& world) const {
+  std::vector<HudPanel> panels = hud_panels(world);
+  if (cabin_ && cabin_->show_info) panels.push_back(cabin_->hud_panel());
+  return panels;
 }
 
 MassProperties Vessel::own_mass_properties() const {
@@ -239,6 +254,8 @@ std::span<const KeyBinding> Vessel::default_flight_keys() {
 KeyResult Vessel::consume_key(const KeyPress& key, StepContext& ctx) {
   if (!is_valid_key_name(key.key)) return KeyResult::refused("unknown key name '" + key.key + "'");
   if (const KeyBinding* b = find_binding(class_keys(), key)) return b->action(*this, ctx);
+  if (const KeyBinding* b = cabin_ ? find_binding(cabin_keys(), key) : nullptr)
+    return b->action(*this, ctx);
   if (const KeyBinding* b = find_binding(default_flight_keys(), key)) return b->action(*this, ctx);
   return KeyResult::refused("key '" + key.key + "' does nothing on a " + std::string(class_name()));
 }

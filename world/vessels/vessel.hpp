@@ -15,6 +15,7 @@
 #include "world/mars/frames.hpp"
 #include "world/math.hpp"
 #include "world/physics/surface_contact.hpp"
+#include "world/vessels/crew.hpp"
 #include "world/vessels/description.hpp"
 #include "world/vessels/joints.hpp"
 #include "world/vessels/kept.hpp"
@@ -92,7 +93,9 @@ struct WorldEvent {
   double alt_m = 0.0;
   double agl_m = 0.0;
   double speed_mps = 0.0;  // relative to the surface
-  std::string other;       // the second vessel of an attach, detach, dock or undock
+  std::string other;       // the second vessel of an attach, detach, dock or undock, or an EVA
+  std::string crew;        // the crew member a crew event is about
+  std::string reason;      // why, where the event says (crew_died)
 };
 
 /// What a vessel may ask of the world while it steps.
@@ -110,6 +113,13 @@ class WorldServices {
   virtual const Vessel* vessel_named(std::string_view name) const = 0;
   /// Adds a vessel (a jettisoned part) at the end of the current step.
   virtual void spawn(std::unique_ptr<Vessel> v) = 0;
+  /// An event about a crew member (`other`: the second vessel, if any).
+  virtual void emit_crew_event(const Vessel& v, std::string_view event, std::string_view crew,
+                               std::string_view other = {}, std::string_view reason = {}) = 0;
+  /// The crew actions a key asks for (world_crew.cpp), answered as UMMu does.
+  virtual CrewResult crew_eva(Vessel& from, std::string_view member) = 0;
+  virtual CrewResult crew_board_nearest(Vessel& walker) = 0;
+  virtual CrewResult crew_refill(Vessel& walker) = 0;
 };
 
 struct StepContext {
@@ -191,6 +201,31 @@ class Vessel {
   virtual std::optional<ReferenceError> resolve_references(WorldServices& world);
   /// The truth-model dispersions Monte Carlo may apply; null when the class takes none.
   virtual Dispersible* dispersible() { return nullptr; }
+
+  // ---- crew (world/vessels/crew.hpp) ---------------------------------------------------------
+  /// The seats and airlock the class declared (enable_cabin); null for one that carries nobody.
+  const CrewCabin* cabin() const { return cabin_ ? &*cabin_ : nullptr; }
+  /// The crew's weight is in the mass: this accessor marks the sum stale, as parts() does.
+  CrewCabin* cabin() {
+    ++mass_generation_;
+    return cabin_ ? &*cabin_ : nullptr;
+  }
+  void enable_cabin(CrewCabin c) { cabin_ = std::move(c); }
+  /// The member a walker is (a crew member on EVA); null for every other class.
+  virtual const CrewMember* on_foot() const { return nullptr; }
+  /// A kinematic body that moves itself over the ground (a walker): it stands in a surface
+  /// site without a Bullet body.
+  virtual bool walks() const { return false; }
+  /// The pilot's `walk` control: forward and turn, each -1..1. Refused by classes that do not walk.
+  virtual KeyResult walk(double forward, double turn);
+  /// Moving over the ground under its own power: the server keeps the warp down meanwhile.
+  virtual bool moving_on_surface() const { return false; }
+  /// The class's HUD panels, and the crew page when key b asked for it.
+  std::vector<HudPanel> hud(const WorldServices& world) const;
+  /// Adds the crew aboard to a mass sum about the vessel's origin.
+  void add_crew_mass(MassSum& sum) const;
+  /// The crew keys (m b 7 8 9 p) every vessel with a cabin has.
+  static std::span<const KeyBinding> cabin_keys();
 
   // ---- keys ------------------------------------------------------------------------------
   /// Orbiter's buffered-key callback: class keys first, then the default flight keys.
@@ -340,6 +375,7 @@ class Vessel {
   NavMode nav_mode_ = NavMode::None;
   int rcs_mode_ = 0;
   std::vector<std::pair<std::string, std::string>> preserved_;
+  std::optional<CrewCabin> cabin_;
 };
 
 }  // namespace drm1
