@@ -70,7 +70,7 @@ std::string quote(std::string_view s) { return "'" + std::string(s) + "'"; }
 
 constexpr const char* kStatements =
     "claim, release, key, control, warp, pause, resume, wait, sleep, assert, log, hud, rate, "
-    "timeout, var";
+    "eva, board, walk, timeout, var";
 constexpr const char* kReferenceHelp =
     "a telemetry reference (VESSEL.field such as cargo_lander1.alt_m, or one of t, tick, mjd, "
     "warp, warp_requested, paused)";
@@ -287,6 +287,35 @@ class Parser {
           fail("expected `shift` or `ctrl` after the key, got " + quote(tokens[i].text));
         }
       }
+    } else if (keyword == "eva" || keyword == "board") {
+      const std::string usage = keyword == "eva" ? "eva VESSEL MEMBER" : "board WALKER INTO";
+      arity(2, usage.c_str());
+      st.kind = keyword == "eva" ? StatementKind::Eva : StatementKind::Board;
+      st.vessel = vessel_at(0, usage.c_str());
+      st.key = vessel_at(1, usage.c_str());
+    } else if (keyword == "walk") {
+      constexpr const char* usage =
+          "walk WALKER to VESSEL [within METRES] [timeout SECONDS [wall]]";
+      if (tokens.size() < 3 || tokens[1].text != "to")
+        fail(std::string("expected `") + usage + "`");
+      st.kind = StatementKind::Walk;
+      st.vessel = vessel_at(0, usage);
+      st.key = vessel_at(2, usage);
+      st.number = 2.0;
+      std::size_t i = 3;
+      if (i < tokens.size() && tokens[i].text == "within") {
+        const auto m = i + 1 < tokens.size() ? parse_number(tokens[i + 1].text) : std::nullopt;
+        if (!m || *m < 0.5 || *m > 1000) fail("`within` expects metres from 0.5 to 1000");
+        st.number = *m;
+        i += 2;
+      }
+      if (i < tokens.size() && tokens[i].text == "timeout") {
+        ++i;
+        st.timeout = parse_duration(tokens, i, usage);
+      }
+      if (i != tokens.size())
+        fail(std::string("expected `") + usage + "`, got " + quote(tokens[i].text));
+      for (const char* f : {"lon_deg", "lat_deg", "attitude", "crew"}) bot_.fields.insert(f);
     } else if (keyword == "control") {
       parse_control(tokens, st);
       st.vessel = vessel_at(0, "control VESSEL FIELD=VALUE...");
@@ -489,8 +518,21 @@ class Parser {
           fail("nav expects none, killrot, prograde, retrograde, normal+, normal-, radial+, radial- or holdlevel, got " +
                quote(value));
         st.control[name] = value;
+      } else if (name == "walk") {
+        std::stringstream parts(value);
+        std::string part;
+        std::vector<double> v;
+        while (std::getline(parts, part, ',')) {
+          const auto x = parse_number(part);
+          if (!x || *x < -1 || *x > 1)
+            fail("walk expects FORWARD,TURN each from -1 to 1, got " + quote(value));
+          v.push_back(*x);
+        }
+        if (v.size() != 2) fail("walk expects two numbers FORWARD,TURN, got " + quote(value));
+        st.control[name] = {{"forward", v[0]}, {"turn", v[1]}};
       } else {
-        fail("unknown control " + quote(name) + ": expected main, hover, retro, rcs_mode, rcs_rot, rcs_lin or nav");
+        fail("unknown control " + quote(name) +
+             ": expected main, hover, retro, rcs_mode, rcs_rot, rcs_lin, nav or walk");
       }
     }
   }

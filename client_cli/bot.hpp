@@ -90,6 +90,9 @@ enum class StatementKind {
   Log,
   Hud,
   Rate,
+  Eva,    // eva VESSEL MEMBER
+  Board,  // board WALKER INTO
+  Walk,   // walk WALKER to VESSEL [within METRES] [timeout DURATION]
 };
 
 struct Statement {
@@ -97,13 +100,13 @@ struct Statement {
   int line = 0;
   std::string source;  // the line as written (after ${var} substitution, without its comment)
   std::string vessel;
-  std::string key;
+  std::string key;  // Key: the key; Eva: the member; Board, Walk: the other vessel
   bool shift = false;
   bool ctrl = false;
   json control;         // Control: the fields of the `control` message besides type and vessel
-  double number = 0.0;  // Warp: factor; Rate: Hz
+  double number = 0.0;  // Warp: factor; Rate: Hz; Walk: how near (m)
   Condition condition;  // Wait, Assert
-  std::optional<Duration> timeout;  // Wait
+  std::optional<Duration> timeout;  // Wait, Walk
   Duration duration;                // Sleep
   std::vector<LogPiece> text;       // Log
 };

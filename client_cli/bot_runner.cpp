@@ -2,6 +2,7 @@
 // failure reported with the script's file and line.
 #include "client_cli/bot_runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -114,6 +115,8 @@ class Runner {
             << m->value("event", std::string{"?"});
       if (m->contains("owner") && (*m)["owner"].is_string()) out() << " by " << (*m)["owner"].get<std::string>();
       if (m->contains("agl_m") && (*m)["agl_m"].is_number()) out() << " (" << fixed((*m)["agl_m"].get<double>(), 0) << " m above ground)";
+      if (m->contains("reason") && (*m)["reason"].is_string())
+        out() << ": " << (*m)["reason"].get<std::string>();
       out() << "\n";
     } else if (type == "notice") {
       out() << stamp() << "notice: " << m->value("message", std::string{}) << "\n";
@@ -223,6 +226,98 @@ class Runner {
         request({{"type", "unsubscribe"}});
         subscribe(st.number);
         break;
+      case StatementKind::Eva: {
+        const json r = request({{"type", "eva"}, {"vessel", st.vessel}, {"name", st.key}});
+        out() << stamp() << "eva " << st.vessel << " " << st.key << ": "
+              << r.value("message", std::string{}) << "\n";
+        // The walker is a vessel of its own: have its record before a claim or a walk asks for it.
+        const auto deadline = Clock::now() + opt_.key_timeout;
+        while (!tm_.vessel(st.key)) {
+          if (Clock::now() >= deadline)
+            throw Stop{kExitTimeout, where() + "no record of the walker " + st.key + " arrived"};
+          pump(deadline);
+        }
+        break;
+      }
+      case StatementKind::Board: {
+        const json r = request({{"type", "board"}, {"vessel", st.vessel}, {"into", st.key}});
+        out() << stamp() << "board " << st.vessel << " into " << st.key << ": "
+              << r.value("message", std::string{}) << "\n";
+        break;
+      }
+      case StatementKind::Walk:
+        walk(st);
+        break;
+    }
+  }
+
+  // Where a walker is headed: the target's airlock door when it has one, else the vessel.
+  std::optional<std::pair<double, double>> walk_target(const std::string& vessel) const {
+    const json* v = tm_.vessel(vessel);
+    if (!v) return std::nullopt;
+    if (const json* door = lookup_path(*v, "crew.airlock"); door && door->contains("lon_deg"))
+      return std::pair{(*door)["lon_deg"].get<double>(), (*door)["lat_deg"].get<double>()};
+    if (!v->contains("lon_deg")) return std::nullopt;
+    return std::pair{(*v)["lon_deg"].get<double>(), (*v)["lat_deg"].get<double>()};
+  }
+
+  // A pilot's steering: turn toward the target in proportion to the bearing error, walk on
+  // while facing it, slow down near it, stop within `number` metres. Controls go out only when
+  // they change, never faster than the telemetry comes in.
+  void walk(const Statement& st) {
+    constexpr double kPi = 3.14159265358979323846;
+    constexpr double kDeg = kPi / 180.0;
+    constexpr double kMarsRadiusM = 3.39e6;
+    out() << stamp() << "walking " << st.vessel << " to " << st.key << "\n";
+    const double t0 = tm_.time().value_or(0.0);
+    const double limit_s = st.timeout ? st.timeout->seconds : 3600.0;
+    const auto wall_end =
+        st.timeout && st.timeout->wall
+            ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(st.timeout->seconds))
+            : Clock::time_point::max();
+    double sent_forward = 2.0, sent_turn = 2.0;  // nothing sent yet
+    const auto send = [&](double forward, double turn) {
+      if (std::abs(forward - sent_forward) < 0.05 && std::abs(turn - sent_turn) < 0.05) return;
+      request({{"type", "control"},
+               {"vessel", st.vessel},
+               {"walk", {{"forward", forward}, {"turn", turn}}}});
+      sent_forward = forward;
+      sent_turn = turn;
+    };
+    for (;;) {
+      const json* w = tm_.vessel(st.vessel);
+      const auto target = walk_target(st.key);
+      const json* heading = w ? lookup_path(*w, "attitude.heading_deg") : nullptr;
+      if (w && target && heading && w->contains("lon_deg")) {
+        const double lat = (*w)["lat_deg"].get<double>() * kDeg;
+        const double dn = (target->second * kDeg - lat) * kMarsRadiusM;
+        const double de =
+            (target->first - (*w)["lon_deg"].get<double>()) * kDeg * kMarsRadiusM * std::cos(lat);
+        const double distance = std::hypot(dn, de);
+        if (distance <= st.number) {
+          send(0.0, 0.0);
+          out() << stamp() << st.vessel << " is " << fixed(distance, 1) << " m from " << st.key
+                << "\n";
+          return;
+        }
+        double error = std::atan2(de, dn) - heading->get<double>() * kDeg;
+        error = std::remainder(error, 2.0 * kPi);
+        const double turn = std::clamp(error / (30.0 * kDeg), -1.0, 1.0);
+        const double forward =
+            std::clamp(distance / 4.0, 0.3, 1.0) * std::max(0.0, std::cos(error));
+        send(std::round(forward * 20.0) / 20.0, std::round(turn * 20.0) / 20.0);
+      }
+      const bool out_of_time =
+          st.timeout &&
+          (st.timeout->wall ? Clock::now() >= wall_end : tm_.time().value_or(t0) - t0 >= limit_s);
+      if (out_of_time) {
+        send(0.0, 0.0);
+        throw Stop{kExitTimeout, where() + st.vessel + " did not reach " + st.key + " in time"};
+      }
+      // The next state message: a fresh position to steer by.
+      last_was_state_ = false;
+      while (!last_was_state_) pump(wall_end);
     }
   }
 

@@ -138,8 +138,9 @@ CrewResult World::step_out(Vessel& from, const CrewMember& m) {
   const double lat = door.lat_rad + std::cos(heading) * kStepOutM / r;
   const double lon =
       door.lon_rad + std::sin(heading) * kStepOutM / (r * std::max(1e-6, std::cos(door.lat_rad)));
-  Vessel& w = add_vessel(std::move(made), true);
+  Vessel& w = add_vessel(std::move(made));
   land_vessel(w, lon, lat, heading);
+  emit_event(w, "created");  // once it stands where it is
   return CrewResult::done(m.name + " is outside '" + from.name() + "'");
 }
 
@@ -155,6 +156,7 @@ CrewResult World::board_checked(Vessel& walker, Vessel& into) {
     return CrewResult::refused("not_a_walker", "'" + walker.name() + "' is " + a_class(walker) +
                                                    ", not a crew member on foot");
   if (m->pulse <= 0) return CrewResult::refused("dead", walker.name() + " is dead");
+  if (auto e = crew_member_error(*m)) return CrewResult::refused("bad_member", *e);
   const CrewCabin* c = std::as_const(into).cabin();
   if (!c) return no_seats(into);
   if (!c->airlock_open)

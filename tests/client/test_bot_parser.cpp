@@ -157,6 +157,15 @@ TEST(BotParser, TheShippedBotsParse) {
     EXPECT_FALSE(b.statements.empty());
     EXPECT_TRUE(b.fields.count("touchdown")) << f;
   }
+  // The crew bots read the crew records and, to walk, where everyone is and faces.
+  for (const char* f : {"eva-walk.bot", "eva-oxygen.bot"}) {
+    Bot b;
+    ASSERT_NO_THROW(b = parse_file(std::string(DRM1_SOURCE_DIR) + "/bots/" + f, {})) << f;
+    EXPECT_TRUE(b.fields.count("extras")) << f;
+  }
+  const Bot walk = parse_file(std::string(DRM1_SOURCE_DIR) + "/bots/eva-walk.bot", {});
+  for (const char* field : {"crew", "lon_deg", "lat_deg", "attitude"})
+    EXPECT_TRUE(walk.fields.count(field)) << field;
   const Bot b = parse_file(std::string(DRM1_SOURCE_DIR) + "/bots/autoland.bot", {{"warp", "1000"}});
   bool warp_seen = false;
   for (const auto& s : b.statements)
@@ -231,4 +240,33 @@ TEST(BotParser, EachErrorNamesItsLineAndWhatWasExpected) {
 
 TEST(BotParser, AMissingFileIsAParseError) {
   EXPECT_THROW(parse_file("/nonexistent/x.bot", {}), ParseError);
+}
+
+TEST(BotParser, CrewStatementsParseAndTheirMistakesAreNamed) {
+  const Bot b = parse_text(
+      "eva habitat1 Ride\nwalk Ride to habitat2 within 2.5 timeout 300\nboard Ride habitat2\n"
+      "control Ride walk=1,-0.5\n");
+  ASSERT_EQ(b.statements.size(), 4u);
+  EXPECT_EQ(b.statements[0].kind, StatementKind::Eva);
+  EXPECT_EQ(b.statements[0].key, "Ride");
+  EXPECT_EQ(b.statements[1].kind, StatementKind::Walk);
+  EXPECT_DOUBLE_EQ(b.statements[1].number, 2.5);
+  ASSERT_TRUE(b.statements[1].timeout);
+  EXPECT_DOUBLE_EQ(b.statements[1].timeout->seconds, 300);
+  EXPECT_EQ(b.statements[2].kind, StatementKind::Board);
+  EXPECT_EQ(b.statements[2].key, "habitat2");
+  EXPECT_DOUBLE_EQ(b.statements[3].control["walk"]["turn"].get<double>(), -0.5);
+  const auto error = [](const std::string& text) {
+    try {
+      parse_text(text);
+    } catch (const ParseError& e) {
+      return e.detail;
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error("eva habitat1\n").find("eva VESSEL MEMBER"), std::string::npos);
+  EXPECT_NE(error("walk Ride habitat2\n").find("walk WALKER to VESSEL"), std::string::npos);
+  EXPECT_NE(error("walk Ride to habitat2 within 0\n").find("within"), std::string::npos);
+  EXPECT_NE(error("control Ride walk=2,0\n").find("walk expects"), std::string::npos);
+  EXPECT_NE(error("control Ride walk=1\n").find("two numbers"), std::string::npos);
 }

@@ -259,3 +259,39 @@ TEST_F(CliAgainstServer, CaptureWritesNumberedFrames) {
   EXPECT_TRUE(is_png(slurp(dir / frames[0])));
   std::filesystem::remove_all(dir);
 }
+
+// Issue 13: bots/eva-walk.bot on the two-habitat base, over TCP as a user would run it.
+TEST(CrewBots, TheEvaWalkBotTakesAMemberAcrossTheBaseIntoTheOtherHabitat) {
+  ServerProcess server;
+  if (!server.start({"--scenario", source("scenarios/base-crew.scn"), "--warp-vote"}))
+    GTEST_SKIP() << "no drm1-server serve to test against: " << server.why();
+  const auto r = run_process({DRM1_CLI_BINARY, "--port", std::to_string(server.port()), "--name",
+                              "eva", "run", source("bots/eva-walk.bot"), "--max-time", "240"},
+                             300s);
+  EXPECT_EQ(r.exit_code, 0) << r.output << "\nserver log:\n" << server.log();
+  EXPECT_NE(r.output.find("event habitat1 eva"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("assert ok: habitat2.crew.members.0.name == Ride"), std::string::npos)
+      << r.output;
+  // Boarded: the walker is gone and habitat2 weighs the member.
+  const auto s = run_process(
+      {DRM1_CLI_BINARY, "--port", std::to_string(server.port()), "state", "habitat2", "--json"},
+      30s);
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const json v = json::parse(s.output)["vessels"][0];
+  ASSERT_EQ(v["crew"]["members"].size(), 1u) << v;
+  EXPECT_EQ(v["crew"]["members"][0]["name"], "Ride");
+  server.stop();
+}
+
+TEST(CrewBots, AMemberLeftOutsideRunsOutOfOxygenAndTheEventSaysSo) {
+  ServerProcess server;
+  if (!server.start({"--scenario", source("scenarios/base-crew.scn"), "--warp-vote"}))
+    GTEST_SKIP() << "no drm1-server serve to test against: " << server.why();
+  const auto r = run_process({DRM1_CLI_BINARY, "--port", std::to_string(server.port()), "--name",
+                              "o2", "run", source("bots/eva-oxygen.bot"), "--max-time", "240"},
+                             300s);
+  EXPECT_EQ(r.exit_code, 0) << r.output << "\nserver log:\n" << server.log();
+  EXPECT_NE(r.output.find("event Sagan crew_died"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("assert ok: Sagan.extras.alive == false"), std::string::npos) << r.output;
+  server.stop();
+}

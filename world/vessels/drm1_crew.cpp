@@ -118,6 +118,8 @@ bool Drm1Walker::load_state_line(std::string_view key, std::string_view value,
 }
 
 void Drm1Walker::finish_load() {
+  // Without a MEMBER line (a spawned walker) the member is named after the vessel.
+  if (member_.name.empty()) member_.name = name();
   if (!died_of_.empty()) member_.pulse = 0;
 }
 
