@@ -66,7 +66,9 @@ std::optional<double> parse_number(std::string_view s) {
   return v;
 }
 
-std::string quote(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string quote(std::string_view s) {
+  return "'" + std::string(s) + "'";
+}
 
 constexpr const char* kStatements =
     "claim, release, key, control, warp, pause, resume, wait, sleep, assert, log, hud, rate, "
@@ -89,7 +91,8 @@ class Parser {
     std::size_t pos = 0;
     while (pos <= text.size()) {
       const auto nl = text.find('\n', pos);
-      std::string line(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
+      std::string line(
+          text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
       ++line_number;
       line_ = line_number;
       if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -102,7 +105,9 @@ class Parser {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& message) const { throw ParseError(file_, line_, message); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw ParseError(file_, line_, message);
+  }
 
   // Cuts a comment: '#' at the start or after whitespace, outside a quoted string (so that a
   // key may still be "#", quoted).
@@ -130,9 +135,11 @@ class Parser {
         continue;
       }
       const auto close = line.find('}', i + 2);
-      if (close == std::string::npos) fail("expected '}' to close '${' (variables are written ${name})");
+      if (close == std::string::npos)
+        fail("expected '}' to close '${' (variables are written ${name})");
       const std::string name = line.substr(i + 2, close - i - 2);
-      if (!is_identifier(name)) fail("bad variable name " + quote(name) + ": expected letters, digits and '_'");
+      if (!is_identifier(name))
+        fail("bad variable name " + quote(name) + ": expected letters, digits and '_'");
       if (auto it = cli_vars_.find(name); it != cli_vars_.end()) {
         out += it->second;
       } else if (auto d = defaults_.find(name); d != defaults_.end()) {
@@ -206,8 +213,9 @@ class Parser {
     const std::string source = line.substr(first, last - first + 1);
     const auto kw_end = source.find_first_of(" \t");
     const std::string keyword = source.substr(0, kw_end);
-    const std::string rest =
-        kw_end == std::string::npos ? std::string{} : source.substr(source.find_first_not_of(" \t", kw_end));
+    const std::string rest = kw_end == std::string::npos
+                                 ? std::string{}
+                                 : source.substr(source.find_first_not_of(" \t", kw_end));
 
     Statement st;
     st.line = line_;
@@ -232,7 +240,8 @@ class Parser {
     if (keyword == "var") {
       std::vector<Token> t = tokens;
       // `var name=value` as well as `var name = value`.
-      if (!t.empty() && !t[0].quoted && t[0].text.find('=') != std::string::npos && t[0].text[0] != '=') {
+      if (!t.empty() && !t[0].quoted && t[0].text.find('=') != std::string::npos &&
+          t[0].text[0] != '=') {
         const std::string all = t[0].text;
         const auto eq = all.find('=');
         t[0].text = all.substr(0, eq);
@@ -240,7 +249,8 @@ class Parser {
         if (eq + 1 < all.size()) t.insert(t.begin() + 2, Token{all.substr(eq + 1), false});
       }
       if (t.size() < 3 || t[1].text != "=" || t[1].quoted) fail("expected `var NAME = VALUE`");
-      if (!is_identifier(t[0].text)) fail("bad variable name " + quote(t[0].text) + ": expected letters, digits and '_'");
+      if (!is_identifier(t[0].text))
+        fail("bad variable name " + quote(t[0].text) + ": expected letters, digits and '_'");
       std::string value;
       for (std::size_t i = 2; i < t.size(); ++i) value += (i > 2 ? " " : "") + t[i].text;
       // --var wins over the script's default.
@@ -251,13 +261,15 @@ class Parser {
       if (bot_.overall_timeout) fail("a second overall `timeout` (the bot has one already)");
       std::size_t i = 0;
       bot_.overall_timeout = parse_duration(tokens, i, "timeout SECONDS [wall]");
-      if (i != tokens.size()) fail("expected `timeout SECONDS [wall]`, got " + quote(tokens[i].text) + " after it");
+      if (i != tokens.size())
+        fail("expected `timeout SECONDS [wall]`, got " + quote(tokens[i].text) + " after it");
       return;
     }
     if (keyword == "rate") {
       arity(1, "rate HZ");
       const auto hz = parse_number(tokens[0].text);
-      if (!hz || *hz < 0.1 || *hz > 50) fail("expected a rate in Hz from 0.1 to 50, got " + quote(tokens[0].text));
+      if (!hz || *hz < 0.1 || *hz > 50)
+        fail("expected a rate in Hz from 0.1 to 50, got " + quote(tokens[0].text));
       st.kind = StatementKind::Rate;
       st.number = *hz;
       // Before any statement it is the starting rate; later it changes the subscription.
@@ -268,8 +280,9 @@ class Parser {
     } else if (keyword == "claim" || keyword == "release" || keyword == "hud") {
       const std::string usage = keyword + " VESSEL";
       arity(1, usage.c_str());
-      st.kind = keyword == "claim" ? StatementKind::Claim
-                                   : (keyword == "release" ? StatementKind::Release : StatementKind::Hud);
+      st.kind = keyword == "claim"
+                    ? StatementKind::Claim
+                    : (keyword == "release" ? StatementKind::Release : StatementKind::Hud);
       st.vessel = vessel_at(0, usage.c_str());
     } else if (keyword == "key") {
       constexpr const char* usage = "key VESSEL KEY [shift] [ctrl]";
@@ -322,7 +335,8 @@ class Parser {
     } else if (keyword == "warp") {
       arity(1, "warp FACTOR");
       const auto f = parse_number(tokens[0].text);
-      if (!f || *f < 1 || *f > 100000) fail("expected a warp factor from 1 to 100000, got " + quote(tokens[0].text));
+      if (!f || *f < 1 || *f > 100000)
+        fail("expected a warp factor from 1 to 100000, got " + quote(tokens[0].text));
       st.kind = StatementKind::Warp;
       st.number = *f;
     } else if (keyword == "pause" || keyword == "resume") {
@@ -337,10 +351,12 @@ class Parser {
           break;
         }
       if (end < tokens.size()) {
-        if (st.kind == StatementKind::Assert) fail("`assert` takes no timeout (use `wait CONDITION timeout SECONDS`)");
+        if (st.kind == StatementKind::Assert)
+          fail("`assert` takes no timeout (use `wait CONDITION timeout SECONDS`)");
         std::size_t i = end + 1;
         st.timeout = parse_duration(tokens, i, "wait CONDITION timeout SECONDS [wall]");
-        if (i != tokens.size()) fail("expected nothing after the timeout, got " + quote(tokens[i].text));
+        if (i != tokens.size())
+          fail("expected nothing after the timeout, got " + quote(tokens[i].text));
       }
       st.condition = parse_condition(tokens, end, keyword);
       st.condition.source = join(tokens, 0, end);
@@ -348,7 +364,8 @@ class Parser {
       std::size_t i = 0;
       st.kind = StatementKind::Sleep;
       st.duration = parse_duration(tokens, i, "sleep SECONDS [wall]");
-      if (i != tokens.size()) fail("expected `sleep SECONDS [wall]`, got " + quote(tokens[i].text) + " after it");
+      if (i != tokens.size())
+        fail("expected `sleep SECONDS [wall]`, got " + quote(tokens[i].text) + " after it");
     } else {
       fail("unknown statement " + quote(keyword) + ": expected one of " + kStatements);
     }
@@ -364,7 +381,8 @@ class Parser {
     return out;
   }
 
-  Duration parse_duration(const std::vector<Token>& tokens, std::size_t& i, const char* usage) const {
+  Duration parse_duration(const std::vector<Token>& tokens, std::size_t& i,
+                          const char* usage) const {
     if (i >= tokens.size()) fail(std::string("expected a number of seconds: `") + usage + "`");
     const auto v = parse_number(tokens[i].text);
     if (!v || *v < 0) fail("expected a number of seconds >= 0, got " + quote(tokens[i].text));
@@ -416,9 +434,12 @@ class Parser {
     return std::nullopt;
   }
 
-  Condition parse_condition(const std::vector<Token>& tokens, std::size_t end, const std::string& keyword) {
+  Condition parse_condition(const std::vector<Token>& tokens, std::size_t end,
+                            const std::string& keyword) {
     Condition c;
-    if (end == 0) fail("expected a condition after `" + keyword + "`, such as cargo_lander1.alt_m < 1000 or event cargo_lander1 touchdown");
+    if (end == 0)
+      fail("expected a condition after `" + keyword +
+           "`, such as cargo_lander1.alt_m < 1000 or event cargo_lander1 touchdown");
     std::vector<Atom> group;
     std::size_t i = 0;
     for (;;) {
@@ -434,7 +455,8 @@ class Parser {
         if (!is_vessel_name(tokens[i + 1].text))
           fail("expected a vessel name after `event`, got " + quote(tokens[i + 1].text));
         if (!is_identifier(tokens[i + 2].text))
-          fail("expected an event name (such as touchdown) after the vessel, got " + quote(tokens[i + 2].text));
+          fail("expected an event name (such as touchdown) after the vessel, got " +
+               quote(tokens[i + 2].text));
         atom.test = EventTest{tokens[i + 1].text, tokens[i + 2].text};
         bot_.fields.insert("events");
         i += 3;
@@ -453,7 +475,9 @@ class Parser {
         const bool lhs_ref = cmp.lhs.kind == Operand::Kind::Reference;
         const bool rhs_ref = cmp.rhs.kind == Operand::Kind::Reference;
         if (!lhs_ref && !rhs_ref) {
-          const Token& bad = cmp.lhs.kind == Operand::Kind::String && !tokens[i].quoted ? tokens[i] : tokens[i + 2];
+          const Token& bad = cmp.lhs.kind == Operand::Kind::String && !tokens[i].quoted
+                                 ? tokens[i]
+                                 : tokens[i + 2];
           fail(quote(bad.text) + " is not " + kReferenceHelp);
         }
         const bool ordering = cmp.op != CompareOp::Equal && cmp.op != CompareOp::NotEqual;
@@ -483,7 +507,10 @@ class Parser {
 
   void parse_control(const std::vector<Token>& tokens, Statement& st) {
     st.kind = StatementKind::Control;
-    if (tokens.size() < 2) fail("expected `control VESSEL FIELD=VALUE...` (main, hover, retro, rcs_mode, rcs_rot, rcs_lin, nav)");
+    if (tokens.size() < 2)
+      fail(
+          "expected `control VESSEL FIELD=VALUE...` (main, hover, retro, rcs_mode, rcs_rot, "
+          "rcs_lin, nav)");
     st.control = json::object();
     for (std::size_t i = 1; i < tokens.size(); ++i) {
       const std::string& t = tokens[i].text;
@@ -494,7 +521,8 @@ class Parser {
       if (st.control.contains(name)) fail(quote(name) + " is given twice");
       if (name == "main" || name == "hover" || name == "retro") {
         const auto v = parse_number(value);
-        if (!v || *v < 0 || *v > 1) fail(quote(name) + " expects a throttle from 0 to 1, got " + quote(value));
+        if (!v || *v < 0 || *v > 1)
+          fail(quote(name) + " expects a throttle from 0 to 1, got " + quote(value));
         st.control[name] = *v;
       } else if (name == "rcs_mode") {
         if (value != "0" && value != "1" && value != "2")
@@ -506,7 +534,8 @@ class Parser {
         std::string part;
         while (std::getline(parts, part, ',')) {
           const auto x = parse_number(part);
-          if (!x || *x < -1 || *x > 1) fail(quote(name) + " expects X,Y,Z each from -1 to 1, got " + quote(value));
+          if (!x || *x < -1 || *x > 1)
+            fail(quote(name) + " expects X,Y,Z each from -1 to 1, got " + quote(value));
           v.push_back(*x);
         }
         if (v.size() != 3) fail(quote(name) + " expects three numbers X,Y,Z, got " + quote(value));
@@ -515,8 +544,10 @@ class Parser {
         bool ok = false;
         for (const char* m : kNavModes) ok = ok || value == m;
         if (!ok)
-          fail("nav expects none, killrot, prograde, retrograde, normal+, normal-, radial+, radial- or holdlevel, got " +
-               quote(value));
+          fail(
+              "nav expects none, killrot, prograde, retrograde, normal+, normal-, radial+, radial- "
+              "or holdlevel, got " +
+              quote(value));
         st.control[name] = value;
       } else if (name == "walk") {
         std::stringstream parts(value);
@@ -553,7 +584,8 @@ class Parser {
         continue;
       }
       const auto close = text.find('}', i + 1);
-      if (close == std::string::npos) fail("expected '}' to close '{' in the log text (write {{ for a literal brace)");
+      if (close == std::string::npos)
+        fail("expected '}' to close '{' in the log text (write {{ for a literal brace)");
       std::string inside = text.substr(i + 1, close - i - 1);
       LogPiece p;
       if (const auto colon = inside.find(':'); colon != std::string::npos) {
@@ -610,12 +642,18 @@ bool compare(const Comparison& c, const Telemetry& telemetry) {
     const double x = a->get<double>();
     const double y = b->get<double>();
     switch (c.op) {
-      case CompareOp::Less: return x < y;
-      case CompareOp::LessEqual: return x <= y;
-      case CompareOp::Greater: return x > y;
-      case CompareOp::GreaterEqual: return x >= y;
-      case CompareOp::Equal: return x == y;
-      case CompareOp::NotEqual: return x != y;
+      case CompareOp::Less:
+        return x < y;
+      case CompareOp::LessEqual:
+        return x <= y;
+      case CompareOp::Greater:
+        return x > y;
+      case CompareOp::GreaterEqual:
+        return x >= y;
+      case CompareOp::Equal:
+        return x == y;
+      case CompareOp::NotEqual:
+        return x != y;
     }
   }
   // Other types compare only for (in)equality, and only with their own kind.
@@ -626,7 +664,8 @@ bool compare(const Comparison& c, const Telemetry& telemetry) {
 
 }  // namespace
 
-Bot parse(std::string_view text, const std::map<std::string, std::string>& vars, const std::string& file) {
+Bot parse(std::string_view text, const std::map<std::string, std::string>& vars,
+          const std::string& file) {
   Parser p(vars, file);
   return p.parse(text);
 }
@@ -695,7 +734,8 @@ std::string explain(const Condition& condition, const Telemetry& telemetry) {
           }
       } else {
         const auto& ev = std::get<EventTest>(atom.test);
-        add("event " + ev.vessel + " " + ev.event + (telemetry.has_event(ev.vessel, ev.event) ? " seen" : " not seen"));
+        add("event " + ev.vessel + " " + ev.event +
+            (telemetry.has_event(ev.vessel, ev.event) ? " seen" : " not seen"));
       }
     }
   return out;
@@ -704,7 +744,8 @@ std::string explain(const Condition& condition, const Telemetry& telemetry) {
 std::string interpolate(const std::vector<LogPiece>& pieces, const Telemetry& telemetry) {
   std::string out;
   for (const auto& p : pieces)
-    out += p.reference.empty() ? p.literal : format_value(telemetry.lookup(p.reference), p.decimals);
+    out +=
+        p.reference.empty() ? p.literal : format_value(telemetry.lookup(p.reference), p.decimals);
   return out;
 }
 

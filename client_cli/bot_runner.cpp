@@ -82,10 +82,12 @@ class Runner {
   void subscribe(double rate) {
     json fields = json::array();
     for (const auto& f : bot_.fields) fields.push_back(f);
-    const json reply = request({{"type", "subscribe"}, {"vessels", json::array({"*"})}, {"rate", rate},
+    const json reply = request({{"type", "subscribe"},
+                                {"vessels", json::array({"*"})},
+                                {"rate", rate},
                                 {"fields", fields}});
-    out() << stamp() << "telemetry at " << format_value(reply.contains("rate") ? &reply["rate"] : nullptr)
-          << " Hz\n";
+    out() << stamp() << "telemetry at "
+          << format_value(reply.contains("rate") ? &reply["rate"] : nullptr) << " Hz\n";
   }
 
   json request(json message) {
@@ -113,8 +115,10 @@ class Runner {
     if (type == "event") {
       out() << stamp() << "event " << m->value("vessel", std::string{"?"}) << " "
             << m->value("event", std::string{"?"});
-      if (m->contains("owner") && (*m)["owner"].is_string()) out() << " by " << (*m)["owner"].get<std::string>();
-      if (m->contains("agl_m") && (*m)["agl_m"].is_number()) out() << " (" << fixed((*m)["agl_m"].get<double>(), 0) << " m above ground)";
+      if (m->contains("owner") && (*m)["owner"].is_string())
+        out() << " by " << (*m)["owner"].get<std::string>();
+      if (m->contains("agl_m") && (*m)["agl_m"].is_number())
+        out() << " (" << fixed((*m)["agl_m"].get<double>(), 0) << " m above ground)";
       if (m->contains("reason") && (*m)["reason"].is_string())
         out() << ": " << (*m)["reason"].get<std::string>();
       out() << "\n";
@@ -122,7 +126,10 @@ class Runner {
       out() << stamp() << "notice: " << m->value("message", std::string{}) << "\n";
     } else if (type == "error") {
       // An error without an id: something the server refused on its own.
-      err() << stamp() << describe_server_error(m->value("code", std::string{"?"}), m->value("message", std::string{})) << "\n";
+      err() << stamp()
+            << describe_server_error(m->value("code", std::string{"?"}),
+                                     m->value("message", std::string{}))
+            << "\n";
     } else if (type == "disconnect") {
       err() << stamp() << "server disconnects us: " << m->value("reason", std::string{"?"}) << ": "
             << m->value("message", std::string{}) << "\n";
@@ -132,11 +139,14 @@ class Runner {
   }
 
   void check_limits() {
-    if (opt_.stop_requested && opt_.stop_requested()) throw Stop{kExitInterrupted, where() + "interrupted"};
+    if (opt_.stop_requested && opt_.stop_requested())
+      throw Stop{kExitInterrupted, where() + "interrupted"};
     if (wall_deadline_ && Clock::now() >= *wall_deadline_)
-      throw Stop{kExitTimeout, where() + "the bot's time ran out (wall clock) during: " + (current_ ? current_->source : "start")};
+      throw Stop{kExitTimeout, where() + "the bot's time ran out (wall clock) during: " +
+                                   (current_ ? current_->source : "start")};
     if (mission_deadline_ && tm_.time() && *tm_.time() >= *mission_deadline_)
-      throw Stop{kExitTimeout, where() + "the bot's time ran out (mission time " + fixed(*tm_.time(), 1) +
+      throw Stop{kExitTimeout, where() + "the bot's time ran out (mission time " +
+                                   fixed(*tm_.time(), 1) +
                                    " s) during: " + (current_ ? current_->source : "start")};
   }
 
@@ -144,7 +154,8 @@ class Runner {
   void wait_for_first_state() {
     const auto deadline = Clock::now() + std::chrono::seconds(30);
     while (!seen_state_) {
-      if (Clock::now() >= deadline) throw Stop{kExitTimeout, where() + "no state message from the server within 30 s"};
+      if (Clock::now() >= deadline)
+        throw Stop{kExitTimeout, where() + "no state message from the server within 30 s"};
       pump(deadline);
     }
   }
@@ -153,7 +164,8 @@ class Runner {
   // `event` message is followed by the vessel record it changed (touchdown.miss_m ...).
   void settle() {
     if (last_was_state_) return;
-    const auto deadline = Clock::now() + std::chrono::milliseconds(static_cast<long>(2000.0 / bot_.rate_hz + 1000));
+    const auto deadline =
+        Clock::now() + std::chrono::milliseconds(static_cast<long>(2000.0 / bot_.rate_hz + 1000));
     while (Clock::now() < deadline) {
       auto m = pump(deadline);
       if (m && last_was_state_) return;
@@ -184,10 +196,12 @@ class Runner {
       }
       case StatementKind::Warp: {
         const json r = request({{"type", "warp"}, {"factor", st.number}});
-        out() << stamp() << "warp: requested " << format_value(r.contains("requested") ? &r["requested"] : nullptr)
-              << ", effective " << format_value(r.contains("effective") ? &r["effective"] : nullptr);
+        out() << stamp() << "warp: requested "
+              << format_value(r.contains("requested") ? &r["requested"] : nullptr) << ", effective "
+              << format_value(r.contains("effective") ? &r["effective"] : nullptr);
         if (r.contains("votes") && r.contains("voters"))
-          out() << " (" << format_value(&r["votes"]) << " of " << format_value(&r["voters"]) << " pilots voted)";
+          out() << " (" << format_value(&r["votes"]) << " of " << format_value(&r["voters"])
+                << " pilots voted)";
         out() << "\n";
         break;
       }
@@ -211,7 +225,8 @@ class Runner {
                                          explain(st.condition, tm_) + ")"};
         }
         ++asserts_;
-        out() << stamp() << "assert ok: " << st.condition.source << " (" << explain(st.condition, tm_) << ")\n";
+        out() << stamp() << "assert ok: " << st.condition.source << " ("
+              << explain(st.condition, tm_) << ")\n";
         break;
       }
       case StatementKind::Log:
@@ -219,7 +234,8 @@ class Runner {
         break;
       case StatementKind::Hud: {
         const json r = request({{"type", "hud"}, {"vessel", st.vessel}});
-        out() << stamp() << "HUD of " << st.vessel << ":\n" << r.value("text", std::string{}) << "\n";
+        out() << stamp() << "HUD of " << st.vessel << ":\n"
+              << r.value("text", std::string{}) << "\n";
         break;
       }
       case StatementKind::Rate:
@@ -346,7 +362,8 @@ class Runner {
       if (!ours) continue;
       const std::string text = msg->value("message", std::string{});
       if (!msg->value("accepted", false))
-        throw Stop{kExitRefused, where() + "key " + st.key + " refused by " + st.vessel + ": " + text};
+        throw Stop{kExitRefused,
+                   where() + "key " + st.key + " refused by " + st.vessel + ": " + text};
       out() << stamp() << "key " << st.vessel << " " << st.key << (st.shift ? " shift" : "")
             << (st.ctrl ? " ctrl" : "") << ": " << (text.empty() ? "applied" : text) << "\n";
       return;
@@ -356,26 +373,31 @@ class Runner {
   void wait(const Statement& st) {
     out() << stamp() << "waiting for " << st.condition.source << "\n";
     const double t0 = *tm_.time();
-    const auto wall_end = st.timeout && st.timeout->wall
-                              ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                   std::chrono::duration<double>(st.timeout->seconds))
-                              : Clock::time_point::max();
+    const auto wall_end =
+        st.timeout && st.timeout->wall
+            ? Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(st.timeout->seconds))
+            : Clock::time_point::max();
     while (!evaluate(st.condition, tm_)) {
-      const bool out_of_time = st.timeout && (st.timeout->wall ? Clock::now() >= wall_end
-                                                               : *tm_.time() - t0 >= st.timeout->seconds);
+      const bool out_of_time =
+          st.timeout &&
+          (st.timeout->wall ? Clock::now() >= wall_end : *tm_.time() - t0 >= st.timeout->seconds);
       if (out_of_time)
         throw Stop{kExitTimeout, where() + "timed out after " + fixed(st.timeout->seconds, 0) +
-                                     (st.timeout->wall ? " wall" : " mission") + " seconds waiting for " +
-                                     st.condition.source + " (" + explain(st.condition, tm_) + ")"};
+                                     (st.timeout->wall ? " wall" : " mission") +
+                                     " seconds waiting for " + st.condition.source + " (" +
+                                     explain(st.condition, tm_) + ")"};
       pump(wall_end);
     }
     settle();
-    out() << stamp() << "reached: " << st.condition.source << " (" << explain(st.condition, tm_) << ")\n";
+    out() << stamp() << "reached: " << st.condition.source << " (" << explain(st.condition, tm_)
+          << ")\n";
   }
 
   void sleep(const Duration& d) {
     if (d.wall) {
-      const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(d.seconds));
+      const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(d.seconds));
       while (Clock::now() < end) pump(end);
       return;
     }

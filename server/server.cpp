@@ -41,7 +41,8 @@ Server::~Server() {
   render_.reset();  // joins the render thread; its replies post to an io context that is done
 }
 
-std::unique_ptr<Mission> Server::make_mission(const std::string& name, const std::filesystem::path& scenario_path,
+std::unique_ptr<Mission> Server::make_mission(const std::string& name,
+                                              const std::filesystem::path& scenario_path,
                                               bool resume) {
   MissionOptions mo = options_.mission;
   if (!options_.state_dir.empty()) mo.save_dir = options_.state_dir / name;
@@ -51,8 +52,8 @@ std::unique_ptr<Mission> Server::make_mission(const std::string& name, const std
   const std::string text = read_text_file(source.string());
   scenario::ScenarioDoc doc = scenario::parse_scenario(text, source.string());
   auto world = scenario::build_world(doc, source.string());
-  log(LogLevel::Info, "mission ", name, ": ", source.string(), ", ", world->vessels().size(), " vessels, MJD ",
-      world->mjd());
+  log(LogLevel::Info, "mission ", name, ": ", source.string(), ", ", world->vessels().size(),
+      " vessels, MJD ", world->mjd());
   return std::make_unique<Mission>(name, std::move(world), std::move(doc), mo);
 }
 
@@ -103,7 +104,8 @@ void Server::listen() {
 asio::awaitable<void> Server::accept_loop() {
   for (;;) {
     boost::system::error_code ec;
-    tcp::socket socket = co_await acceptor_.async_accept(asio::redirect_error(asio::use_awaitable, ec));
+    tcp::socket socket =
+        co_await acceptor_.async_accept(asio::redirect_error(asio::use_awaitable, ec));
     if (ec == asio::error::operation_aborted || !acceptor_.is_open()) co_return;
     if (ec) {
       log(LogLevel::Warn, "accept failed: ", ec.message());
@@ -111,7 +113,8 @@ asio::awaitable<void> Server::accept_loop() {
     }
     if (static_cast<int>(sessions_.size()) >= options_.max_clients) {
       const std::string line = protocol::to_line(protocol::error_reply(
-          nullptr, ErrorCode::ServerFull, "the server has " + std::to_string(options_.max_clients) + " clients, its limit"));
+          nullptr, ErrorCode::ServerFull,
+          "the server has " + std::to_string(options_.max_clients) + " clients, its limit"));
       socket.non_blocking(true, ec);
       socket.write_some(asio::buffer(line), ec);
       socket.close(ec);
@@ -190,10 +193,12 @@ json Server::owner_json(const std::string& mission, const std::string& vessel) c
   return o.empty() ? json(nullptr) : json(o);
 }
 
-json Server::state_message(const std::string& mission, const MissionSnapshot& snap, const Subscription& sub) const {
+json Server::state_message(const std::string& mission, const MissionSnapshot& snap,
+                           const Subscription& sub) const {
   json vessels = json::array();
   for (const auto& v : snap.vessels) {
-    if (!sub.all_vessels && std::find(sub.vessels.begin(), sub.vessels.end(), v.name) == sub.vessels.end())
+    if (!sub.all_vessels &&
+        std::find(sub.vessels.begin(), sub.vessels.end(), v.name) == sub.vessels.end())
       continue;
     json record = v;
     // Owners live here, on the io thread, not in the world's snapshot.
@@ -206,15 +211,17 @@ json Server::state_message(const std::string& mission, const MissionSnapshot& sn
     }
     vessels.push_back(std::move(record));
   }
-  return {{"type", "state"}, {"tick", snap.tick}, {"t", snap.t_s}, {"mjd", snap.mjd}, {"warp", snap.warp},
-          {"warp_requested", snap.warp_requested}, {"paused", snap.paused}, {"vessels", std::move(vessels)}};
+  return {{"type", "state"},       {"tick", snap.tick},
+          {"t", snap.t_s},         {"mjd", snap.mjd},
+          {"warp", snap.warp},     {"warp_requested", snap.warp_requested},
+          {"paused", snap.paused}, {"vessels", std::move(vessels)}};
 }
 
 /// One snapshot on its way to a mission's sessions, in slices by session serial.
 struct Server::FanOut {
   std::shared_ptr<const MissionSnapshot> snap;
   std::map<std::string, std::shared_ptr<const std::string>> encoded;  // by subscription
-  std::vector<std::shared_ptr<const std::string>> event_lines;        // events from oldest_unsent on
+  std::vector<std::shared_ptr<const std::string>> event_lines;  // events from oldest_unsent on
   std::size_t oldest_unsent = 0;
   std::uint64_t next_serial = 0;  // the first session not yet served
 };
@@ -225,7 +232,8 @@ void Server::fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap) {
   const auto& events = *snap->events;
   f->oldest_unsent = events.size();
   for (auto& [serial, s] : sessions_)
-    if (s->welcomed && s->mission == mission) f->oldest_unsent = std::min(f->oldest_unsent, s->events_sent);
+    if (s->welcomed && s->mission == mission)
+      f->oldest_unsent = std::min(f->oldest_unsent, s->events_sent);
   for (std::size_t i = f->oldest_unsent; i < events.size(); ++i) {
     const MissionEvent& e = events[i];
     json line = {{"type", "event"},        {"vessel", e.vessel},
@@ -261,9 +269,12 @@ void Server::fan_out_slice(Hub& hub, const std::shared_ptr<FanOut>& f) {
       Subscription& sub = *s->subscription;
       if (now >= sub.next_due) {
         auto& line = f->encoded[sub.cache_key];
-        if (!line) line = std::make_shared<const std::string>(protocol::to_line(state_message(mission, *f->snap, sub)));
+        if (!line)
+          line = std::make_shared<const std::string>(
+              protocol::to_line(state_message(mission, *f->snap, sub)));
         s->send_state(line);
-        const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / sub.rate_hz));
+        const auto period = std::chrono::duration_cast<Clock::duration>(
+            std::chrono::duration<double>(1.0 / sub.rate_hz));
         sub.next_due += period;
         if (sub.next_due < now - period) sub.next_due = now + period;  // fell far behind: no burst
       }
@@ -327,7 +338,8 @@ void Server::on_line(Session& s, std::string_view line) {
     s.send(protocol::error_reply(id, e.code, e.what()));
   } catch (const std::exception& e) {
     log(LogLevel::Error, "client ", s.remote(), ": handler failed: ", e.what());
-    s.send(protocol::error_reply(id, ErrorCode::Internal, std::string("the server failed: ") + e.what()));
+    s.send(protocol::error_reply(id, ErrorCode::Internal,
+                                 std::string("the server failed: ") + e.what()));
   }
 }
 
@@ -338,7 +350,8 @@ void Server::dispatch(Session& s, const json& m, const json& id) {
   if (it == table.end()) {
     std::string names;
     for (const auto& [n, h] : table) names += (names.empty() ? "" : ", ") + n;
-    throw ProtocolError(ErrorCode::UnknownType, "unknown message type '" + type + "'; the types are " + names);
+    throw ProtocolError(ErrorCode::UnknownType,
+                        "unknown message type '" + type + "'; the types are " + names);
   }
   if (!s.welcomed && type != "hello" && type != "ping" && type != "bye")
     throw ProtocolError(ErrorCode::HelloRequired, "send hello first");
@@ -352,12 +365,14 @@ void Server::on_closed(Session& s) {
   sessions_.erase(it);
   if (!s.welcomed) return;
   bool has_claims = false;
-  for (const auto& [vessel, token] : claims_[s.mission]) has_claims = has_claims || token == s.token;
+  for (const auto& [vessel, token] : claims_[s.mission])
+    has_claims = has_claims || token == s.token;
   if (has_claims && !s.said_bye && !shutting_down_) {
     held_[s.token] = {s.name, s.mission, s.role,
                       Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                          std::chrono::duration<double>(options_.claim_grace_s))};
-    log(LogLevel::Info, "client ", s.name, " left; its claims are held ", options_.claim_grace_s, " s for resume");
+    log(LogLevel::Info, "client ", s.name, " left; its claims are held ", options_.claim_grace_s,
+        " s for resume");
   } else {
     release_claims(s.token, s.mission, "released");
     owner_names_.erase(s.token);
@@ -373,18 +388,23 @@ Mission& Server::mission_of(const Session& s) {
   return *m;
 }
 
-std::shared_ptr<const MissionSnapshot> Server::snapshot_of(const Session& s) { return mission_of(s).snapshot(); }
+std::shared_ptr<const MissionSnapshot> Server::snapshot_of(const Session& s) {
+  return mission_of(s).snapshot();
+}
 
-const protocol::VesselReport& Server::vessel_in(const MissionSnapshot& snap, const std::string& name) {
+const protocol::VesselReport& Server::vessel_in(const MissionSnapshot& snap,
+                                                const std::string& name) {
   if (const auto* v = snap.find(name)) return *v;
   std::vector<std::string> names;
   for (const auto& v : snap.vessels) names.push_back(v.name);
-  throw ProtocolError(ErrorCode::UnknownVessel, "no vessel '" + name + "' in this mission; there are: " + joined(names));
+  throw ProtocolError(ErrorCode::UnknownVessel,
+                      "no vessel '" + name + "' in this mission; there are: " + joined(names));
 }
 
 void Server::require_admin(const Session& s, std::string_view what) {
   if (s.role != Role::Admin)
-    throw ProtocolError(ErrorCode::Forbidden, std::string(what) + " is for the admin (hello with the admin token)");
+    throw ProtocolError(ErrorCode::Forbidden,
+                        std::string(what) + " is for the admin (hello with the admin token)");
 }
 
 std::string Server::owner_of(const std::string& mission, const std::string& vessel) const {
@@ -398,16 +418,20 @@ std::string Server::owner_of(const std::string& mission, const std::string& vess
 
 void Server::require_commander(const Session& s, const std::string& vessel) {
   if (s.role == Role::Admin) return;
-  if (s.role == Role::Observer) throw ProtocolError(ErrorCode::Forbidden, "observers cannot command vessels");
+  if (s.role == Role::Observer)
+    throw ProtocolError(ErrorCode::Forbidden, "observers cannot command vessels");
   const auto& claims = claims_[s.mission];
   auto it = claims.find(vessel);
   if (it == claims.end())
-    throw ProtocolError(ErrorCode::NotOwner, "vessel '" + vessel + "' is not yours: claim it first");
+    throw ProtocolError(ErrorCode::NotOwner,
+                        "vessel '" + vessel + "' is not yours: claim it first");
   if (it->second != s.token)
-    throw ProtocolError(ErrorCode::NotOwner, "vessel '" + vessel + "' is owned by " + owner_of(s.mission, vessel));
+    throw ProtocolError(ErrorCode::NotOwner,
+                        "vessel '" + vessel + "' is owned by " + owner_of(s.mission, vessel));
 }
 
-void Server::release_claims(const std::string& token, const std::string& mission, std::string_view event) {
+void Server::release_claims(const std::string& token, const std::string& mission,
+                            std::string_view event) {
   auto& claims = claims_[mission];
   const Mission* m = find_mission(mission);
   const auto snap = m ? m->snapshot() : nullptr;

@@ -35,7 +35,7 @@ struct ServerOptions {
   double claim_grace_s = 60.0;
   SessionLimits limits;
   std::size_t render_queue = 4;  // pictures waiting or being drawn before `busy`
-  MissionOptions mission;  // template for every mission (save_dir is set per mission)
+  MissionOptions mission;        // template for every mission (save_dir is set per mission)
 };
 
 /// A disconnected client's claims, kept for `resume` until `expires`.
@@ -54,8 +54,8 @@ class Server {
   /// Adds a mission (the first is the default) and starts its tick loop.
   void add_mission(std::unique_ptr<Mission> mission);
   /// Builds a mission from a scenario file, with its save folder under the state directory.
-  std::unique_ptr<Mission> make_mission(const std::string& name, const std::filesystem::path& scenario,
-                                        bool resume);
+  std::unique_ptr<Mission> make_mission(const std::string& name,
+                                        const std::filesystem::path& scenario, bool resume);
   /// Binds and starts accepting. Throws boost::system::system_error when it cannot bind.
   void listen();
   unsigned short port() const { return bound_port_; }
@@ -138,10 +138,12 @@ class Server {
   void require_admin(const Session& s, std::string_view what);
   void require_commander(const Session& s, const std::string& vessel);
   std::string owner_of(const std::string& mission, const std::string& vessel) const;
-  void release_claims(const std::string& session_token, const std::string& mission, std::string_view event);
+  void release_claims(const std::string& session_token, const std::string& mission,
+                      std::string_view event);
   void count_warp_votes(const std::string& mission);
   /// A `state` body for `sub`: the vessels and fields asked for, with their owners.
-  nlohmann::json state_message(const std::string& mission, const MissionSnapshot& snap, const Subscription& sub) const;
+  nlohmann::json state_message(const std::string& mission, const MissionSnapshot& snap,
+                               const Subscription& sub) const;
   /// A vessel's owner's name, or null.
   nlohmann::json owner_json(const std::string& mission, const std::string& vessel) const;
 
@@ -158,7 +160,7 @@ class Server {
   /// mission -> vessel -> the owner's session token
   std::map<std::string, std::map<std::string, std::string>> claims_;
   std::map<std::string, std::string> owner_names_;  // session token -> client name
-  std::map<std::string, HeldSession> held_;          // by session token
+  std::map<std::string, HeldSession> held_;         // by session token
   std::unique_ptr<RenderGateway> render_;
 };
 

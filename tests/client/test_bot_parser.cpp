@@ -15,7 +15,8 @@ Bot parse_text(const std::string& text, const std::map<std::string, std::string>
 }
 
 // The parse error for a script: its line and message.
-std::pair<int, std::string> error_of(const std::string& text, const std::map<std::string, std::string>& vars = {}) {
+std::pair<int, std::string> error_of(const std::string& text,
+                                     const std::map<std::string, std::string>& vars = {}) {
   try {
     parse(text, vars, "test.bot");
   } catch (const ParseError& e) {
@@ -68,7 +69,9 @@ rate 2
   EXPECT_EQ(s[2].key, "c");
   EXPECT_EQ(s[3].key, "#");
   EXPECT_EQ(s[4].kind, StatementKind::Control);
-  EXPECT_EQ(s[4].control, (json{{"main", 0.5}, {"nav", "retrograde"}, {"rcs_rot", {0.0, -0.5, 1.0}}, {"rcs_mode", 1}}));
+  EXPECT_EQ(
+      s[4].control,
+      (json{{"main", 0.5}, {"nav", "retrograde"}, {"rcs_rot", {0.0, -0.5, 1.0}}, {"rcs_mode", 1}}));
   EXPECT_EQ(s[5].kind, StatementKind::Warp);
   EXPECT_DOUBLE_EQ(s[5].number, 100);
   EXPECT_EQ(s[6].kind, StatementKind::Pause);
@@ -130,11 +133,13 @@ TEST(BotParser, ConditionsWithAndOrNotStringsAndOperatorsWrittenTogether) {
   const auto& g = std::get<Comparison>(b.statements[2].condition.any_of[0][0].test);
   EXPECT_EQ(g.lhs.text, "paused");
   EXPECT_EQ(g.rhs.kind, Operand::Kind::Bool);
-  EXPECT_EQ(std::get<Comparison>(b.statements[3].condition.any_of[0][0].test).rhs.kind, Operand::Kind::Reference);
+  EXPECT_EQ(std::get<Comparison>(b.statements[3].condition.any_of[0][0].test).rhs.kind,
+            Operand::Kind::Reference);
 }
 
 TEST(BotParser, VariablesFromTheCommandLineOverrideDefaults) {
-  const std::string script = "var lander = cargo_lander1\nvar warp=100\nclaim ${lander}\nwarp ${warp}\n";
+  const std::string script =
+      "var lander = cargo_lander1\nvar warp=100\nclaim ${lander}\nwarp ${warp}\n";
   const Bot a = parse_text(script);
   EXPECT_EQ(a.statements[0].vessel, "cargo_lander1");
   EXPECT_DOUBLE_EQ(a.statements[1].number, 100);
@@ -192,13 +197,15 @@ TEST(BotParser, EachErrorNamesItsLineAndWhatWasExpected) {
       {"key v \"\"\n", 1, "expected a key name"},
       {"wait\n", 1, "expected a condition after `wait`"},
       {"wait v.alt_m\n", 1, "expected a comparison (<, <=, >, >=, ==, !=) after 'v.alt_m'"},
-      {"wait v.alt_m = 5\n", 1, "expected a comparison (<, <=, >, >=, ==, !=) after 'v.alt_m', got '='"},
+      {"wait v.alt_m = 5\n", 1,
+       "expected a comparison (<, <=, >, >=, ==, !=) after 'v.alt_m', got '='"},
       {"wait v.alt_m <\n", 1, "expected a value after '<'"},
       {"wait valt_m < 5\n", 1, "'valt_m' is not a telemetry reference"},
       {"wait v.alt_m < 5 timeout\n", 1, "expected a number of seconds"},
       {"wait v.alt_m < 5 timeout soon\n", 1, "expected a number of seconds >= 0, got 'soon'"},
       {"wait v.alt_m < 5 timeout 5 wall now\n", 1, "expected nothing after the timeout, got 'now'"},
-      {"wait v.alt_m < 5 then\n", 1, "expected `and`, `or`, `timeout` or the end of the line, got 'then'"},
+      {"wait v.alt_m < 5 then\n", 1,
+       "expected `and`, `or`, `timeout` or the end of the line, got 'then'"},
       {"wait v.alt_m < 5 and\n", 1, "expected a condition after 'and'"},
       {"wait v.status < landed\n", 1, "'<' compares numbers, and 'landed' is not a number"},
       {"wait event v\n", 1, "expected `event VESSEL EVENT_NAME`"},

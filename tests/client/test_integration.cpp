@@ -18,7 +18,9 @@ using namespace std::chrono_literals;
 
 namespace {
 
-std::string source(const std::string& rel) { return std::string(DRM1_SOURCE_DIR) + "/" + rel; }
+std::string source(const std::string& rel) {
+  return std::string(DRM1_SOURCE_DIR) + "/" + rel;
+}
 
 std::filesystem::path temp_path(const std::string& name) {
   return std::filesystem::temp_directory_path() /
@@ -40,7 +42,9 @@ std::vector<std::string> split(const std::string& text, char sep) {
   return out;
 }
 
-bool is_png(const std::string& bytes) { return bytes.rfind(std::string("\x89PNG\r\n\x1a\n", 8), 0) == 0; }
+bool is_png(const std::string& bytes) {
+  return bytes.rfind(std::string("\x89PNG\r\n\x1a\n", 8), 0) == 0;
+}
 
 class CliAgainstServer : public ::testing::Test {
  protected:
@@ -54,9 +58,11 @@ class CliAgainstServer : public ::testing::Test {
     if (HasFailure()) std::cerr << "server log:\n" << server_.log() << "\n";
   }
 
-  ProcessResult cli(std::vector<std::string> args, std::chrono::milliseconds limit = 30s, const std::string& input = "") {
-    std::vector<std::string> argv = {DRM1_CLI_BINARY, "--port", std::to_string(server_.port()), "--name",
-                                     ::testing::UnitTest::GetInstance()->current_test_info()->name()};
+  ProcessResult cli(std::vector<std::string> args, std::chrono::milliseconds limit = 30s,
+                    const std::string& input = "") {
+    std::vector<std::string> argv = {
+        DRM1_CLI_BINARY, "--port", std::to_string(server_.port()), "--name",
+        ::testing::UnitTest::GetInstance()->current_test_info()->name()};
     argv.insert(argv.end(), args.begin(), args.end());
     return run_process(argv, limit, input);
   }
@@ -138,7 +144,8 @@ TEST_F(CliAgainstServer, AnUnknownKeyIsRefusedAndReleasesTheClaim) {
   // The refused run said bye, so its claim is gone and the next client may press keys.
   const auto good = cli({"key", "cargo_lander1", "q"});
   EXPECT_EQ(good.exit_code, 0) << good.output;
-  EXPECT_NE(good.output.find("key_applied cargo_lander1 q: accepted"), std::string::npos) << good.output;
+  EXPECT_NE(good.output.find("key_applied cargo_lander1 q: accepted"), std::string::npos)
+      << good.output;
 }
 
 TEST_F(CliAgainstServer, AnObserverMayNotCommand) {
@@ -149,16 +156,18 @@ TEST_F(CliAgainstServer, AnObserverMayNotCommand) {
 
 TEST_F(CliAgainstServer, RecordWritesACsvRowPerStateMessage) {
   const auto csv = temp_path("record.csv");
-  const auto r = cli({"record", "--vessel", "cargo_lander1", "--rate", "10", "--out", csv.string(), "--duration", "2"});
+  const auto r = cli({"record", "--vessel", "cargo_lander1", "--rate", "10", "--out", csv.string(),
+                      "--duration", "2"});
   const std::string text = slurp(csv);
   std::filesystem::remove(csv);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto lines = split(text, '\n');
   ASSERT_GE(lines.size(), 10u) << text;
-  EXPECT_EQ(lines[0],
-            "tick,t,mjd,warp,status,lon_deg,lat_deg,alt_m,agl_m,v_vertical_mps,v_horizontal_mps,mass_kg,"
-            "propellant_kg,peak_g,release_miss_m,touchdown.miss_m,touchdown.v_vertical_mps,"
-            "touchdown.v_horizontal_mps");
+  EXPECT_EQ(
+      lines[0],
+      "tick,t,mjd,warp,status,lon_deg,lat_deg,alt_m,agl_m,v_vertical_mps,v_horizontal_mps,mass_kg,"
+      "propellant_kg,peak_g,release_miss_m,touchdown.miss_m,touchdown.v_vertical_mps,"
+      "touchdown.v_horizontal_mps");
   const std::size_t columns = split(lines[0], ',').size();
   double last_t = -1;
   for (std::size_t i = 1; i < lines.size(); ++i) {
@@ -173,10 +182,12 @@ TEST_F(CliAgainstServer, RecordWritesACsvRowPerStateMessage) {
 }
 
 TEST_F(CliAgainstServer, TheShellReadsCommandsFromStdin) {
-  const auto r = cli({"shell"}, 30s, "help\nlist\nstate cargo_lander1\nclaim cargo_lander1\nkey cargo_lander1 zz\nbogus\nquit\n");
+  const auto r = cli(
+      {"shell"}, 30s,
+      "help\nlist\nstate cargo_lander1\nclaim cargo_lander1\nkey cargo_lander1 zz\nbogus\nquit\n");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  for (const char* s : {"connected to", "watch VESSEL", "Isidis Highlands DRM1 base", "claimed cargo_lander1",
-                        "error unknown_key", "unknown command"})
+  for (const char* s : {"connected to", "watch VESSEL", "Isidis Highlands DRM1 base",
+                        "claimed cargo_lander1", "error unknown_key", "unknown command"})
     EXPECT_NE(r.output.find(s), std::string::npos) << s << "\n" << r.output;
   // End of input leaves the shell as quit does.
   const auto eof = cli({}, 30s, "ping\n");
@@ -185,19 +196,25 @@ TEST_F(CliAgainstServer, TheShellReadsCommandsFromStdin) {
 }
 
 TEST_F(CliAgainstServer, TheShellWatchesAVessel) {
-  const auto r = cli({"shell"}, 30s, "watch cargo_lander1 5\nsleep 1.5\nunwatch\nsleep 0.5\nquit\n");
+  const auto r =
+      cli({"shell"}, 30s, "watch cargo_lander1 5\nsleep 1.5\nunwatch\nsleep 0.5\nquit\n");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   // About 7 lines at 5 Hz; then nothing after unwatch.
   std::size_t lines = 0;
-  for (std::size_t p = 0; (p = r.output.find("] cargo_lander1  DRM1_cargo  orbiting  lat", p)) != std::string::npos; ++p) ++lines;
+  for (std::size_t p = 0;
+       (p = r.output.find("] cargo_lander1  DRM1_cargo  orbiting  lat", p)) != std::string::npos;
+       ++p)
+    ++lines;
   EXPECT_GE(lines, 4u) << r.output;
   EXPECT_LE(lines, 12u) << r.output;
 }
 
 TEST_F(CliAgainstServer, TheAutolandBotLandsTheTutorialLanderUnderTimeWarp) {
-  const auto r = cli({"run", source("bots/autoland.bot"), "--var", "warp=1000", "--max-time", "240"}, 300s);
+  const auto r =
+      cli({"run", source("bots/autoland.bot"), "--var", "warp=1000", "--max-time", "240"}, 300s);
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("assert ok: cargo_lander1.touchdown.miss_m < 100"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("assert ok: cargo_lander1.touchdown.miss_m < 100"), std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("event cargo_lander1 touchdown"), std::string::npos) << r.output;
   // The landing, as the server reports it afterwards.
   const auto s = cli({"state", "cargo_lander1", "--json"});
@@ -213,7 +230,9 @@ TEST_F(CliAgainstServer, AFailingAssertionExitsOne) {
   const auto r = cli({"run", bot.string()});
   std::filesystem::remove(bot);
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find(":2: assertion failed: cargo_lander1.alt_m < 1000 (cargo_lander1.alt_m = "), std::string::npos)
+  EXPECT_NE(
+      r.output.find(":2: assertion failed: cargo_lander1.alt_m < 1000 (cargo_lander1.alt_m = "),
+      std::string::npos)
       << r.output;
 }
 
@@ -242,16 +261,27 @@ TEST_F(CliAgainstServer, CaptureWritesNumberedFrames) {
   const auto dir = temp_path("frames");
   std::filesystem::remove_all(dir);
   // The lander never lands here; the time limit stops the capture (as Ctrl-C would).
-  const auto probe = cli({"render", "cargo_lander1", "--size", "64x64", "-o", (dir.string() + ".png")}, 60s);
+  const auto probe =
+      cli({"render", "cargo_lander1", "--size", "64x64", "-o", (dir.string() + ".png")}, 60s);
   std::filesystem::remove(dir.string() + ".png");
   if (probe.exit_code != 0 && (probe.output.find("error unknown_type") != std::string::npos ||
                                probe.output.find("renderer is not running") != std::string::npos))
     GTEST_SKIP() << "this server does not render yet: " << probe.output;
-  std::vector<std::string> argv = {DRM1_CLI_BINARY, "--port", std::to_string(server_.port()), "capture",
-                                   "cargo_lander1", "--every", "1", "--size", "64x64", "--out", dir.string()};
+  std::vector<std::string> argv = {DRM1_CLI_BINARY,
+                                   "--port",
+                                   std::to_string(server_.port()),
+                                   "capture",
+                                   "cargo_lander1",
+                                   "--every",
+                                   "1",
+                                   "--size",
+                                   "64x64",
+                                   "--out",
+                                   dir.string()};
   const auto r = run_process(argv, 4s);
   std::vector<std::string> frames;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) frames.push_back(e.path().filename().string());
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    frames.push_back(e.path().filename().string());
   std::sort(frames.begin(), frames.end());
   ASSERT_GE(frames.size(), 2u) << r.output;
   EXPECT_EQ(frames[0], "frame_00000.png");

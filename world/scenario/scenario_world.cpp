@@ -18,8 +18,12 @@ namespace {
 
 // Orbiter vessel axes (x right, y up, z forward; left-handed) to ours (x forward, y right,
 // z down). A polar vector maps by P; an axial one (angular rate) by -P, the map being improper.
-Vec3 body_from_orbiter(const Vec3& o) { return {o.z(), o.x(), -o.y()}; }
-Vec3 body_to_orbiter(const Vec3& b) { return {b.y(), -b.z(), b.x()}; }
+Vec3 body_from_orbiter(const Vec3& o) {
+  return {o.z(), o.x(), -o.y()};
+}
+Vec3 body_to_orbiter(const Vec3& b) {
+  return {b.y(), -b.z(), b.x()};
+}
 Mat3 P_body() {
   Mat3 P;
   P << 0, 0, 1, 1, 0, 0, 0, -1, 0;
@@ -213,22 +217,25 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
       prplevel = parse_indexed_pairs(line, file);
       for (auto [id, lvl] : prplevel)
         if (id >= static_cast<int>(v.tanks().size()) || lvl < 0.0 || lvl > 1.0)
-          fail(file, line, "PRPLEVEL: a " + ship.class_name + " has tanks 0.." +
-                               std::to_string(v.tanks().size() - 1) + " with levels 0..1");
+          fail(file, line,
+               "PRPLEVEL: a " + ship.class_name + " has tanks 0.." +
+                   std::to_string(v.tanks().size() - 1) + " with levels 0..1");
     } else if (key_equals(k, "THLEVEL")) {
       thlevel = parse_indexed_pairs(line, file);
       for (auto [id, lvl] : thlevel)
         if (id >= static_cast<int>(v.thrusters().size()) || lvl < 0.0 || lvl > 1.0)
-          fail(file, line, "THLEVEL: a " + ship.class_name + " has thrusters 0.." +
-                               std::to_string(static_cast<int>(v.thrusters().size()) - 1) +
-                               " with levels 0..1");
+          fail(file, line,
+               "THLEVEL: a " + ship.class_name + " has thrusters 0.." +
+                   std::to_string(static_cast<int>(v.thrusters().size()) - 1) +
+                   " with levels 0..1");
     } else if (key_equals(k, "AFCMODE")) {
       v.afc_mode = static_cast<int>(single(line, file));
     } else if (key_equals(k, "NAVFREQ")) {
       v.navfreq = line.value;
     } else if (key_equals(k, "RCSMODE")) {
       const double m = single(line, file);
-      if (m != 0 && m != 1 && m != 2) fail(file, line, "RCSMODE: expected 0 (off), 1 (rotation) or 2 (translation)");
+      if (m != 0 && m != 1 && m != 2)
+        fail(file, line, "RCSMODE: expected 0 (off), 1 (rotation) or 2 (translation)");
       v.set_rcs_mode(static_cast<int>(m));
     } else if (key_equals(k, "NAVMODE")) {
       const auto ids = parse_numbers(line, 1, kNoLimit, file);
@@ -255,14 +262,16 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
   for (auto [id, lvl] : thlevel) v.thrusters()[static_cast<std::size_t>(id)].level = lvl;
 
   if (!status)
-    throw ScenarioError(std::string(file), ship.line_no,
-                        "vessel '" + ship.name + "': expected a STATUS line (Landed Mars or Orbiting Mars)");
+    throw ScenarioError(
+        std::string(file), ship.line_no,
+        "vessel '" + ship.name + "': expected a STATUS line (Landed Mars or Orbiting Mars)");
   std::istringstream st(status->value);
   std::string word, planet, extra;
   st >> word >> planet >> extra;
   const bool landed = key_equals(word, "Landed");
   if ((!landed && !key_equals(word, "Orbiting")) || !extra.empty())
-    fail(file, *status, "STATUS: expected 'Landed Mars' or 'Orbiting Mars', got '" + status->value + "'");
+    fail(file, *status,
+         "STATUS: expected 'Landed Mars' or 'Orbiting Mars', got '" + status->value + "'");
   if (!key_equals(planet, "Mars"))
     fail(file, *status, "STATUS: this world is Mars; got reference body '" + planet + "'");
 
@@ -277,7 +286,8 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
     if (!pos)
       throw ScenarioError(std::string(file), status->line_no,
                           "vessel '" + ship.name + "' is Landed: expected POS <lon> <lat>");
-    world.land_vessel(added, pos->first * kDegToRad, pos->second * kDegToRad, heading_deg * kDegToRad);
+    world.land_vessel(added, pos->first * kDegToRad, pos->second * kDegToRad,
+                      heading_deg * kDegToRad);
   } else {
     RigidState s;
     if (rpos && rvel) {
@@ -300,11 +310,13 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
       s.r_N = frames.R_EN().transpose() * k.r;
       s.v_N = frames.R_EN().transpose() * k.v;
     } else {
-      throw ScenarioError(std::string(file), status->line_no,
-                          "vessel '" + ship.name + "' is Orbiting: expected RPOS and RVEL, or ELEMENTS");
+      throw ScenarioError(
+          std::string(file), status->line_no,
+          "vessel '" + ship.name + "' is Orbiting: expected RPOS and RVEL, or ELEMENTS");
     }
     if (s.r_N.norm() < mars::kReferenceRadiusM * 0.5)
-      fail(file, *status, "vessel '" + ship.name + "' would start deep inside Mars: check RPOS/ELEMENTS");
+      fail(file, *status,
+           "vessel '" + ship.name + "' would start deep inside Mars: check RPOS/ELEMENTS");
     if (arot) {
       const Mat3 R_orb = orbiter_arot_matrix(*arot * kDegToRad);
       const Mat3 R_EB = S_axes() * R_orb * P_body().transpose();
@@ -390,7 +402,9 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
     ShipBlock ship;
     ship.name = v.name();
     ship.class_name = std::string(v.class_name());
-    auto add = [&](std::string k, std::string val) { ship.lines.push_back({std::move(k), std::move(val), 0}); };
+    auto add = [&](std::string k, std::string val) {
+      ship.lines.push_back({std::move(k), std::move(val), 0});
+    };
     const RigidState& s = v.state();
     if (v.landed() || v.crashed()) {
       add("STATUS", "Landed Mars");

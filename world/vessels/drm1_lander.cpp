@@ -57,9 +57,10 @@ void Drm1Lander::set_class_caps() {
   auto& t = tanks();
   // Lander parts sit on the composite's x axis, which is the lander's vertical (its engines'
   // axis): the hover engines' thrust then passes through the lander's centre of mass.
-  t.push_back({"lander propellant", lander_tank_capacity_kg(), lander_tank_capacity_kg(), Vec3(-0.5, 0, 0)});
-  t.push_back({"aeroshell propellant", budget::kAeroshellPropellantKg, budget::kAeroshellPropellantKg,
-               Vec3(-4.0, 0, 0)});
+  t.push_back({"lander propellant", lander_tank_capacity_kg(), lander_tank_capacity_kg(),
+               Vec3(-0.5, 0, 0)});
+  t.push_back({"aeroshell propellant", budget::kAeroshellPropellantKg,
+               budget::kAeroshellPropellantKg, Vec3(-4.0, 0, 0)});
 
   auto& th = thrusters();
   for (int i = 0; i < 4; ++i) {
@@ -86,7 +87,8 @@ void Drm1Lander::set_aeroshell(AeroshellState s) {
   const bool shell = s != AeroshellState::Released;
   for (const char* n : {"aeroshell", "backplate", "parachutes"})
     if (MassPart* part = find_part(parts(), n)) part->present = shell;
-  if (MassPart* c = find_part(parts(), "connector")) c->present = s == AeroshellState::WithConnector;
+  if (MassPart* c = find_part(parts(), "connector"))
+    c->present = s == AeroshellState::WithConnector;
   tanks()[kAeroshellTank].present = shell;
   rcs().tank = shell ? kAeroshellTank : kLanderTank;
   set_engine_doors(doors_open_);
@@ -198,7 +200,9 @@ void Drm1Lander::save_state(std::vector<std::pair<std::string, std::string>>& li
 
 namespace {
 
-Drm1Lander& lander(Vessel& v) { return static_cast<Drm1Lander&>(v); }
+Drm1Lander& lander(Vessel& v) {
+  return static_cast<Drm1Lander&>(v);
+}
 
 // The manual's lander keys (section 1) that this lander has. Crew (p b m 7 8 9), cargo (c 9)
 // and surface keys (6 0) arrive with the crew, cargo and base work.
@@ -207,7 +211,8 @@ const std::array<KeyBinding, 19> kLanderKeys = {{
      [](Vessel& v, StepContext& c) { return lander(v).start_backflip(c); }},
     {"k", false, false, "deploy the parachutes",
      [](Vessel& v, StepContext& c) { return lander(v).deploy_chutes(c); }},
-    {"j", false, false, "jettison connector, backplate, aeroshell (release the lander), deploy legs",
+    {"j", false, false,
+     "jettison connector, backplate, aeroshell (release the lander), deploy legs",
      [](Vessel& v, StepContext& c) { return lander(v).jettison_next(c); }},
     {"u", false, false, "deorbit burn, entry, descent and landing autopilot on/off",
      [](Vessel& v, StepContext& c) { return lander(v).autopilot().toggle(c); }},
@@ -263,7 +268,9 @@ const std::array<KeyBinding, 19> kLanderKeys = {{
 
 }  // namespace
 
-std::span<const KeyBinding> Drm1Lander::class_keys() const { return kLanderKeys; }
+std::span<const KeyBinding> Drm1Lander::class_keys() const {
+  return kLanderKeys;
+}
 
 // ---- cargo lander --------------------------------------------------------------------------
 
@@ -337,7 +344,8 @@ double Drm1CargoLander::lander_tank_capacity_kg() const {
 // ---- habitat lander ------------------------------------------------------------------------
 
 void Drm1Habitat::add_payload_parts() {
-  parts().push_back({"habitat lander", budget::kHabitatDryKg, Vec3(0.5, 0, 0), Vec3(3.2, 3.2, 2.8)});
+  parts().push_back(
+      {"habitat lander", budget::kHabitatDryKg, Vec3(0.5, 0, 0), Vec3(3.2, 3.2, 2.8)});
   // Six seats (section 2). Aeroshell axes (the lander's vertical along x): the airlock's door
   // is 4 m out along the lander's nose, 2 m below its centre of mass, 1 m over the ground once
   // it stands on its legs.
@@ -358,6 +366,8 @@ std::array<int, 4> Drm1Habitat::current_config() const {
   return {wheels_stowed_ ? 1 : 0, passage_stowed_ ? 1 : 0, static_cast<int>(aeroshell()), 0};
 }
 
-double Drm1Habitat::lander_tank_capacity_kg() const { return budget::kHabitatPropellantKg; }
+double Drm1Habitat::lander_tank_capacity_kg() const {
+  return budget::kHabitatPropellantKg;
+}
 
 }  // namespace drm1
