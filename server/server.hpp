@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -130,6 +131,10 @@ class Server {
   void on_eva(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_board(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_transfer(Session&, const nlohmann::json&, const nlohmann::json&);
+  /// Checks that the `named` vessels exist and that the session commands `commander`, then
+  /// queues the command; the reply names `commander`.
+  void submit_crew(Session& s, WorldCommand command, std::initializer_list<std::string> named,
+                   const std::string& commander, const nlohmann::json& id);
 
   // Checks shared by handlers; each throws ProtocolError.
   Mission& mission_of(const Session& s);

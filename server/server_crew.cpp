@@ -27,45 +27,39 @@ void Server::on_crew(Session& s, const json& m, const json& id) {
   s.send(r);
 }
 
-void Server::on_crew_add(Session& s, const json& m, const json& id) {
-  CrewAddCommand command = crew_add_command_from_json(m);
-  vessel_in(*snapshot_of(s), command.vessel);
-  require_commander(s, command.vessel);
-  std::string vessel = command.vessel;
+void Server::submit_crew(Session& s, WorldCommand command,
+                         std::initializer_list<std::string> named, const std::string& commander,
+                         const json& id) {
+  const auto snap = snapshot_of(s);
+  for (const std::string& v : named) vessel_in(*snap, v);
+  require_commander(s, commander);
   mission_of(s).submit(
-      {std::move(command), s.name, vessel_reply(replier(s), id, std::move(vessel), nullptr)});
+      {std::move(command), s.name, vessel_reply(replier(s), id, commander, nullptr)});
+}
+
+void Server::on_crew_add(Session& s, const json& m, const json& id) {
+  CrewAddCommand c = crew_add_command_from_json(m);
+  const std::string vessel = c.vessel;
+  submit_crew(s, std::move(c), {vessel}, vessel, id);
 }
 
 void Server::on_eva(Session& s, const json& m, const json& id) {
-  EvaCommand command = eva_command_from_json(m);
-  vessel_in(*snapshot_of(s), command.vessel);
-  require_commander(s, command.vessel);
-  std::string vessel = command.vessel;
-  mission_of(s).submit(
-      {std::move(command), s.name, vessel_reply(replier(s), id, std::move(vessel), nullptr)});
+  EvaCommand c = eva_command_from_json(m);
+  const std::string vessel = c.vessel;
+  submit_crew(s, std::move(c), {vessel}, vessel, id);
 }
 
 void Server::on_board(Session& s, const json& m, const json& id) {
-  BoardCommand command = board_command_from_json(m);
-  const auto snap = snapshot_of(s);
-  vessel_in(*snap, command.vessel);
-  vessel_in(*snap, command.into);
-  require_commander(s, command.vessel);
   // The claim outlives the walker: the same pilot walks the member on their next EVA.
-  std::string vessel = command.vessel;
-  mission_of(s).submit(
-      {std::move(command), s.name, vessel_reply(replier(s), id, std::move(vessel), nullptr)});
+  BoardCommand c = board_command_from_json(m);
+  const std::string walker = c.vessel, into = c.into;
+  submit_crew(s, std::move(c), {walker, into}, walker, id);
 }
 
 void Server::on_transfer(Session& s, const json& m, const json& id) {
-  TransferCommand command = transfer_command_from_json(m);
-  const auto snap = snapshot_of(s);
-  vessel_in(*snap, command.from);
-  vessel_in(*snap, command.to);
-  require_commander(s, command.from);
-  std::string vessel = command.from;
-  mission_of(s).submit(
-      {std::move(command), s.name, vessel_reply(replier(s), id, std::move(vessel), nullptr)});
+  TransferCommand c = transfer_command_from_json(m);
+  const std::string from = c.from, to = c.to;
+  submit_crew(s, std::move(c), {from, to}, from, id);
 }
 
 }  // namespace drm1::server

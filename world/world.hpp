@@ -61,9 +61,9 @@ class World final : public WorldServices {
 
   // ---- crew (world_crew.cpp): UMMu's actions, each refused with its reason -----------------
   /// Seats a member (every field checked); `crew_added`.
-  CrewResult crew_add(Vessel& v, const CrewMember& m);
+  CrewResult crew_add(Vessel& v, const CrewMember& m) override;
   /// Opens or closes the airlock; `airlock_opened` / `airlock_closed` when it changes.
-  CrewResult set_airlock(Vessel& v, bool open);
+  CrewResult set_airlock(Vessel& v, bool open) override;
   /// A walker climbs in through `into`'s open airlock, within kAirlockReachM of it; `boarded`.
   CrewResult crew_board(Vessel& walker, Vessel& into);
   /// A member crosses to a vessel docked to `from`, both airlocks open; `crew_transferred`.
@@ -209,6 +209,9 @@ class World final : public WorldServices {
   bool port_free(const Vessel& v, int port) const;
   /// A walker for `m` out of `from`'s airlock, standing beside it in `from`'s site.
   CrewResult step_out(Vessel& from, const CrewMember& m);
+  /// Who leaves `from`: nothing when `member` is aboard, else the refusal (no seats, nobody
+  /// aboard, no such member, the airlock closed).
+  std::optional<CrewResult> leaving_refusal(const Vessel& from, std::string_view member) const;
   /// Boarding without the walker's deletion, which delete_boarded does once no key of the
   /// walker's own is running.
   CrewResult board_checked(Vessel& walker, Vessel& into);

@@ -88,8 +88,9 @@ double World::reach_to_airlock(const Vessel& walker, const Vessel& v) const {
   return (d - d.dot(up) * up).norm();
 }
 
-CrewResult World::crew_eva(Vessel& from, std::string_view member) {
-  const CrewCabin* c = std::as_const(from).cabin();
+std::optional<CrewResult> World::leaving_refusal(const Vessel& from,
+                                                 std::string_view member) const {
+  const CrewCabin* c = from.cabin();
   if (!c) return no_seats(from);
   if (c->members.empty())
     return CrewResult::refused("nobody_aboard", "nobody aboard '" + from.name() + "'");
@@ -99,6 +100,11 @@ CrewResult World::crew_eva(Vessel& from, std::string_view member) {
   if (!c->airlock_open)
     return CrewResult::refused("airlock_closed",
                                "the airlock of '" + from.name() + "' is closed: open it with p");
+  return std::nullopt;
+}
+
+CrewResult World::crew_eva(Vessel& from, std::string_view member) {
+  if (auto refusal = leaving_refusal(from, member)) return *refusal;
   // Docked to a vessel with seats, the member crosses over without a suit, as UMMu does.
   for (const DockInfo& d : docks_of(from))
     if (d.other->cabin()) return crew_transfer(from, *find_vessel(d.other->id()), member);
@@ -233,22 +239,14 @@ CrewResult World::crew_refill(Vessel& walker) {
 }
 
 CrewResult World::crew_transfer(Vessel& from, Vessel& to, std::string_view member) {
-  const CrewCabin* a = std::as_const(from).cabin();
   const CrewCabin* b = std::as_const(to).cabin();
-  if (!a) return no_seats(from);
   if (!b) return no_seats(to);
   bool docked = false;
   for (const DockInfo& d : docks_of(from)) docked = docked || d.other == &to;
   if (!docked)
     return CrewResult::refused("not_docked",
                                "'" + from.name() + "' and '" + to.name() + "' are not docked");
-  if (a->members.empty())
-    return CrewResult::refused("nobody_aboard", "nobody aboard '" + from.name() + "'");
-  if (!a->find(member))
-    return CrewResult::refused("no_such_member", "no crew member '" + std::string(member) +
-                                                     "' aboard '" + from.name() + "'");
-  if (!a->airlock_open)
-    return CrewResult::refused("airlock_closed", "the airlock of '" + from.name() + "' is closed");
+  if (auto refusal = leaving_refusal(from, member)) return *refusal;
   if (!b->airlock_open)
     return CrewResult::refused("docked_airlock_closed",
                                "the airlock of the docked vessel '" + to.name() + "' is closed");

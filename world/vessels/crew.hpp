@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "world/math.hpp"
+#include "world/vessels/keys.hpp"
 
 namespace drm1 {
 
@@ -42,6 +43,8 @@ struct CrewResult {
   static CrewResult refused(std::string why, std::string msg) {
     return {false, std::move(why), std::move(msg)};
   }
+  /// As a key press answers it (the message says the reason).
+  KeyResult key_result() const { return {ok, message}; }
 };
 
 /// The manual's six-person crew, in the order key m adds them.

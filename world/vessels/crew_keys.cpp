@@ -7,20 +7,10 @@
 namespace drm1 {
 namespace {
 
-KeyResult as_key(const CrewResult& r) {
-  return {r.ok, r.message};
-}
-
 KeyResult add_from_roster(Vessel& v, StepContext& ctx) {
-  CrewCabin& c = *v.cabin();
-  if (c.full()) return KeyResult::refused("every seat is taken (" + std::to_string(c.seats) + ")");
-  auto m = c.next_from_roster();
+  const auto m = std::as_const(v).cabin()->next_from_roster();
   if (!m) return KeyResult::refused("the whole roster is aboard");
-  if (ctx.world.vessel_named(m->name))
-    return KeyResult::refused("'" + m->name + "' is outside as a vessel of that name");
-  c.members.push_back(*m);
-  ctx.world.emit_crew_event(v, "crew_added", m->name);
-  return KeyResult::ok(m->name + " (" + std::string(to_string(m->role)) + ") aboard");
+  return ctx.world.crew_add(v, *m).key_result();
 }
 
 KeyResult select(Vessel& v, int direction) {
@@ -29,13 +19,6 @@ KeyResult select(Vessel& v, int direction) {
   c.select_next(direction);
   const CrewMember& m = *c.selected_member();
   return KeyResult::ok("selected " + m.name + " (" + std::string(to_string(m.role)) + ")");
-}
-
-KeyResult toggle_airlock(Vessel& v, StepContext& ctx) {
-  CrewCabin& c = *v.cabin();
-  c.airlock_open = !c.airlock_open;
-  ctx.world.emit_event(v, c.airlock_open ? "airlock_opened" : "airlock_closed");
-  return KeyResult::ok(c.airlock_open ? "airlock open" : "airlock closed");
 }
 
 const std::array<KeyBinding, 6> kCabinKeys = {{
@@ -52,14 +35,16 @@ const std::array<KeyBinding, 6> kCabinKeys = {{
     {"9", false, false, "select the previous crew member",
      [](Vessel& v, StepContext&) { return select(v, -1); }},
     {"p", false, false, "open / close the airlock",
-     [](Vessel& v, StepContext& c) { return toggle_airlock(v, c); }},
+     [](Vessel& v, StepContext& c) {
+       return c.world.set_airlock(v, !std::as_const(v).cabin()->airlock_open).key_result();
+     }},
     {"7", false, false,
      "the selected member goes out (EVA), or across to a docked vessel with its airlock open",
      [](Vessel& v, StepContext& c) {
        const CrewMember* m = std::as_const(v).cabin()->selected_member();
        if (!m) return KeyResult::refused("nobody aboard");
        const std::string name = m->name;  // the EVA takes the member out of the cabin
-       return as_key(c.world.crew_eva(v, name));
+       return c.world.crew_eva(v, name).key_result();
      }},
 }};
 

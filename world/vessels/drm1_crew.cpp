@@ -139,20 +139,16 @@ namespace {
 Drm1Walker& walker(Vessel& v) {
   return static_cast<Drm1Walker&>(v);
 }
-KeyResult as_key(const CrewResult& r) {
-  return {r.ok, r.message};
-}
-
 const std::array<KeyBinding, 2> kWalkerKeys = {{
     {"b", false, false, "board the vessel whose open airlock is within 3 m",
      [](Vessel& v, StepContext& c) {
        if (!walker(v).alive()) return KeyResult::refused(v.name() + " is dead");
-       return as_key(c.world.crew_board_nearest(v));
+       return c.world.crew_board_nearest(v).key_result();
      }},
     {"r", false, false, "refill the suit's oxygen at an open airlock within 3 m",
      [](Vessel& v, StepContext& c) {
        if (!walker(v).alive()) return KeyResult::refused(v.name() + " is dead");
-       return as_key(c.world.crew_refill(v));
+       return c.world.crew_refill(v).key_result();
      }},
 }};
 

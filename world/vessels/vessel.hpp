@@ -117,6 +117,8 @@ class WorldServices {
   virtual void emit_crew_event(const Vessel& v, std::string_view event, std::string_view crew,
                                std::string_view other = {}, std::string_view reason = {}) = 0;
   /// The crew actions a key asks for (world_crew.cpp), answered as UMMu does.
+  virtual CrewResult crew_add(Vessel& v, const CrewMember& m) = 0;
+  virtual CrewResult set_airlock(Vessel& v, bool open) = 0;
   virtual CrewResult crew_eva(Vessel& from, std::string_view member) = 0;
   virtual CrewResult crew_board_nearest(Vessel& walker) = 0;
   virtual CrewResult crew_refill(Vessel& walker) = 0;
