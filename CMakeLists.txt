@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(DRM1_WERROR "Treat compiler warnings as errors" ON)
 option(DRM1_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DRM1_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(DRM1_BUILD_FUZZ "Build only the libFuzzer targets (tests/fuzz; clang: the fuzz preset)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -30,6 +31,11 @@ add_library(drm1_warnings INTERFACE)
 target_compile_options(drm1_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                        -Wno-sign-conversion -Wno-restrict -Wno-mismatched-new-delete
                        $<$<BOOL:${DRM1_WERROR}>:-Werror>)
+
+if(DRM1_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(protocol)
 add_subdirectory(world)

@@ -3,13 +3,13 @@
 
 DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libboost-dev libboost-program-options-dev \
   libeigen3-dev nlohmann-json3-dev libbullet-dev libosmesa6-dev libpng-dev libgtest-dev \
-  libgmock-dev libbenchmark-dev libsqlite3-dev python3 python3-yaml
+  libgmock-dev libbenchmark-dev libsqlite3-dev python3 python3-yaml clang libclang-rt-14-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SCENARIO ?= scenarios/deorbit-autopilot.scn
 SERVE_ARGS ?= --state-dir build/state --warp-vote
 RUN_ARGS ?= --key cargo_lander1:q --key cargo_lander1:u --until landed
 
-.PHONY: deps build run land test test-sanitize test-docker bench format clean
+.PHONY: deps build run land test test-sanitize test-fuzz test-docker bench format clean
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
@@ -44,6 +44,12 @@ test-sanitize: deps
 	cmake --preset asan >/dev/null
 	cmake --build --preset asan
 	ctest --preset asan
+
+# The libFuzzer targets (tests/fuzz: the protocol's line decoder and world-command validation,
+# the scenario parser, the bot parser), clang-built, FUZZ_SECONDS each from their seed corpora.
+FUZZ_SECONDS ?= 20
+test-fuzz: deps
+	tests/fuzz/run.sh $(FUZZ_SECONDS)
 
 bench: build
 	./build/release/bench/world_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
