@@ -2,8 +2,10 @@
 // with an idle limit, and the WebSocket transport that makes a `/ws` client a session.
 #include "server/http_gateway.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <optional>
 
@@ -215,6 +217,64 @@ std::optional<double> number_param(const std::string& name, const std::string& t
   return v;
 }
 
+/// The content type a browser needs for a file of the web root, by its extension.
+const char* content_type_of(const std::filesystem::path& file) {
+  static const std::map<std::string, const char*, std::less<>> kTypes = {
+      {".html", "text/html; charset=utf-8"},
+      {".js", "text/javascript; charset=utf-8"},
+      {".mjs", "text/javascript; charset=utf-8"},
+      {".css", "text/css; charset=utf-8"},
+      {".json", "application/json"},
+      {".map", "application/json"},
+      {".svg", "image/svg+xml"},
+      {".png", "image/png"},
+      {".jpg", "image/jpeg"},
+      {".jpeg", "image/jpeg"},
+      {".gif", "image/gif"},
+      {".ico", "image/x-icon"},
+      {".woff", "font/woff"},
+      {".woff2", "font/woff2"},
+      {".ttf", "font/ttf"},
+      {".txt", "text/plain; charset=utf-8"},
+      {".wasm", "application/wasm"}};
+  const auto it = kTypes.find(file.extension().string());
+  return it == kTypes.end() ? "application/octet-stream" : it->second;
+}
+
+/// The file under `root` that a request path names, or nothing. The path is %-decoded and each
+/// segment must be a plain name: no `..`, no `.`, no hidden names, no NUL or backslash; a
+/// folder answers its index.html; and the file's real path must still lie inside the root's,
+/// so neither an escape nor a link out of the root reaches anything else.
+std::optional<std::filesystem::path> web_file(const std::filesystem::path& root,
+                                              std::string_view target_path) {
+  namespace fs = std::filesystem;
+  const auto decoded = percent_decode(target_path);
+  if (!decoded || decoded->empty() || decoded->front() != '/') return std::nullopt;
+  fs::path relative;
+  std::string_view rest(*decoded);
+  while (!rest.empty()) {
+    const auto slash = rest.find('/');
+    const std::string_view segment = rest.substr(0, slash);
+    rest = slash == std::string_view::npos ? std::string_view() : rest.substr(slash + 1);
+    if (segment.empty()) continue;
+    if (segment.front() == '.' || segment.find('\\') != std::string_view::npos ||
+        segment.find('\0') != std::string_view::npos)
+      return std::nullopt;
+    relative /= fs::path(segment);
+  }
+  std::error_code ec;
+  const fs::path real_root = fs::canonical(root, ec);
+  if (ec) return std::nullopt;
+  fs::path file = fs::canonical(real_root / relative, ec);
+  if (ec) return std::nullopt;
+  if (fs::is_directory(file, ec)) file = fs::canonical(file / "index.html", ec);
+  if (ec || !fs::is_regular_file(file, ec)) return std::nullopt;
+  const auto [root_end, file_it] =
+      std::mismatch(real_root.begin(), real_root.end(), file.begin(), file.end());
+  if (root_end != real_root.end()) return std::nullopt;
+  return file;
+}
+
 }  // namespace
 
 struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
@@ -293,10 +353,16 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
         co_await upgrade(stream, req, remote);
         co_return;
       }
-      Response res = co_await route(req);
-      stream.expires_after(kIdle);
-      co_await http::async_write(stream, res, asio::redirect_error(asio::use_awaitable, ec));
-      if (ec || !res.keep_alive() || stopped) {
+      bool keep_alive = req.keep_alive();
+      if (const auto file = static_file(req)) {
+        keep_alive = co_await send_file(stream, req, *file, ec);
+      } else {
+        Response res = co_await route(req);
+        stream.expires_after(kIdle);
+        co_await http::async_write(stream, res, asio::redirect_error(asio::use_awaitable, ec));
+        keep_alive = res.keep_alive();
+      }
+      if (ec || !keep_alive || stopped) {
         stream.socket().shutdown(tcp::socket::shutdown_send, ec);
         co_return;
       }
@@ -343,6 +409,42 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
     }
     server.adopt(std::make_unique<WsTransport>(std::move(ws), remote,
                                                server.options().limits.send_buffer_bytes));
+  }
+
+  /// The web root's file a GET asks for, if the web root is served and the path is none of the
+  /// routes'.
+  std::optional<std::filesystem::path> static_file(const Request& req) const {
+    const auto& root = server.options().web_root;
+    if (req.method() != http::verb::get || root.empty()) return std::nullopt;
+    const std::string_view path = split_target(req).first;
+    if (path == "/ws" || path == "/history" || path == "/render" || path == "/routes")
+      return std::nullopt;
+    return web_file(root, path);
+  }
+
+  /// Streams a file from the disk (Beast's file body, a piece at a time); false when the
+  /// connection should close after it.
+  asio::awaitable<bool> send_file(beast::tcp_stream& stream, const Request& req,
+                                  const std::filesystem::path& file,
+                                  boost::system::error_code& ec) {
+    http::file_body::value_type body;
+    body.open(file.c_str(), beast::file_mode::scan, ec);
+    if (ec) {
+      Response res = refusal(req, ErrorCode::NotFound, "the file cannot be read");
+      co_await http::async_write(stream, res, asio::redirect_error(asio::use_awaitable, ec));
+      co_return res.keep_alive();
+    }
+    http::response<http::file_body> res(http::status::ok, req.version());
+    res.set(http::field::server, kServerName);
+    res.set(http::field::content_type, content_type_of(file));
+    res.set(http::field::cache_control, "no-cache");
+    res.set("X-Content-Type-Options", "nosniff");
+    res.keep_alive(req.keep_alive());
+    res.body() = std::move(body);
+    res.prepare_payload();
+    stream.expires_after(kAnswerTimeout);
+    co_await http::async_write(stream, res, asio::redirect_error(asio::use_awaitable, ec));
+    co_return res.keep_alive();
   }
 
   static std::pair<std::string_view, std::string_view> split_target(const Request& req) {
@@ -395,17 +497,19 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
       res.set(http::field::upgrade, "websocket");
       co_return res;
     }
-    if (path == "/") {
+    if (path == "/" || path == "/routes") {
       const json index = {{"server", kServerName},
                           {"routes",
                            {"/ws (WebSocket: the TCP protocol, one JSON message per text frame)",
                             "/history?vessel=&field=&start=&end=[&mission=]",
-                            "/render?vessel=&camera=&width=&height=[&mission=]"}}};
+                            "/render?vessel=&camera=&width=&height=[&mission=]",
+                            "/routes (this index; / serves the web application when --web-root "
+                            "holds one)"}}};
       co_return make_response(req, http::status::ok, index.dump(1) + "\n", "application/json");
     }
-    co_return refusal(
-        req, ErrorCode::NotFound,
-        "no route " + std::string(path) + "; the routes are /, /ws, /history, /render");
+    co_return refusal(req, ErrorCode::NotFound,
+                      "no route or file " + std::string(path) +
+                          "; the routes are /, /ws, /history, /render, /routes");
   }
 
   asio::awaitable<Response> history(const Request& req, std::string_view query_text) {

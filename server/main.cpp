@@ -256,6 +256,7 @@ int serve_command(const std::vector<std::string>& args) {
   std::string token_file, state_dir = "state", log_level = "info";
   int port = so.port;
   int http_port = 0;
+  std::string web_root = "web/build";
   po::options_description desc("drm1-server serve");
   desc.add_options()("help", "this text")(
       "scenario", po::value(&o.scenario_path)->default_value(o.scenario_path),
@@ -268,6 +269,8 @@ int serve_command(const std::vector<std::string>& args) {
       "http-port", po::value(&http_port)->default_value(http_port),
       "HTTP port on --host: /ws (the protocol over WebSocket), /history, /render (0: none)")(
       "http-port-file", po::value(&o.http_port_file), "write the bound HTTP port to this file")(
+      "web-root", po::value(&web_root)->default_value(web_root),
+      "folder served at / on the HTTP port: the mission-control web app (make web builds it)")(
       "history-period-s", po::value(&so.history.period_s)->default_value(so.history.period_s),
       "mission seconds between two history samples of a vessel")(
       "history-retention-s",
@@ -315,6 +318,7 @@ int serve_command(const std::vector<std::string>& args) {
   }
   so.http = http_port > 0;
   so.http_port = static_cast<unsigned short>(http_port);
+  so.web_root = web_root;
   if (port < 0 || port > 65535 || !(so.mission.tick_hz >= 1 && so.mission.tick_hz <= 1000) ||
       so.max_clients < 1 || !(so.claim_grace_s >= 0) || !(so.limits.stall_timeout_s > 0) ||
       !(so.limits.rate_per_s > 0) || !(so.mission.autosave_period_s >= 0)) {

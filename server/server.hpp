@@ -41,6 +41,9 @@ struct ServerOptions {
   /// The HTTP port (/ws, /history, /render) on `host`; 0 with `http` set: any free port (tests).
   bool http = false;
   unsigned short http_port = 0;
+  /// Served at `/` on the HTTP port when it holds an index.html (the browser application);
+  /// empty, or without one: `/` answers the JSON index of the routes.
+  std::filesystem::path web_root;
   HistoryOptions history;  // each mission's telemetry history (in its state folder, if any)
   MissionOptions mission;  // template for every mission (save_dir is set per mission)
 };
