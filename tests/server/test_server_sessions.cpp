@@ -6,6 +6,8 @@
 #include <memory>
 #include <vector>
 
+#include "server/session.hpp"
+#include "server/transport.hpp"
 #include "server_fixture.hpp"
 
 namespace drm1::test {
@@ -14,7 +16,9 @@ namespace {
 using json = nlohmann::json;
 using namespace std::chrono_literals;
 
-bool is_event(const json& j, const std::string& event) { return j.value("type", "") == "event" && j.value("event", "") == event; }
+bool is_event(const json& j, const std::string& event) {
+  return j.value("type", "") == "event" && j.value("event", "") == event;
+}
 
 TEST(ServerSessions, HelloIsRequiredAndWelcomeDescribesTheMission) {
   TestServer server(test_options());
@@ -79,7 +83,8 @@ TEST(ServerSessions, TwoPilotsAndAnObserverShareOneMission) {
   // The owner's key is accepted, stamped with a future tick, and applied at that tick.
   const json ok = a.request({{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "q"}});
   ASSERT_EQ(ok["type"], "ok") << ok;
-  const auto applied = a.wait_for([](const json& j) { return j.value("type", "") == "key_applied"; }, 3s);
+  const auto applied =
+      a.wait_for([](const json& j) { return j.value("type", "") == "key_applied"; }, 3s);
   ASSERT_TRUE(applied);
   EXPECT_TRUE((*applied)["accepted"].get<bool>()) << *applied;
   EXPECT_EQ((*applied)["tick"], ok["tick"]);
@@ -88,7 +93,8 @@ TEST(ServerSessions, TwoPilotsAndAnObserverShareOneMission) {
   // The admin commands any vessel without claiming it.
   LineClient admin(server.port());
   admin.hello("root", {{"token", kAdminToken}});
-  EXPECT_EQ(admin.request({{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "e"}})["type"], "ok");
+  EXPECT_EQ(admin.request({{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "e"}})["type"],
+            "ok");
 
   // Release: bob may claim it now.
   EXPECT_EQ(a.request({{"type", "release"}, {"vessel", "cargo_lander1"}})["type"], "ok");
@@ -103,7 +109,12 @@ TEST(ServerSessions, CommandsApplyInArrivalOrderAtTickBoundaries) {
   const std::vector<std::string> keys = {"[", "]", "[", "num5", "num5"};
   std::string burst;
   for (std::size_t i = 0; i < keys.size(); ++i)
-    burst += json({{"type", "key"}, {"id", static_cast<int>(i)}, {"vessel", "cargo_lander1"}, {"key", keys[i]}}).dump() + "\n";
+    burst += json({{"type", "key"},
+                   {"id", static_cast<int>(i)},
+                   {"vessel", "cargo_lander1"},
+                   {"key", keys[i]}})
+                 .dump() +
+             "\n";
   a.send_raw(burst);
   std::vector<json> applied;
   while (applied.size() < keys.size()) {
@@ -118,7 +129,8 @@ TEST(ServerSessions, CommandsApplyInArrivalOrderAtTickBoundaries) {
     }
   }
   // "[" toggles prograde on, "]" switches to retrograde, "[" back to prograde.
-  EXPECT_NE(applied[2]["message"].get<std::string>().find("prograde"), std::string::npos) << applied[2];
+  EXPECT_NE(applied[2]["message"].get<std::string>().find("prograde"), std::string::npos)
+      << applied[2];
 }
 
 TEST(ServerSessions, ADisconnectedOwnerResumesItsClaim) {
@@ -178,7 +190,8 @@ TEST(ServerSessions, SubscribersGetStateAtTheirRateWithTheFieldsTheyAsked) {
   TestServer server(test_options());
   LineClient c(server.port());
   c.hello("alice", {{"role", "observer"}});
-  const json ok = c.request({{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", 10}, {"fields", {"alt_m", "status"}}});
+  const json ok = c.request(
+      {{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", 10}, {"fields", {"alt_m", "status"}}});
   ASSERT_EQ(ok["type"], "ok") << ok;
   int states = 0;
   std::int64_t last_tick = -1;
@@ -211,7 +224,11 @@ TEST(ServerSessions, SubscribersAtOneRateAreSpreadOverTheTicks) {
     clients.back()->hello("sub" + std::to_string(i), {{"role", "observer"}});
   }
   for (auto& c : clients)
-    ASSERT_EQ(c->request({{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", 10}, {"fields", {"alt_m"}}})["type"], "ok");
+    ASSERT_EQ(c->request({{"type", "subscribe"},
+                          {"vessels", {"*"}},
+                          {"rate", 10},
+                          {"fields", {"alt_m"}}})["type"],
+              "ok");
   std::map<std::int64_t, int> clients_per_tick;
   for (auto& c : clients) {
     for (int got = 0; got < 6;) {
@@ -242,7 +259,8 @@ TEST(ServerSessions, HudAndHelpDescribeTheLander) {
   for (const auto& k : help["keys"]) has_u = has_u || k["key"] == "u";
   EXPECT_TRUE(has_u) << help;
   const json types = c.request({{"type", "help"}});
-  EXPECT_NE(std::find(types["messages"].begin(), types["messages"].end(), "subscribe"), types["messages"].end());
+  EXPECT_NE(std::find(types["messages"].begin(), types["messages"].end(), "subscribe"),
+            types["messages"].end());
 }
 
 }  // namespace
@@ -251,16 +269,71 @@ TEST(ServerSessions, HudAndHelpDescribeTheLander) {
 namespace drm1::test {
 namespace {
 
+// A transport whose peer reads when the test says so: write_now takes everything while
+// `reading`, and would block otherwise. The session is never started, so no coroutine runs and
+// the stall rule is checked at instants the test chooses, not after waits.
+class ScriptedTransport final : public server::Transport {
+ public:
+  explicit ScriptedTransport(bool& reading) : reading_(reading) {}
+  server::asio::any_io_executor executor() override { return io_.get_executor(); }
+  std::string remote() const override { return "scripted"; }
+  std::string_view kind() const override { return "tcp"; }
+  server::asio::awaitable<server::ReadStatus> read(std::string_view&) override {
+    co_return server::ReadStatus::PeerDone;
+  }
+  server::asio::awaitable<bool> discard() override { co_return false; }
+  std::size_t write_now(const server::MessageQueue& queue, std::size_t offset,
+                        boost::system::error_code& ec) override {
+    if (!reading_) {
+      ec = server::asio::error::would_block;
+      return 0;
+    }
+    std::size_t n = 0;
+    for (const auto& line : queue) n += line->size();
+    return n - offset;
+  }
+  server::asio::awaitable<std::size_t> write_later(const std::string&, std::size_t,
+                                                   boost::system::error_code&) override {
+    co_return 0;
+  }
+  server::asio::awaitable<void> finish_sending() override { co_return; }
+  void close() override {}
+
+ private:
+  server::asio::io_context io_;
+  bool& reading_;
+};
+
 TEST(ServerSessions, AQuietClientIsNotMistakenForAStalledOne) {
-  auto options = test_options();
-  options.limits.stall_timeout_s = 0.5;
-  TestServer server(options);
-  LineClient c(server.port());
-  c.hello("quiet");
-  // Nothing to write for longer than the stall limit, then something: that is not a stall.
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
-  EXPECT_EQ(c.request({{"type", "ping"}})["type"], "pong");
-  EXPECT_EQ(c.request({{"type", "list"}})["type"], "ok");
+  using Clock = std::chrono::steady_clock;
+  TestServer server(test_options());
+  server::SessionLimits limits;
+  limits.stall_timeout_s = 0.05;
+  bool reading = true;
+  auto session = std::make_shared<server::Session>(std::make_unique<ScriptedTransport>(reading),
+                                                   server.server(), 1, limits);
+  const auto limit = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(limits.stall_timeout_s));
+  // Quiet: nothing to write, for an hour. Then a message the peer takes at once: still quiet.
+  EXPECT_FALSE(session->stalled(Clock::now() + std::chrono::hours(1)));
+  session->send({{"type", "pong"}});
+  const auto last_written = Clock::now();
+  EXPECT_FALSE(session->stalled(last_written + std::chrono::hours(1)));
+  // Twice the limit passes with nothing to write (the clock is this case's input, not a wait
+  // for something to happen elsewhere).
+  while (Clock::now() < last_written + 2 * limit) std::this_thread::sleep_for(1ms);
+  // The peer stops reading: the stall clock starts when the data starts to wait, not before.
+  reading = false;
+  const auto before_send = Clock::now();
+  session->send({{"type", "pong"}});
+  const auto after_send = Clock::now();
+  EXPECT_FALSE(session->stalled(before_send + limit - 1ms));
+  EXPECT_TRUE(session->stalled(after_send + limit + 1ms));
+  // It reads again: the waiting data goes, and with nothing waiting it is quiet once more.
+  reading = true;
+  session->send({{"type", "pong"}});
+  EXPECT_FALSE(session->stalled(Clock::now() + std::chrono::hours(1)));
+  EXPECT_TRUE(session->open());
 }
 
 }  // namespace
