@@ -18,9 +18,9 @@ if(DRM1_SERVER_TESTS)
   gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
 endif()
 
-# The client, the renderer, the Docker integration tests and the deploy/ checks bring their own
-# suites.
-foreach(suite client render docker deploy)
+# The client, the renderer, the Docker integration tests, the deploy/ checks and the browser
+# application bring their own suites.
+foreach(suite client render docker deploy web)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()
