@@ -52,6 +52,10 @@ test('mission control shows the tutorial landing', { timeout: 240 * SECOND }, as
   assert.equal((await admin.request({ type: 'hello', protocol: 1, name: 'test-admin', token: ADMIN_TOKEN })).type, 'welcome');
   assert.equal((await admin.request({ type: 'warp', factor: EARLY_WARP })).type, 'ok');
   assert.equal((await admin.request({ type: 'subscribe', vessels: [LANDER], rate: 10, fields: ['alt_m', 'status'] })).type, 'ok');
+  // Listened for from the start: the landing's last seconds go by while the pages are busy.
+  const landing = admin.waitFor((m) => m.type === 'event' && m.vessel === LANDER && (m.event === 'touchdown' || m.event === 'crash'),
+    200 * SECOND, 'the touchdown');
+  landing.catch(() => {});
 
   const browser = await chromium.launch({
     executablePath: CHROMIUM,
@@ -124,8 +128,7 @@ test('mission control shows the tutorial landing', { timeout: 240 * SECOND }, as
   await pilot.waitForFunction(() => Number(document.querySelector('.drm1-vessel[data-vessel="cargo_lander1"]')?.dataset.lat) > -90 &&
     globalThis.drm1.mission.record('cargo_lander1')?.extras?.chutes_deployed === true, null, { timeout: 90 * SECOND });
   await pilot.screenshot({ path: join(SHOTS, 'mission-control-map-descent.png') });
-  const touchdown = await admin.waitFor((m) => m.type === 'event' && m.vessel === LANDER && (m.event === 'touchdown' || m.event === 'crash'),
-    120 * SECOND, 'the touchdown');
+  const touchdown = await landing;
   assert.equal(touchdown.event, 'touchdown');
 
   // The plot's subscription saw the fall through the entry, in real time.
