@@ -196,6 +196,21 @@ double EdlAutopilot::max_coast_step_s(double now_s) const {
   return std::min({limit, to_burn / 2.0, to_turn / 2.0});
 }
 
+double EdlAutopilot::controls_held_s() const {
+  // The coast's one decision is the entry interface; the deorbit program is off by then.
+  if (!engaged_ || phase_ != Phase::Coast || deorbit_.active()) return 0.0;
+  const RigidState& s = lander_.state();
+  const double r = s.r_N.norm();
+  const double above = r - mars::kReferenceRadiusM - edl::kEntryInterfaceAltM;
+  if (above <= 0.0) return 0.0;
+  // The fall within t is under descent * t + g t^2 (World::can_coast's bound); spending half
+  // the height left each time, the chunks close in on the crossing, which is single-stepped.
+  const double descent = std::max(0.0, -s.r_N.dot(s.v_N) / r);
+  const double g = mars::kGM / (r * r);
+  const double half = 0.5 * above;
+  return 2.0 * half / (descent + std::sqrt(descent * descent + 4.0 * g * half));
+}
+
 void EdlAutopilot::on_contact() {
   descent_->notify_touchdown();
   phase_ = Phase::Landed;

@@ -56,6 +56,9 @@ class EdlAutopilot {
   void on_contact();
   /// Until its next decision from `now_s`: a re-plan, the turn to retrograde, the burn.
   double max_coast_step_s(double now_s) const;
+  /// How long the sequencer certainly decides nothing (Vessel::controls_held_s): in the coast
+  /// to the entry interface, until the lander could first reach it.
+  double controls_held_s() const;
 
   bool engaged() const { return engaged_; }
   Phase phase() const { return phase_; }
