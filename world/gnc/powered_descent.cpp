@@ -57,33 +57,47 @@ struct Plan {
 constexpr int kPlanSamples = 8;
 
 // The horizontal half of a plan, which no vertical shape changes: its start and, at each
-// sample, the square and the size of its acceleration.
-struct HorizontalPlan {
-  Vec3 a0 = Vec3::Zero();
-  std::array<double, kPlanSamples + 1> accel2{};
-  std::array<double, kPlanSamples + 1> accel{};
-};
-
-HorizontalPlan plan_horizontal(const Vec3& dr, const Vec3& v, const Vec3& v_f, double t_go) {
-  const double t = t_go;
-  const double t2 = t * t;
-  // a(tau) = a0 + b tau + c tau^2.
-  const Vec3 rem = dr - v * t;  // displacement beyond coasting
-  const Vec3 dv = v_f - v;
-  HorizontalPlan hp;
-  hp.a0 = 12.0 * rem / t2 - 6.0 * dv / t;
-  const Vec3 b = 6.0 * (5.0 * t * dv - 8.0 * rem) / (t2 * t);
-  const Vec3 c = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
-  for (int k = 0; k <= kPlanSamples; ++k) {
-    const double f = static_cast<double>(k) / kPlanSamples;
-    const double tau = f * t;
-    const double ah_x = hp.a0.x() + b.x() * tau + c.x() * tau * tau;
-    const double ah_y = hp.a0.y() + b.y() * tau + c.y() * tau * tau;
-    hp.accel2[k] = ah_x * ah_x + ah_y * ah_y;
-    hp.accel[k] = std::sqrt(hp.accel2[k]);
+// sample, the square and the size of its acceleration. The samples are worked out as a plan's
+// checks reach them: a search's plans mostly break a limit at the first samples.
+class HorizontalPlan {
+ public:
+  HorizontalPlan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double t_go) : t_(t_go) {
+    const double t = t_go;
+    const double t2 = t * t;
+    // a(tau) = a0 + b tau + c tau^2.
+    const Vec3 rem = dr - v * t;  // displacement beyond coasting
+    const Vec3 dv = v_f - v;
+    a0 = 12.0 * rem / t2 - 6.0 * dv / t;
+    b_ = 6.0 * (5.0 * t * dv - 8.0 * rem) / (t2 * t);
+    c_ = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
   }
-  return hp;
-}
+  Vec3 a0 = Vec3::Zero();
+  double accel2(int k) {
+    fill(k);
+    return accel2_[k];
+  }
+  double accel(int k) {
+    fill(k);
+    return accel_[k];
+  }
+
+ private:
+  void fill(int k) {
+    for (; filled_ <= k; ++filled_) {
+      const double f = static_cast<double>(filled_) / kPlanSamples;
+      const double tau = f * t_;
+      const double ah_x = a0.x() + b_.x() * tau + c_.x() * tau * tau;
+      const double ah_y = a0.y() + b_.y() * tau + c_.y() * tau * tau;
+      accel2_[filled_] = ah_x * ah_x + ah_y * ah_y;
+      accel_[filled_] = std::sqrt(accel2_[filled_]);
+    }
+  }
+  double t_;
+  Vec3 b_ = Vec3::Zero(), c_ = Vec3::Zero();
+  int filled_ = 0;
+  std::array<double, kPlanSamples + 1> accel2_{};
+  std::array<double, kPlanSamples + 1> accel_{};
+};
 
 // What a search needs of a plan: only whether it keeps every limit (it can stop at the first
 // limit broken), or also how far it breaks them (to pick the least-bad plan when none keeps them).
@@ -100,8 +114,8 @@ enum class Judge { Feasibility, Violation };
 // thrust, leaving the most thrust at the start for the horizontal. Which one lights lowest
 // depends on how much turning back the horizontal has to do (a lander released long and
 // drifting away needs a partial flattening), so guidance tries several.
-Plan evaluate_plan(const HorizontalPlan& hp, const Vec3& dr, const Vec3& v, const Vec3& v_f,
-                   double g, double t_go, const PlanLimits& lim, double shape, Judge judge) {
+Plan evaluate_plan(HorizontalPlan& hp, const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
+                   double t_go, const PlanLimits& lim, double shape, Judge judge) {
   const double t = t_go;
   const double t2 = t * t;
   // Vertical: linear from az0 to azf, plus shape * mu q(s).
@@ -116,25 +130,47 @@ Plan evaluate_plan(const HorizontalPlan& hp, const Vec3& dr, const Vec3& v, cons
   p.a0_H = Vec3(hp.a0.x(), hp.a0.y(), p.n0 + g);
   p.shape = shape;
   const double end_viol = std::max(0.0, azf + mu + g - lim.accel_z_end_max);
-  if (judge == Judge::Feasibility && end_viol > 0.0) {
+  const double z0 = -dr.z();  // height above the aim point
+  // The vertical acceleration and the height above the aim point at sample k.
+  const auto vertical_at = [&](int k, double& az, double& z) {
+    const double f = static_cast<double>(k) / kPlanSamples;
+    const double tau = f * t;
+    az = p.n0 + p.n1 * tau + p.n2 * tau * tau + g;
+    z = z0 + tau * (v.z() + tau * (p.n0 / 2.0 + tau * (p.n1 / 6.0 + tau * p.n2 / 12.0)));
+  };
+  const auto a_lim_at = [&](int k) {
+    const double f = static_cast<double>(k) / kPlanSamples;
+    return lim.accel_start + f * (lim.accel_end - lim.accel_start);
+  };
+  if (judge == Judge::Feasibility) {
+    // Every term of the violation below is zero or positive, so the plan is feasible exactly
+    // when none is positive: they are tried cheapest first, the vertical ones (which need no
+    // horizontal sample and break most plans of a search: the path through the aim point, the
+    // end's deceleration) before the thrust and the tilt.
     p.violation = end_viol;
+    if (p.violation > 0.0) return p;
+    std::array<double, kPlanSamples + 1> az{}, z{};
+    for (int k = 0; k <= kPlanSamples; ++k) {
+      vertical_at(k, az[k], z[k]);
+      p.violation = std::max(0.0, lim.accel_min - az[k]) + 0.05 * std::max(0.0, -0.5 - z[k]);
+      if (p.violation > 0.0) return p;
+    }
+    for (int k = 0; k <= kPlanSamples; ++k) {
+      p.violation = std::max(0.0, std::sqrt(hp.accel2(k) + az[k] * az[k]) - a_lim_at(k)) +
+                    std::max(0.0, hp.accel(k) - tan_tilt_at(lim, z[k]) * std::max(az[k], 0.0));
+      if (p.violation > 0.0) return p;
+    }
     return p;
   }
   double viol = 0.0;
-  const double z0 = -dr.z();  // height above the aim point
   for (int k = 0; k <= kPlanSamples; ++k) {
-    const double f = static_cast<double>(k) / kPlanSamples;
-    const double tau = f * t;
-    const double az = p.n0 + p.n1 * tau + p.n2 * tau * tau + g;
-    const double z =
-        z0 + tau * (v.z() + tau * (p.n0 / 2.0 + tau * (p.n1 / 6.0 + tau * p.n2 / 12.0)));
-    const double a_lim = lim.accel_start + f * (lim.accel_end - lim.accel_start);
-    viol += std::max(0.0, std::sqrt(hp.accel2[k] + az * az) - a_lim);
+    double az = 0.0, z = 0.0;
+    vertical_at(k, az, z);
+    viol += std::max(0.0, std::sqrt(hp.accel2(k) + az * az) - a_lim_at(k));
     viol += std::max(0.0, lim.accel_min - az);
-    viol += std::max(0.0, hp.accel[k] - tan_tilt_at(lim, z) * std::max(az, 0.0));
+    viol += std::max(0.0, hp.accel(k) - tan_tilt_at(lim, z) * std::max(az, 0.0));
     // The path must come down onto the aim point from above, never through it.
     viol += 0.05 * std::max(0.0, -0.5 - z);
-    if (judge == Judge::Feasibility && viol > 0.0) break;
   }
   viol += end_viol;
   p.violation = viol;
@@ -143,8 +179,8 @@ Plan evaluate_plan(const HorizontalPlan& hp, const Vec3& dr, const Vec3& v, cons
 
 Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
                    const PlanLimits& lim, double shape) {
-  return evaluate_plan(plan_horizontal(dr, v, v_f, t_go), dr, v, v_f, g, t_go, lim, shape,
-                       Judge::Violation);
+  HorizontalPlan hp(dr, v, v_f, t_go);
+  return evaluate_plan(hp, dr, v, v_f, g, t_go, lim, shape, Judge::Violation);
 }
 
 // Vertical shapes tried, flattest first: it lights lowest in most cases.
@@ -155,7 +191,7 @@ Plan evaluate_shapes(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, d
                      const PlanLimits& lim, Judge judge) {
   Plan best;
   best.violation = 1e300;
-  const HorizontalPlan hp = plan_horizontal(dr, v, v_f, t_go);
+  HorizontalPlan hp(dr, v, v_f, t_go);
   for (const double shape : kVerticalShapes) {
     const Plan p = evaluate_plan(hp, dr, v, v_f, g, t_go, lim, shape, judge);
     if (p.violation <= 0.0) return p;
