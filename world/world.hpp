@@ -167,6 +167,9 @@ class World final : public WorldServices {
   void step();
 
   const WorldOptions& options() const { return options_; }
+  /// A saved mission's clock: `steps` steps since the epoch (a world being loaded, before it
+  /// steps), so that the mission time and every time held against it read as they did.
+  void resume_clock(std::int64_t steps) { step_count_ = steps; }
   std::int64_t step_count() const { return step_count_; }
   std::span<const std::unique_ptr<Vessel>> vessels() const { return vessels_; }
   const std::vector<WorldEvent>& events() const { return events_; }

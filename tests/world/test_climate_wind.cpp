@@ -327,10 +327,11 @@ TEST(ClimateWind, ScenarioWindLineLoadsAndSavesBack) {
     auto again = scenario::load_world(saved, "saved.scn");
     const auto* d = dynamic_cast<const ClimateWind*>(&again->wind());
     ASSERT_NE(d, nullptr);
-    // The same instant: 100 s into the first world, 0 s into the reloaded one.
+    // The same instant: the saved mission clock (MissionClock) goes on at 100 s.
+    EXPECT_EQ(again->mission_time_s(), w->mission_time_s());
     const Vec3 before = c->wind_H(500.0, 1.5, 0.05, 100.0);
-    const Vec3 after = d->wind_H(500.0, 1.5, 0.05, 0.0);
-    EXPECT_LT((before - after).norm(), 1e-3);
+    const Vec3 after = d->wind_H(500.0, 1.5, 0.05, again->mission_time_s());
+    EXPECT_EQ(before, after);
   }
   // Without a seed: the world's, saved explicitly; a new document gets the line added.
   {

@@ -407,8 +407,8 @@ TEST(SoundingRocket, ASaveMidFlightAndOneMidCountdownFlyOnTheSame) {
     }
     EXPECT_LT(wind_diff, 1e-4);  // the reloaded wind's clock, from the saved date
   }
-  // Mid-countdown: 7.3 s left when saved; the loaded world launches 7.3 s after its start, and
-  // the rocket flies as the one that never stopped.
+  // Mid-countdown: 7.3 s left when saved; the loaded world, whose mission clock goes on from
+  // the save, launches 7.3 s later, and the rocket flies as the one that never stopped.
   {
     auto w = fixtures::shipped_scenario("telerover-base.scn");
     ASSERT_TRUE(key(*w, "4").accepted);
@@ -424,7 +424,7 @@ TEST(SoundingRocket, ASaveMidFlightAndOneMidCountdownFlyOnTheSame) {
     ASSERT_EQ(t_a.size(), 1u);
     ASSERT_EQ(t_b.size(), 1u);
     EXPECT_NEAR(t_a[0], 20.0, 1e-9);
-    EXPECT_NEAR(t_b[0], 7.3, 1e-9);
+    EXPECT_NEAR(t_b[0], 20.0, 1e-9);
     EXPECT_LT(std::abs(rocket(*w)->telemetry().geo.alt_m - rocket(*again)->telemetry().geo.alt_m),
               1.0);
     EXPECT_EQ(rocket(*w)->air_samples().size(), rocket(*again)->air_samples().size());

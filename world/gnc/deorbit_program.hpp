@@ -9,6 +9,10 @@
 
 namespace drm1 {
 
+namespace scenario {
+class StateIo;
+}
+
 /// The retro engines as the deorbit program models them (the aeroshell's four 15 kN retros).
 struct DeorbitEngine {
   double thrust_n = 60000.0;
@@ -110,6 +114,9 @@ class DeorbitProgram {
   /// Coasts from `nav` to t_burn_s, burns retrograde until the periapsis is down, coasts to the
   /// entry interface and predicts the glide to the release.
   BurnPlan plan_burn(const NavState& nav, const mars::MarsFrames& frames, double t_burn_s) const;
+
+  /// Writes or reads what the program holds (saves: world/gnc/flight_software_state.cpp).
+  void exchange_state(scenario::StateIo& io);
 
  private:
   void manual_estimate(const NavState& nav, const mars::MarsFrames& frames);

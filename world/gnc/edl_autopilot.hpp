@@ -6,7 +6,10 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "world/gnc/deorbit_program.hpp"
 #include "world/gnc/entry_guidance.hpp"
@@ -77,6 +80,13 @@ class EdlAutopilot {
   bool deorbit_program_active() const { return deorbit_.active(); }
   double burn_time_s() const { return deorbit_.burn_time_s(); }
 
+  /// The flight software's scenario lines (AUTOPILOT, DEORBIT_PROGRAM, ENTRY_GUIDANCE,
+  /// POWERED_DESCENT): everything it holds, so that a loaded lander flies on as if never saved.
+  void save_state(std::vector<std::pair<std::string, std::string>>& lines) const;
+  /// Reads one of them back; false for another key, `error` set for a bad value.
+  bool load_state_line(std::string_view key, std::string_view value,
+                       std::optional<std::string>& error);
+
  private:
   NavState navigate(StepContext& ctx) const;
   void sequence(StepContext& ctx);
@@ -88,6 +98,8 @@ class EdlAutopilot {
   Vec3 relative_to(const GroundTarget& t) const;
   /// Under the canopies: let the lander go now (the release trigger)?
   bool release_now(double agl) const;
+  /// The sequencer's own fields, the AUTOPILOT record.
+  void exchange_own_state(scenario::StateIo& io);
 
   Drm1Lander& lander_;
   bool engaged_ = false;

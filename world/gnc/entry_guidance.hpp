@@ -12,6 +12,10 @@
 
 namespace drm1 {
 
+namespace scenario {
+class StateIo;
+}
+
 struct EntryGuidanceConfig {
   /// Trim angle of attack the predictor-corrector flies (the manual's nominal 40 deg).
   double alpha_rad = 40.0 * kDegToRad;
@@ -129,6 +133,8 @@ class EntryGuidance {
   const EntryGuidanceConfig& config() const { return cfg_; }
   EntryGuidanceConfig& config() { return cfg_; }
   const EntryCommand& last_command() const { return cmd_; }
+  /// Writes or reads the filter, corrector and triggers (saves: flight_software_state.cpp).
+  void exchange_state(scenario::StateIo& io);
 
  private:
   struct Lever {

@@ -7,6 +7,10 @@
 
 namespace drm1 {
 
+namespace scenario {
+class StateIo;
+}
+
 /// What the descent software reads each cycle. H is the target's local frame: north, east, up,
 /// origin on the ground at the target.
 struct PoweredDescentInput {
@@ -96,6 +100,8 @@ class PoweredDescentGuidance {
   double thrust_scale() const { return thrust_scale_; }
   /// The polynomial guidance's time to go to the aim point (0 before it first plans).
   double time_to_go_s() const { return t_go_s_; }
+  /// Writes or reads the descent's stage, plan and filters (saves: flight_software_state.cpp).
+  void exchange_state(scenario::StateIo& io);
 
  private:
   struct Accel {

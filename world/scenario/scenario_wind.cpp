@@ -39,6 +39,17 @@ std::unique_ptr<mars::WindModel> wind_from_line(const Line& line, double epoch_m
   };
   const std::vector<std::string_view> w = words(line.value);
   if (w.empty()) fail("no model named");
+  if (key_equals(w[0], "scaled")) {
+    // scaled FACTOR <model>: another model's wind times a factor (the Monte Carlo's).
+    double factor = 0.0;
+    if (w.size() < 3 || !read_whole(w[1], factor) || !(factor >= 0.0 && factor <= kMaxGustScale))
+      fail("'scaled' takes a factor in [0, 10] and a model");
+    Line inner = line;
+    inner.value =
+        std::string(line.value.substr(static_cast<std::size_t>(w[2].data() - line.value.data())));
+    return std::make_unique<mars::ScaledWind>(
+        wind_from_line(inner, epoch_mjd, world_seed, file_name), factor);
+  }
   if (key_equals(w[0], "calm")) {
     if (w.size() > 1) fail("'calm' takes nothing after it");
     return std::make_unique<mars::CalmWind>();
@@ -60,6 +71,11 @@ std::optional<std::string> wind_line_value(const mars::WindModel& wind) {
     std::string v = "climate " + std::to_string(c->seed());
     if (c->gust_scale() != 1.0) v += " " + shortest(c->gust_scale());
     return v;
+  }
+  if (const auto* s = dynamic_cast<const mars::ScaledWind*>(&wind)) {
+    const auto inner = wind_line_value(s->inner());
+    if (!inner) return std::nullopt;
+    return "scaled " + shortest(s->factor()) + " " + *inner;
   }
   return std::nullopt;
 }

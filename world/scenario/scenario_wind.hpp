@@ -3,6 +3,8 @@
 //   Wind climate [SEED [GUST_SCALE]]   mars::ClimateWind; SEED (integer >= 0) draws the weather,
 //                                      the world's seed when left out; GUST_SCALE (0..10,
 //                                      default 1) multiplies plumes and turbulence
+//   Wind scaled FACTOR <model>          another model's wind times FACTOR (0..10): the Monte
+//                                      Carlo's dispersed climate wind
 #pragma once
 
 #include <cstdint>

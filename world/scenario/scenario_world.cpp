@@ -11,6 +11,7 @@
 
 #include "world/mars/sites.hpp"
 #include "world/physics/orbit.hpp"
+#include "world/scenario/scenario_exact.hpp"
 #include "world/scenario/scenario_wind.hpp"
 #include "world/vessels/registry.hpp"
 
@@ -62,6 +63,7 @@ std::string fmt3(const Vec3& v, int precision = 12) {
 struct LoadedShip {
   Vessel* vessel;
   const ShipBlock* block;
+  ExactLines exact;  // its telemetry goes back once the world's has been worked out
 };
 
 constexpr std::array<std::pair<int, NavMode>, 8> kOrbiterNavIds = {{
@@ -181,7 +183,7 @@ void apply_joint(World& world, const PendingJoint& j, std::string_view file) {
 
 // Reads one ship block into a new vessel placed in `world`.
 Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
-                  std::vector<PendingJoint>& joints) {
+                  std::vector<PendingJoint>& joints, ExactLines& exact) {
   if (ship.class_name.empty())
     throw ScenarioError(std::string(file), ship.line_no,
                         "vessel '" + ship.name + "' has no class: expected 'name:class'");
@@ -263,6 +265,8 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
       if (!known) fail(file, line, "NAVMODE: expected Orbiter's mode ids 1-6 (or 8, 9 for radial)");
     } else if (key_equals(k, "CRASHED")) {
       crashed = single(line, file) != 0.0;
+    } else if (read_exact_line(line, exact, file)) {
+      // applied below, over what Orbiter's lines gave
     } else if (key_equals(k, "CREW") || key_equals(k, "AIRLOCK") || key_equals(k, "OXYGEN") ||
                key_equals(k, "WATER") || key_equals(k, "FOOD")) {
       load_cabin_line(v, line, file);
@@ -276,6 +280,7 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
   v.finish_load();
   for (auto [id, lvl] : prplevel) v.set_propellant_level(id, lvl);
   for (auto [id, lvl] : thlevel) v.thrusters()[static_cast<std::size_t>(id)].level = lvl;
+  apply_exact_contents(v, exact, file);
 
   if (!status)
     throw ScenarioError(
@@ -302,8 +307,9 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
     if (!pos)
       throw ScenarioError(std::string(file), status->line_no,
                           "vessel '" + ship.name + "' is Landed: expected POS <lon> <lat>");
-    world.land_vessel(added, pos->first * kDegToRad, pos->second * kDegToRad,
-                      heading_deg * kDegToRad);
+    const SurfaceFix fix = exact_fix(
+        exact, {pos->first * kDegToRad, pos->second * kDegToRad, heading_deg * kDegToRad}, file);
+    world.land_vessel(added, fix.lon_rad, fix.lat_rad, fix.heading_rad);
   } else {
     RigidState s;
     if (rpos && rvel) {
@@ -325,7 +331,7 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
       const KeplerState k = kepler_propagate(r_E, v_E, (world.mjd() - epoch) * 86400.0);
       s.r_N = frames.R_EN().transpose() * k.r;
       s.v_N = frames.R_EN().transpose() * k.v;
-    } else {
+    } else if (!exact.state) {
       throw ScenarioError(
           std::string(file), status->line_no,
           "vessel '" + ship.name + "' is Orbiting: expected RPOS and RVEL, or ELEMENTS");
@@ -339,6 +345,7 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
       s.q_NB = Quat(frames.R_EN().transpose() * R_EB).normalized();
     }
     if (vrot) s.w_B = -body_from_orbiter(*vrot * kDegToRad);
+    s = exact_state(exact, s, rpos && rvel, arot && vrot, file);
     added.set_state(s);
   }
   if (crashed) added.set_crashed();
@@ -357,12 +364,17 @@ int line_of(const ShipBlock& ship, std::string_view key) {
 
 std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file_name,
                                    const WorldOptions& options) {
-  auto world = std::make_unique<World>(doc.mjd, options);
+  const WorldClock clock = clock_from_doc(doc, options, file_name);
+  auto world = std::make_unique<World>(clock.epoch_mjd, options_from_doc(doc, options, file_name));
+  world->resume_clock(clock.steps);
   apply_wind_line(*world, doc, file_name);
   std::vector<LoadedShip> loaded;
   std::vector<PendingJoint> joints;
-  for (const ShipBlock& ship : doc.ships)
-    loaded.push_back({&load_ship(*world, ship, file_name, joints), &ship});
+  for (const ShipBlock& ship : doc.ships) {
+    ExactLines exact;
+    Vessel& v = load_ship(*world, ship, file_name, joints, exact);
+    loaded.push_back({&v, &ship, std::move(exact)});
+  }
   // Attachments first: a docked vessel may carry children.
   for (const PendingJoint& j : joints)
     if (!j.dock) apply_joint(*world, j, file_name);
@@ -373,6 +385,7 @@ std::unique_ptr<World> build_world(const ScenarioDoc& doc, std::string_view file
     if (auto err = l.vessel->resolve_references(*world))
       throw ScenarioError(std::string(file_name), line_of(*l.block, err->key), err->message);
   world->update_telemetry();
+  for (const LoadedShip& l : loaded) apply_exact_telemetry(*l.vessel, l.exact);
   return world;
 }
 
@@ -388,7 +401,8 @@ Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name
   std::vector<PendingJoint> joints;
   std::vector<const Vessel*> before;
   for (const auto& v : world.vessels()) before.push_back(v.get());
-  Vessel& added = load_ship(world, ship, file_name, joints);
+  ExactLines exact;
+  Vessel& added = load_ship(world, ship, file_name, joints, exact);
   try {
     for (const PendingJoint& j : joints)
       if (!j.dock) apply_joint(world, j, file_name);
@@ -403,6 +417,7 @@ Vessel& add_ship(World& world, const ShipBlock& ship, std::string_view file_name
     throw;
   }
   world.update_telemetry();
+  apply_exact_telemetry(added, exact);
   return added;
 }
 
@@ -413,6 +428,7 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
     doc.ships.clear();
   }
   doc.mjd = world.mjd();
+  capture_clock_and_atmosphere(world, doc);
   capture_wind_line(world, doc);
   const mars::MarsFrames& frames = world.frames();
   for (const auto& vp : world.vessels()) {
@@ -453,7 +469,7 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
     for (std::size_t i = 0; i < v.thrusters().size(); ++i) {
       if (v.thrusters()[i].level <= 0.0) continue;
       if (!thl.empty()) thl += ' ';
-      thl += std::to_string(i) + ":" + fmt(v.thrusters()[i].level, 15);
+      thl += std::to_string(i) + ":" + fmt(v.thrusters()[i].level, 17);
     }
     if (!thl.empty()) add("THLEVEL", thl);
     for (auto [id, mode] : kOrbiterNavIds)
@@ -470,6 +486,9 @@ ScenarioDoc capture_world(const World& world, const ScenarioDoc* original) {
       if (c->food_capacity_kg > 0.0) add("FOOD", fmt(c->food_kg, 17));
       for (const CrewMember& m : c->members) add("CREW", format_crew_line(m));
     }
+    std::vector<std::pair<std::string, std::string>> exact_lines;
+    write_exact_lines(world, v, exact_lines);
+    for (auto& [k, val] : exact_lines) add(k, val);
     for (const auto& [k, val] : v.preserved_lines()) add(k, val);
     if (const auto a = world.attachment_of(v))
       add("ATTACHED", std::to_string(a->child_point) + ":" + std::to_string(a->parent_point) + "," +

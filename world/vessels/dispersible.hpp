@@ -13,6 +13,7 @@ struct VehicleDispersion {
   double mass_scale = 1.0;    // dry parts
   double thrust_scale = 1.0;  // every engine
   double isp_scale = 1.0;
+  friend bool operator==(const VehicleDispersion&, const VehicleDispersion&) = default;
 };
 
 class Dispersible {

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "world/gnc/edl_autopilot.hpp"
-
+#include "world/gnc/flight_software_state.hpp"
 #include "world/mars/constants.hpp"
 #include "world/physics/biconic_aero.hpp"
 #include "world/physics/gravity.hpp"
@@ -47,6 +47,22 @@ MassPart* find_part(std::vector<MassPart>& parts, std::string_view name) {
   return nullptr;
 }
 
+constexpr std::string_view kEdlStateKey = "EDL_STATE";
+constexpr std::string_view kDispersionKey = "DISPERSION";
+
+}  // namespace
+
+// Outside the unnamed namespace, so that the optional record (flight_software_state.hpp) finds it.
+void exchange(scenario::StateIo& io, TouchdownRecord& r);
+void exchange(scenario::StateIo& io, TouchdownRecord& r) {
+  io.values(r.miss_m, r.v_vertical_mps, r.v_horizontal_mps, r.crashed);
+}
+
+namespace {
+void exchange(scenario::StateIo& io, VehicleDispersion& d) {
+  io.values(d.lift_scale, d.drag_scale, d.chute_drag_scale, d.mass_scale, d.thrust_scale,
+            d.isp_scale);
+}
 }  // namespace
 
 void Drm1Lander::set_class_caps() {
@@ -193,7 +209,57 @@ bool Drm1Lander::load_state_line(std::string_view key, std::string_view value,
     loaded_profile_.push_back(s);
     return true;
   }
+  if (scenario::key_equals(key, kEdlStateKey)) {
+    if (auto e = scenario::read_record(kEdlStateKey, value,
+                                       [&](scenario::StateIo& io) { exchange_edl_state(io); }))
+      error = StateLineError{*e};
+    return true;
+  }
+  if (scenario::key_equals(key, kDispersionKey)) {
+    VehicleDispersion d;
+    auto e = scenario::read_record(kDispersionKey, value,
+                                   [&](scenario::StateIo& io) { exchange(io, d); });
+    if (!e && !(d.lift_scale > 0.0 && d.drag_scale > 0.0 && d.chute_drag_scale > 0.0 &&
+                d.mass_scale > 0.0 && d.thrust_scale > 0.0 && d.isp_scale > 0.0))
+      e = std::string(kDispersionKey) +
+          ": expected six positive scales (lift drag chute mass "
+          "thrust isp)";
+    if (e)
+      error = StateLineError{*e};
+    else
+      loaded_dispersion_ = d;
+    return true;
+  }
+  std::optional<std::string> autopilot_error;
+  if (autopilot_->load_state_line(key, value, autopilot_error)) {
+    if (autopilot_error) error = StateLineError{*autopilot_error};
+    return true;
+  }
   return false;
+}
+
+void Drm1Lander::exchange_edl_state(scenario::StateIo& io) {
+  bool backplate = backplate_attached();
+  io.values(com_offset_m_, flip_started_s_, flipped_, chute_deployed_s_, now_s_, legs_deployed_,
+            bank_command_, attitude_command_, lateral_rcs_, arrow_function_, hud_page_,
+            release_miss_m_, backplate);
+  drm1::exchange(io, release_geo_);
+  drm1::exchange(io, touchdown_);
+  // A target given by coordinates, exactly (TARGET's degrees are rounded); an edited TARGET wins.
+  bool by_coordinates = target_ && target_->name.empty();
+  double lon = by_coordinates ? target_->lon_rad : 0.0;
+  double lat = by_coordinates ? target_->lat_rad : 0.0;
+  io.values(by_coordinates, lon, lat);
+  if (io.reading() && by_coordinates && target_ && target_->name.empty() &&
+      std::abs(lon - target_->lon_rad) < 1e-9 && std::abs(lat - target_->lat_rad) < 1e-9) {
+    target_->lon_rad = lon;
+    target_->lat_rad = lat;
+  }
+  if (io.reading() && !backplate)
+    if (MassPart* part = find_part(parts(), "backplate")) part->present = false;
+  if (io.reading() &&
+      (arrow_function_ < ArrowFunction::Camera || arrow_function_ > ArrowFunction::TargetVessel))
+    arrow_function_ = ArrowFunction::Camera;
 }
 
 void Drm1Lander::finish_load() {
@@ -201,6 +267,10 @@ void Drm1Lander::finish_load() {
     if (auto p = WindProfile::from_samples(std::move(loaded_profile_), wind_profile_error_))
       set_wind_profile(&*p);
     loaded_profile_.clear();
+  }
+  if (loaded_dispersion_) {
+    apply_dispersion(*loaded_dispersion_);
+    loaded_dispersion_.reset();
   }
   auto& lander_tank = tanks()[kLanderTank];
   const double before = lander_tank.capacity_kg;
@@ -234,6 +304,15 @@ void Drm1Lander::save_state(std::vector<std::pair<std::string, std::string>>& li
       lines.emplace_back("TARGET", o.str());
     }
   }
+  auto& self = const_cast<Drm1Lander&>(*this);  // the writer only reads the fields
+  lines.emplace_back(kEdlStateKey, scenario::record_text([&](scenario::StateIo& io) {
+                       self.exchange_edl_state(io);
+                     }));
+  if (dispersion_ != VehicleDispersion{})
+    lines.emplace_back(kDispersionKey, scenario::record_text([&](scenario::StateIo& io) {
+                         exchange(io, self.dispersion_);
+                       }));
+  autopilot_->save_state(lines);
 }
 
 namespace {

@@ -16,6 +16,9 @@
 namespace drm1 {
 
 class EdlAutopilot;
+namespace scenario {
+class StateIo;
+}
 
 /// Fourth CARGO value of the cargo lander, third of the habitat: section 6.
 enum class AeroshellState { Released = 0, Attached = 1, WithConnector = 2 };
@@ -186,6 +189,9 @@ class Drm1Lander : public Vessel, public Dispersible {
   /// `rotate_state` also turns the attitude (in flight; a loaded vessel gets its own).
   void rebase_to_lander_axes(bool rotate_state);
   void control_attitude(StepContext& ctx);
+  /// The EDL_STATE record: the shell's flip and canopies, the attitude commands, the HUD's
+  /// selections and the landing figures.
+  void exchange_edl_state(scenario::StateIo& io);
   /// A lander loaded on the surface out of its shell stands on its legs.
   void legs_deployed_on_load() { legs_deployed_ = true; }
 
@@ -211,6 +217,7 @@ class Drm1Lander : public Vessel, public Dispersible {
   std::optional<mars::Geo> release_geo_;
   std::optional<TouchdownRecord> touchdown_;
   VehicleDispersion dispersion_;
+  std::optional<VehicleDispersion> loaded_dispersion_;  // a DISPERSION line, until finish_load
   /// The parts' budgets as built, by part name, kept when a dispersion changes the truth parts.
   std::vector<std::pair<std::string, double>> mass_table_kg_;
   mutable Kept<MassProperties> flight_computer_mass_;  // by mass_version()

@@ -4,6 +4,8 @@
 #include <algorithm>
 
 #include "world/mars/constants.hpp"
+#include "world/scenario/scenario_text.hpp"
+#include "world/scenario/state_record.hpp"
 #include "world/vessels/drm1_edl_figures.hpp"
 #include "world/vessels/drm1_mass_budget.hpp"
 
@@ -31,6 +33,28 @@ std::string_view JettisonedPart::class_name() const {
       return "DRM1_parachute";
   }
   return "DRM1_aeroshell";
+}
+
+namespace {
+constexpr std::string_view kPartStateKey = "PART_STATE";
+}
+
+bool JettisonedPart::load_state_line(std::string_view key, std::string_view value,
+                                     std::optional<StateLineError>& error) {
+  if (!scenario::key_equals(key, kPartStateKey)) return false;
+  if (auto e = scenario::read_record(kPartStateKey, value, [&](scenario::StateIo& io) {
+        io.values(chutes_deployed_s_, now_s_, owner_);
+      }))
+    error = StateLineError{*e};
+  return true;
+}
+
+void JettisonedPart::save_state(std::vector<std::pair<std::string, std::string>>& lines) const {
+  double deployed = chutes_deployed_s_, now = now_s_;
+  std::string owner = owner_;
+  lines.emplace_back(kPartStateKey, scenario::record_text([&](scenario::StateIo& io) {
+                       io.values(deployed, now, owner);
+                     }));
 }
 
 void JettisonedPart::set_class_caps() {

@@ -32,6 +32,10 @@ class JettisonedPart final : public Vessel {
     owner_ = std::move(owner);
   }
   void pre_step(StepContext& ctx) override;
+  /// PART_STATE: the canopies it carries (when they opened, for whom) and its clock.
+  bool load_state_line(std::string_view key, std::string_view value,
+                       std::optional<StateLineError>& error) override;
+  void save_state(std::vector<std::pair<std::string, std::string>>& lines) const override;
   /// The part's mesh, and the lander's canopies while they still fly on the aeroshell.
   std::vector<RenderPart> render_parts(const WorldServices& world) const override;
   void on_touchdown(bool crashed, const Telemetry& impact, StepContext& ctx) override;

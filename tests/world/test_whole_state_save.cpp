@@ -1,0 +1,284 @@
+// A save holds the whole mission: the tutorial landing saved and loaded at one tick in each phase
+// of its flight (the count-down to the burn, the coast, the entry, the parachutes, the powered
+// descent) flies on as the world that never stopped, to the same touchdown and, bit for bit, to
+// the same final save; a dispersed lander saved in its entry does the same; and a save of every
+// shipped scenario reads back to the same save.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tests/world/shipped_scenario.hpp"
+#include "world/gnc/edl_autopilot.hpp"
+#include "world/gnc/wind_profile.hpp"
+#include "world/mars/climate_wind.hpp"
+#include "world/mars/frames.hpp"
+#include "world/scenario/scenario_world.hpp"
+#include "world/vessels/drm1_lander.hpp"
+#include "world/world.hpp"
+
+namespace drm1 {
+namespace {
+
+using Phase = EdlAutopilot::Phase;
+constexpr const char* kTutorial = "deorbit-autopilot.scn";
+constexpr const char* kLander = "cargo_lander1";
+// The powered descent is saved above the height at which the lander joins a surface site (300 m):
+// what a save holds of a Bullet world in mid-contact is README's "Vessels and scenario files".
+constexpr double kSiteHeightM = 300.0;
+
+std::string save_text(const World& w, const scenario::ScenarioDoc& original) {
+  return scenario::write_scenario(scenario::capture_world(w, &original));
+}
+
+Drm1Lander& lander_of(World& w) {
+  return dynamic_cast<Drm1Lander&>(*w.find_vessel(kLander));
+}
+
+struct Flight {
+  std::unique_ptr<World> world;
+  scenario::ScenarioDoc doc;
+};
+
+Flight tutorial(const WorldOptions& options = {}) {
+  Flight f;
+  f.doc = scenario::parse_scenario(fixtures::shipped_scenario_text(kTutorial), kTutorial);
+  f.world = scenario::build_world(f.doc, kTutorial, options);
+  for (const char* k : {"q", "u"}) EXPECT_TRUE(f.world->press_key(kLander, {k}).accepted) << k;
+  return f;
+}
+
+bool down(const Vessel& v) {
+  return v.landed() || v.crashed();
+}
+
+// The runner's way: one-second slices from the start; a save is taken between two of them.
+void fly_to_touchdown(World& w) {
+  const Vessel& v = *w.find_vessel(kLander);
+  while (!down(v) && w.mission_time_s() < 20000.0) w.advance(1.0);
+}
+
+struct Touchdown {
+  bool landed = false;
+  double lon_rad = 0.0, lat_rad = 0.0;
+  double miss_m = 0.0;
+};
+
+Touchdown touchdown_of(World& w) {
+  Drm1Lander& l = lander_of(w);
+  Touchdown t;
+  t.landed = l.landed() && !l.crashed();
+  t.lon_rad = l.telemetry().geo.lon_rad;
+  t.lat_rad = l.telemetry().geo.lat_rad;
+  t.miss_m = l.touchdown_record() ? l.touchdown_record()->miss_m : 1e9;
+  return t;
+}
+
+double apart_m(const Touchdown& a, const Touchdown& b) {
+  return mars::surface_distance_m(a.lon_rad, a.lat_rad, b.lon_rad, b.lat_rad);
+}
+
+/// A save at one tick, named by the phase it was taken in.
+struct SavePoint {
+  std::string phase;
+  std::string text;
+  double t_s = 0.0;
+};
+
+// Loads a save and flies it to touchdown; the final save of that world.
+std::string fly_loaded(const SavePoint& p, const scenario::ScenarioDoc& original,
+                       Touchdown& touchdown) {
+  auto loaded = scenario::load_world(p.text, "saved-" + p.phase + ".scn");
+  EXPECT_EQ(loaded->mission_time_s(), p.t_s) << p.phase;
+  // Loading and saving again at once gives the same save: nothing was dropped or rounded.
+  EXPECT_EQ(save_text(*loaded, original), p.text) << p.phase;
+  fly_to_touchdown(*loaded);
+  touchdown = touchdown_of(*loaded);
+  return save_text(*loaded, original);
+}
+
+TEST(WholeStateSave, TheTutorialSavedInEachPhaseLandsAsIfNeverStopped) {
+  Flight f = tutorial();
+  World& w = *f.world;
+  Drm1Lander& l = lander_of(w);
+  // The first slice of each phase (a little into it, so that its filters and plans are running).
+  const std::map<Phase, std::pair<std::string, double>> wanted = {
+      {Phase::AwaitBurn, {"waiting for the burn", 300.0}},
+      {Phase::Coast, {"coast after the burn", 60.0}},
+      {Phase::GuidedEntry, {"guided entry", 20.0}},
+      {Phase::Parachutes, {"under the parachutes", 10.0}},
+      {Phase::PoweredDescent, {"powered descent", 2.0}},
+  };
+  std::map<Phase, double> entered;
+  std::vector<SavePoint> saves;
+  while (!down(l) && w.mission_time_s() < 20000.0) {
+    w.advance(1.0);
+    const Phase p = l.autopilot().phase();
+    if (!entered.contains(p)) entered[p] = w.mission_time_s();
+    const auto it = wanted.find(p);
+    if (it == wanted.end() || w.mission_time_s() < entered[p] + it->second.second) continue;
+    if (std::any_of(saves.begin(), saves.end(),
+                    [&](const SavePoint& s) { return s.phase == it->second.first; }))
+      continue;
+    if (p == Phase::PoweredDescent) {
+      ASSERT_GT(l.telemetry().agl_m, kSiteHeightM);
+    }
+    saves.push_back({it->second.first, save_text(w, f.doc), w.mission_time_s()});
+  }
+  ASSERT_EQ(saves.size(), wanted.size()) << "the tutorial did not fly every phase";
+  const Touchdown never_stopped = touchdown_of(w);
+  ASSERT_TRUE(never_stopped.landed);
+  const std::string final_save = save_text(w, f.doc);
+
+  for (const SavePoint& p : saves) {
+    SCOPED_TRACE(p.phase);
+    Touchdown t;
+    const std::string final_loaded = fly_loaded(p, f.doc, t);
+    EXPECT_TRUE(t.landed);
+    EXPECT_LT(apart_m(t, never_stopped), 1e-3);
+    EXPECT_LT(t.miss_m, 100.0) << "on target";
+    EXPECT_EQ(final_loaded, final_save) << "the whole state at the end, bit for bit";
+  }
+}
+
+TEST(WholeStateSave, ADispersedLanderSavedInItsEntryFliesOnIdentically) {
+  WorldOptions o;
+  o.seed = 4242;
+  o.atmosphere.density_scale = 1.12;
+  o.atmosphere.seed = 4242;
+  o.atmosphere.noise_sigma = 0.03;
+  Flight f = tutorial(o);
+  World& w = *f.world;
+  w.set_wind(std::make_unique<mars::ScaledWind>(
+      std::make_unique<mars::ClimateWind>(w.frames().epoch_mjd(), 77), 0.7));
+  Drm1Lander& l = lander_of(w);
+  VehicleDispersion d;
+  d.lift_scale = 0.93;
+  d.drag_scale = 1.06;
+  d.chute_drag_scale = 0.95;
+  d.mass_scale = 1.015;
+  d.thrust_scale = 0.98;
+  d.isp_scale = 1.005;
+  l.dispersible()->apply_dispersion(d);
+
+  std::optional<SavePoint> save;
+  double entry_began = -1.0;
+  bool sounded = false;
+  while (!down(l) && w.mission_time_s() < 20000.0) {
+    w.advance(1.0);
+    if (!sounded && l.autopilot().phase() == Phase::DeorbitBurn) {
+      // The ground's sounding at the target, as the Monte Carlo gives it: a held profile.
+      sounded = true;
+      const auto g = l.ground_target(w);
+      ASSERT_TRUE(g);
+      const auto p =
+          sounded_profile(w.wind(), g->lon_rad, g->lat_rad, g->elevation_m, w.mission_time_s());
+      ASSERT_TRUE(p);
+      ASSERT_TRUE(l.set_wind_profile(&*p).accepted);
+    }
+    if (l.autopilot().phase() == Phase::GuidedEntry && entry_began < 0.0)
+      entry_began = w.mission_time_s();
+    if (!save && entry_began >= 0.0 && w.mission_time_s() >= entry_began + 40.0)
+      save = SavePoint{"dispersed entry", save_text(w, f.doc), w.mission_time_s()};
+  }
+  ASSERT_TRUE(save);
+  const Touchdown never_stopped = touchdown_of(w);
+  ASSERT_TRUE(never_stopped.landed);
+  for (const char* line : {"DISPERSION ", "Atmosphere ", "Wind scaled 0.7 climate 77",
+                           "WIND_PROFILE ", "ENTRY_GUIDANCE "})
+    EXPECT_NE(save->text.find(line), std::string::npos) << line;
+  Touchdown t;
+  const std::string final_loaded = fly_loaded(*save, f.doc, t);
+  EXPECT_LT(apart_m(t, never_stopped), 1e-3);
+  EXPECT_EQ(final_loaded, save_text(w, f.doc));
+}
+
+// A save without what a load works out again for a vessel on the ground, and those figures:
+// ALT (from its body, stood on its contacts again at the time of the load, to the last bits), and
+// for a vessel held by a landed one (its rover, its MAV, its cargo) POS and HEADING too, from its
+// holder's body through the planet's rotation (a MAV standing nose up has its heading from two
+// nearly-zero components).
+struct GroundFigures {
+  double lon_deg = 0, lat_deg = 0, alt_m = 0;
+};
+std::string without_ground_figures(const std::string& text,
+                                   std::map<std::string, GroundFigures>& figures) {
+  scenario::ScenarioDoc doc = scenario::parse_scenario(text, "save");
+  for (auto& ship : doc.ships) {
+    const bool held = scenario::find_line(ship, "ATTACHED") != nullptr;
+    GroundFigures& f = figures[ship.name];
+    std::erase_if(ship.lines, [&](const scenario::Line& l) {
+      if (scenario::key_equals(l.key, "ALT")) {
+        EXPECT_EQ(std::sscanf(l.value.c_str(), "%lf", &f.alt_m), 1);
+        return true;
+      }
+      if (held && scenario::key_equals(l.key, "POS")) {
+        EXPECT_EQ(std::sscanf(l.value.c_str(), "%lf %lf", &f.lon_deg, &f.lat_deg), 2);
+      }
+      return held && (scenario::key_equals(l.key, "POS") || scenario::key_equals(l.key, "HEADING"));
+    });
+  }
+  return scenario::write_scenario(doc);
+}
+
+TEST(WholeStateSave, EveryShippedScenarioSavesAndReadsBackToTheSameSave) {
+  const std::filesystem::path dir = std::filesystem::path(DRM1_SOURCE_DIR) / "scenarios";
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".scn") continue;
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    ++files;
+    const auto doc = scenario::parse_scenario(fixtures::shipped_scenario_text(name), name);
+    auto world = scenario::build_world(doc, name);
+    world->advance(3.0);  // clocks, settling bodies and flight software under way
+    const std::string first = save_text(*world, doc);
+    auto again = scenario::load_world(first, "saved-" + name);
+    std::map<std::string, GroundFigures> a, b;
+    EXPECT_EQ(without_ground_figures(save_text(*again, doc), b), without_ground_figures(first, a));
+    ASSERT_EQ(a.size(), b.size());
+    for (const auto& [ship, f] : a) {
+      EXPECT_NEAR(f.lon_deg, b[ship].lon_deg, 1e-9) << ship;  // degrees: 0.1 mm
+      EXPECT_NEAR(f.lat_deg, b[ship].lat_deg, 1e-9) << ship;
+      EXPECT_NEAR(f.alt_m, b[ship].alt_m, 1e-6) << ship;
+    }
+  }
+  EXPECT_GE(files, 10);
+}
+
+TEST(WholeStateSave, AnEditedDateOrADamagedRecordIsRefusedWithTheReason) {
+  Flight f = tutorial();
+  f.world->advance(10.0);
+  std::string text = save_text(*f.world, f.doc);
+  // The Date moved by hand no longer agrees with the mission clock: refused, with what to do.
+  std::string edited = text;
+  const auto at = edited.find("Date MJD ");
+  ASSERT_NE(at, std::string::npos);
+  edited.replace(at, 9, "Date MJD 1");
+  try {
+    scenario::load_world(edited, "edited.scn");
+    ADD_FAILURE() << "an edited Date was taken";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("MissionClock disagrees with Date"), std::string::npos)
+        << e.what();
+  }
+  // A record cut short says which and how.
+  edited = text;
+  const auto ap = edited.find("AUTOPILOT ");
+  ASSERT_NE(ap, std::string::npos);
+  edited.replace(ap, edited.find('\n', ap) - ap, "AUTOPILOT 1 3 x");
+  try {
+    scenario::load_world(edited, "cut.scn");
+    ADD_FAILURE() << "a damaged AUTOPILOT record was taken";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("AUTOPILOT: "), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace drm1
