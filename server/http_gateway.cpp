@@ -584,6 +584,13 @@ HttpGateway::HttpGateway(asio::io_context& io, Server& server, const std::string
   port_ = impl_->acceptor.local_endpoint().port();
   asio::co_spawn(io, impl_->accept_loop(), asio::detached);
   log(LogLevel::Info, "http on ", host, ":", port_, " (/ws, /history, /render)");
+  const auto& root = server.options().web_root;
+  std::error_code ec;
+  if (!root.empty() && std::filesystem::is_regular_file(root / "index.html", ec))
+    log(LogLevel::Info, "http: the web application from ", root.string(), " at /");
+  else if (!root.empty())
+    log(LogLevel::Warn, "http: no index.html in ", root.string(),
+        ", so / is the index of the routes (make web builds the application)");
 }
 
 HttpGateway::~HttpGateway() {
