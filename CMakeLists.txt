@@ -22,6 +22,8 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 # Each mission's telemetry history (server/history.cpp).
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+# Users' token hashes (SHA-256) and TLS on the server's ports (server/users.cpp, server/tls.cpp).
+find_package(OpenSSL 3 REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(drm1_warnings INTERFACE)

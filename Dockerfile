@@ -51,7 +51,7 @@ LABEL org.drm1.stage=runtime
 # and zlib are in the base already.
 RUN apt-get update -qq && \
     DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends \
-      libboost-program-options1.74.0 libbullet3.24 libosmesa6 libpng16-16 libsqlite3-0 >/dev/null && \
+      libboost-program-options1.74.0 libbullet3.24 libosmesa6 libpng16-16 libsqlite3-0 libssl3 >/dev/null && \
     rm -rf /var/lib/apt/lists/* && \
     useradd --uid 10001 --user-group --home-dir /var/lib/drm1 --create-home \
       --shell /usr/sbin/nologin drm1

@@ -3,12 +3,14 @@
 
 DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libboost-dev libboost-program-options-dev \
   libeigen3-dev nlohmann-json3-dev libbullet-dev libosmesa6-dev libpng-dev libgtest-dev \
-  libgmock-dev libbenchmark-dev libsqlite3-dev python3 python3-yaml clang libclang-rt-14-dev
+  libgmock-dev libbenchmark-dev libsqlite3-dev python3 python3-yaml libssl-dev
 # The browser application's (web/, README "Mission control in the browser"): Chromium for its
 # tests, and Debian's node and npm unless an npm is there already (a node that brings its own npm
 # conflicts with Debian's). Not in DEBIAN_PACKAGES: the Docker image, which installs that list,
 # serves no web application.
 WEB_PACKAGES := chromium $(if $(shell command -v npm),,nodejs npm)
+# Only for `make test-fuzz` (clang's libFuzzer); the Docker image leaves them out.
+FUZZ_PACKAGES := clang libclang-rt-14-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 SCENARIO ?= scenarios/deorbit-autopilot.scn
 SERVE_ARGS ?= --state-dir build/state --warp-vote --http-port 8080
@@ -60,7 +62,8 @@ test-sanitize: deps
 # The libFuzzer targets (tests/fuzz: the protocol's line decoder and world-command validation,
 # the scenario parser, the bot parser), clang-built, FUZZ_SECONDS each from their seed corpora.
 FUZZ_SECONDS ?= 20
-test-fuzz: deps
+test-fuzz:
+	$(MAKE) deps EXTRA_PACKAGES="$(FUZZ_PACKAGES)"
 	tests/fuzz/run.sh $(FUZZ_SECONDS)
 
 bench: build

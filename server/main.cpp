@@ -18,6 +18,7 @@
 #include "server/montecarlo.hpp"
 #include "server/runner.hpp"
 #include "server/serve.hpp"
+#include "server/users.hpp"
 #include "server/wind_section.hpp"
 #include "world/scenario/scenario_text.hpp"
 
@@ -41,6 +42,8 @@ constexpr const char* kUsage =
     "  wind-section [--ls DEG]... [--top-km 60] [--date MJD] [--plot FILE.png]\n"
     "      [--report FILE.json]               the climate wind's zonal mean by latitude and\n"
     "                                         height, one panel a season (default Ls 90, 270)\n"
+    "  user-add --users-file FILE --name NAME [--role pilot|observer|admin]\n"
+    "                                         a user for serve --users-file; prints its token\n"
     "  help                                   this text\n";
 
 // Parses a subcommand's options; on a mistake says what and shows the usage.
@@ -253,7 +256,7 @@ int montecarlo_merge_command(const std::vector<std::string>& args) {
 int serve_command(const std::vector<std::string>& args) {
   drm1::server::ServeOptions o;
   auto& so = o.server;
-  std::string token_file, state_dir = "state", log_level = "info";
+  std::string token_file, users_file, state_dir = "state", log_level = "info";
   int port = so.port;
   int http_port = 0;
   std::string web_root = "web/build";
@@ -281,6 +284,9 @@ int serve_command(const std::vector<std::string>& args) {
       "tick-hz", po::value(&so.mission.tick_hz)->default_value(so.mission.tick_hz),
       "ticks per wall second")("admin-token-file", po::value(&token_file),
                                "file holding the admin token")(
+      "users-file", po::value(&users_file),
+      "users and their token hashes (drm1-server user-add): hello must give a user's token; "
+      "needed to listen on an address other machines reach")(
       "state-dir", po::value(&state_dir)->default_value(state_dir),
       "saves live here ('' for none)")("resume", po::bool_switch(&o.resume),
                                        "continue from the newest save in the state directory")(
@@ -344,7 +350,43 @@ int serve_command(const std::vector<std::string>& args) {
       return 2;
     }
   }
+  if (!users_file.empty()) {
+    try {
+      so.users = std::make_shared<const drm1::server::UserTable>(
+          drm1::server::UserTable::load(users_file));
+    } catch (const drm1::server::UsersFileError& e) {
+      std::cerr << "drm1-server serve: " << e.what() << "\n";
+      return 2;
+    }
+  } else if (!drm1::server::is_loopback_host(so.host)) {
+    std::cerr << "drm1-server serve: --host " << so.host
+              << " is reachable from other machines, and without --users-file anyone there "
+                 "could fly: give --users-file FILE (drm1-server user-add makes one), or "
+                 "listen on 127.0.0.1\n";
+    return 2;
+  }
   return drm1::server::serve(o);
+}
+
+int user_add_command(const std::vector<std::string>& args) {
+  po::options_description desc("drm1-server user-add");
+  std::string path, name, role = "pilot";
+  desc.add_options()("users-file", po::value(&path)->required(),
+                     "the users file (made if missing)")("name", po::value(&name)->required(),
+                                                         "the user's name, as it says hello")(
+      "role", po::value(&role)->default_value(role), "observer, pilot or admin");
+  po::variables_map vm;
+  if (!parse_options(args, desc, vm, "user-add")) return 2;
+  try {
+    const std::string token = drm1::server::add_user(path, name, role);
+    std::cout << token << "\n";
+    std::cerr << "user '" << name << "' (" << role << ") added to " << path
+              << "; its token, above, is shown only now\n";
+    return 0;
+  } catch (const drm1::server::UsersFileError& e) {
+    std::cerr << "drm1-server user-add: " << e.what() << "\n";
+    return 2;
+  }
 }
 
 int wind_section_command(const std::vector<std::string>& args) {
@@ -411,6 +453,7 @@ int main(int argc, char** argv) {
   if (cmd == "montecarlo") return montecarlo_command(args);
   if (cmd == "montecarlo-merge") return montecarlo_merge_command(args);
   if (cmd == "wind-section") return wind_section_command(args);
+  if (cmd == "user-add") return user_add_command(args);
   std::cerr << "drm1-server: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
 }

@@ -22,6 +22,7 @@
 #include "server/history.hpp"
 #include "server/mission.hpp"
 #include "server/session.hpp"
+#include "server/users.hpp"
 
 namespace drm1::server {
 
@@ -32,6 +33,8 @@ struct ServerOptions {
   std::string host = "127.0.0.1";
   unsigned short port = 7777;  // 0: any free port (tests)
   std::string admin_token;     // empty: nobody can be admin
+  /// Set: every `hello` must carry its user's token, and claims belong to users (--users-file).
+  std::shared_ptr<const UserTable> users;
   std::filesystem::path state_dir;
   int max_clients = 256;
   bool warp_vote = false;

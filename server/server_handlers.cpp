@@ -142,21 +142,36 @@ void Server::on_hello(Session& s, const json& m, const json& id) {
           .value_or(hubs_.empty() ? std::string() : hubs_.front()->mission->name());
   Mission* mission = find_mission(mission_name);
   if (!mission) throw ProtocolError(ErrorCode::UnknownMission, "no mission '" + mission_name + "'");
-  Role role = Role::Pilot;
+  std::optional<Role> asked;
   if (auto r = protocol::optional_string(m, "role", 16)) {
-    if (*r == "observer")
-      role = Role::Observer;
-    else if (*r == "pilot")
-      role = Role::Pilot;
-    else if (*r != "admin")
-      throw ProtocolError(ErrorCode::BadValue, "field 'role' must be observer or pilot");
+    asked = role_from_string(*r);
+    if (!asked) throw ProtocolError(ErrorCode::BadValue, "field 'role' must be observer or pilot");
   }
-  if (auto token = protocol::optional_string(m, "token", 1024)) {
-    if (options_.admin_token.empty() || !constant_time_equal(*token, options_.admin_token))
+  const auto given_token = protocol::optional_string(m, "token", 1024);
+  const bool operator_token = given_token && !options_.admin_token.empty() &&
+                              constant_time_equal(*given_token, options_.admin_token);
+  Role role = Role::Pilot;
+  if (options_.users) {
+    // A user is who its token says: it may ask for a lower role than its own, never a higher
+    // one. The server's admin token stays the operator's way in.
+    const User* user = given_token ? options_.users->verify(name, *given_token) : nullptr;
+    if (!user && !operator_token)
+      throw ProtocolError(ErrorCode::BadToken,
+                          given_token ? "no user '" + name + "' with that token on this server"
+                                      : "this server admits its users only: give 'token'");
+    const Role granted = user ? user->role : Role::Admin;
+    role = asked.value_or(granted);
+    if (role > granted)
+      throw ProtocolError(ErrorCode::Forbidden,
+                          "user '" + name + "' may be at most " + std::string(to_string(granted)));
+  } else if (given_token) {
+    if (!operator_token)
       throw ProtocolError(ErrorCode::BadToken, "that is not this server's admin token");
     role = Role::Admin;
-  } else if (m.contains("role") && m["role"] == "admin") {
+  } else if (asked == Role::Admin) {
     throw ProtocolError(ErrorCode::BadToken, "the admin role needs the admin token");
+  } else if (asked) {
+    role = *asked;
   }
   std::string session_token;
   if (auto resume = protocol::optional_string(m, "resume", 64)) {
@@ -166,9 +181,17 @@ void Server::on_hello(Session& s, const json& m, const json& id) {
                                                          "' in mission '" + mission_name + "'");
     session_token = *resume;
     held_.erase(it);
-  } else {
-    session_token = random_token();
+  } else if (options_.users) {
+    // Claims belong to the user: one who comes back takes up the claims it left held.
+    const auto held = std::find_if(held_.begin(), held_.end(), [&](const auto& h) {
+      return h.second.name == name && h.second.mission == mission_name;
+    });
+    if (held != held_.end()) {
+      session_token = held->first;
+      held_.erase(held);
+    }
   }
+  if (session_token.empty()) session_token = random_token();
   s.welcomed = true;
   s.name = name;
   s.role = role;
