@@ -59,7 +59,8 @@ test('mission control shows the tutorial landing', { timeout: 240 * SECOND }, as
 
   const browser = await chromium.launch({
     executablePath: CHROMIUM,
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking']
+    // --disable-dev-shm-usage: a container's small /dev/shm would crash the renderer.
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-dev-shm-usage']
   });
   t.after(() => browser.close());
   const pageErrors = [];
