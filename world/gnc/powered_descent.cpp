@@ -57,21 +57,16 @@ struct Plan {
 constexpr int kPlanSamples = 8;
 
 // The horizontal half of a plan, which no vertical shape changes: its start and, at each
-// sample, the square and the size of its acceleration. The samples are worked out as a plan's
-// checks reach them: a search's plans mostly break a limit at the first samples.
+// sample, the square and the size of its acceleration. All of it is worked out only as a plan's
+// checks reach it: a search's plans mostly break a vertical limit first.
 class HorizontalPlan {
  public:
-  HorizontalPlan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double t_go) : t_(t_go) {
-    const double t = t_go;
-    const double t2 = t * t;
-    // a(tau) = a0 + b tau + c tau^2.
-    const Vec3 rem = dr - v * t;  // displacement beyond coasting
-    const Vec3 dv = v_f - v;
-    a0 = 12.0 * rem / t2 - 6.0 * dv / t;
-    b_ = 6.0 * (5.0 * t * dv - 8.0 * rem) / (t2 * t);
-    c_ = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
+  HorizontalPlan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double t_go)
+      : dr_(dr), v_(v), v_f_(v_f), t_(t_go) {}
+  const Vec3& a0() {
+    start();
+    return a0_;
   }
-  Vec3 a0 = Vec3::Zero();
   double accel2(int k) {
     fill(k);
     return accel2_[k];
@@ -82,18 +77,35 @@ class HorizontalPlan {
   }
 
  private:
+  void start() {
+    if (started_) return;
+    started_ = true;
+    const double t = t_;
+    const double t2 = t * t;
+    // a(tau) = a0 + b tau + c tau^2.
+    const Vec3 rem = dr_ - v_ * t;  // displacement beyond coasting
+    const Vec3 dv = v_f_ - v_;
+    a0_ = 12.0 * rem / t2 - 6.0 * dv / t;
+    b_ = 6.0 * (5.0 * t * dv - 8.0 * rem) / (t2 * t);
+    c_ = 6.0 * (6.0 * rem - 4.0 * t * dv) / (t2 * t2);
+  }
   void fill(int k) {
+    start();
     for (; filled_ <= k; ++filled_) {
       const double f = static_cast<double>(filled_) / kPlanSamples;
       const double tau = f * t_;
-      const double ah_x = a0.x() + b_.x() * tau + c_.x() * tau * tau;
-      const double ah_y = a0.y() + b_.y() * tau + c_.y() * tau * tau;
+      const double ah_x = a0_.x() + b_.x() * tau + c_.x() * tau * tau;
+      const double ah_y = a0_.y() + b_.y() * tau + c_.y() * tau * tau;
       accel2_[filled_] = ah_x * ah_x + ah_y * ah_y;
       accel_[filled_] = std::sqrt(accel2_[filled_]);
     }
   }
+  const Vec3& dr_;
+  const Vec3& v_;
+  const Vec3& v_f_;
   double t_;
-  Vec3 b_ = Vec3::Zero(), c_ = Vec3::Zero();
+  bool started_ = false;
+  Vec3 a0_ = Vec3::Zero(), b_ = Vec3::Zero(), c_ = Vec3::Zero();
   int filled_ = 0;
   std::array<double, kPlanSamples + 1> accel2_{};
   std::array<double, kPlanSamples + 1> accel_{};
@@ -127,7 +139,6 @@ Plan evaluate_plan(HorizontalPlan& hp, const Vec3& dr, const Vec3& v, const Vec3
   p.n0 = az0 + mu;
   p.n1 = (azf - az0) / t - 6.0 * mu / t;
   p.n2 = 6.0 * mu / t2;
-  p.a0_H = Vec3(hp.a0.x(), hp.a0.y(), p.n0 + g);
   p.shape = shape;
   const double end_viol = std::max(0.0, azf + mu + g - lim.accel_z_end_max);
   const double z0 = -dr.z();  // height above the aim point
@@ -160,8 +171,10 @@ Plan evaluate_plan(HorizontalPlan& hp, const Vec3& dr, const Vec3& v, const Vec3
                     std::max(0.0, hp.accel(k) - tan_tilt_at(lim, z[k]) * std::max(az[k], 0.0));
       if (p.violation > 0.0) return p;
     }
+    p.a0_H = Vec3(hp.a0().x(), hp.a0().y(), p.n0 + g);  // a broken plan's is never read
     return p;
   }
+  p.a0_H = Vec3(hp.a0().x(), hp.a0().y(), p.n0 + g);
   double viol = 0.0;
   for (int k = 0; k <= kPlanSamples; ++k) {
     double az = 0.0, z = 0.0;
@@ -186,11 +199,29 @@ Plan evaluate_plan(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, dou
 // Vertical shapes tried, flattest first: it lights lowest in most cases.
 constexpr double kVerticalShapes[] = {1.0, 2.0 / 3.0, 1.0 / 3.0, 0.0};
 
+// Whether some shape's plan may keep the end's limit on the vertical deceleration. That end
+// acceleration, azf + mu + g with mu = -shape (az0 - azf) / 3, is monotonic in the shape in
+// floating point as in exact arithmetic, so the extreme shape that lowers it most decides for all.
+bool some_shape_keeps_the_end(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
+                              double t_go, const PlanLimits& lim) {
+  const double t = t_go;
+  const double t2 = t * t;
+  // As evaluate_plan works them out, to the bit.
+  const double az0 = 6.0 * dr.z() / t2 - 2.0 * (2.0 * v.z() + v_f.z()) / t;
+  const double azf = -6.0 * dr.z() / t2 + 2.0 * (v.z() + 2.0 * v_f.z()) / t;
+  const double shape = az0 - azf >= 0.0 ? kVerticalShapes[0] : kVerticalShapes[3];
+  const double mu = -shape * (az0 - azf) / 3.0;
+  return !(std::max(0.0, azf + mu + g - lim.accel_z_end_max) > 0.0);
+}
+
 // The first shape that keeps every limit, else the least-violating one (judged by violation).
 Plan evaluate_shapes(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
                      const PlanLimits& lim, Judge judge) {
   Plan best;
   best.violation = 1e300;
+  // Judged by feasibility alone, a broken plan is never read: any will do.
+  if (judge == Judge::Feasibility && !some_shape_keeps_the_end(dr, v, v_f, g, t_go, lim))
+    return best;
   HorizontalPlan hp(dr, v, v_f, t_go);
   for (const double shape : kVerticalShapes) {
     const Plan p = evaluate_plan(hp, dr, v, v_f, g, t_go, lim, shape, judge);
