@@ -16,6 +16,7 @@
 
 #include "server/log.hpp"
 #include "server/montecarlo.hpp"
+#include "server/replay.hpp"
 #include "server/runner.hpp"
 #include "server/serve.hpp"
 #include "server/users.hpp"
@@ -34,6 +35,8 @@ constexpr const char* kUsage =
     "      the mission server (the default command); `serve --help` lists every option\n"
     "  run --scenario FILE [--until SECONDS|landed] [--key VESSEL:KEY[@SIMTIME]]...\n"
     "      [--seed N] [--report FILE.json]   step a scenario headless, as fast as possible\n"
+    "  replay --scenario FILE --journal FILE [--until SECONDS] [--report FILE.json]\n"
+    "      [--save FILE.scn]                  fly a served mission again from its journal\n"
     "  montecarlo --scenario FILE --vessel NAME --runs N [--seed S] [--threads T]\n"
     "      --report FILE.json [--plot FILE.png] [--disperse LIST] [--first-run K]\n"
     "                                         N dispersed landings in parallel\n"
@@ -253,10 +256,63 @@ int montecarlo_merge_command(const std::vector<std::string>& args) {
   }
 }
 
+// Exit codes: 0 replayed, 1 a file cannot be read or the scenario is bad, 2 bad usage,
+// 4 the journal is refused (not a journal, corrupt before its end, another scenario's).
+int replay_command(const std::vector<std::string>& args) {
+  po::options_description desc("drm1-server replay");
+  drm1::server::ReplayOptions opts;
+  std::string report_path, save_path;
+  double until = -1;
+  desc.add_options()("scenario", po::value(&opts.scenario_path)->required(),
+                     "the scenario the mission began with (or the save its journal names)")(
+      "journal", po::value(&opts.journal_path)->required(), "the mission's journal.drm1j")(
+      "until", po::value(&until), "stop at this mission time, seconds")(
+      "report", po::value(&report_path), "write the JSON report here (else to stdout)")(
+      "save", po::value(&save_path), "write the world at the end here, as a scenario");
+  po::variables_map vm;
+  if (!parse_options(args, desc, vm, "replay")) return 2;
+  if (vm.count("until")) {
+    if (!(until >= 0 && until <= 1e9)) {
+      std::cerr << "drm1-server replay: --until expects seconds 0..1e9\n";
+      return 2;
+    }
+    opts.until_s = until;
+  }
+  try {
+    const auto result = drm1::server::replay_journal(opts);
+    if (result.torn_bytes > 0)
+      std::cerr << "drm1-server replay: " << opts.journal_path << ": dropped a torn last record ("
+                << result.torn_bytes << " bytes)\n";
+    if (result.summary.resumes > 0)
+      std::cerr << "drm1-server replay: the mission was resumed " << result.summary.resumes
+                << " time(s) from a save: the replay is exact as far as the saves are\n";
+    const std::string text = nlohmann::json(result.report).dump(2) + "\n";
+    if (!save_path.empty()) drm1::server::write_text_file_atomic(save_path, result.world_text);
+    if (report_path.empty()) {
+      std::cout << text;
+    } else {
+      drm1::server::write_text_file_atomic(report_path, text);
+      std::cout << "replayed " << result.summary.commands << " commands, ticks "
+                << result.summary.first_tick << " to " << result.summary.last_tick
+                << " (mission time " << result.report.mission_time_s << " s); report written to "
+                << report_path << "\n";
+    }
+    return 0;
+  } catch (const drm1::server::JournalError& e) {
+    std::cerr << "drm1-server replay: " << e.what() << "\n";
+    return 4;
+  } catch (const std::exception& e) {
+    std::cerr << "drm1-server replay: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 int serve_command(const std::vector<std::string>& args) {
   drm1::server::ServeOptions o;
   auto& so = o.server;
-  std::string token_file, users_file, state_dir = "state", log_level = "info";
+  std::string token_file, users_file, state_dir = "state", log_level = "info",
+                                      journal_sync = "everysec";
+  bool no_journal = false;
   int port = so.port;
   int http_port = 0;
   std::string web_root = "web/build";
@@ -289,7 +345,11 @@ int serve_command(const std::vector<std::string>& args) {
       "needed to listen on an address other machines reach")(
       "state-dir", po::value(&state_dir)->default_value(state_dir),
       "saves live here ('' for none)")("resume", po::bool_switch(&o.resume),
-                                       "continue from the newest save in the state directory")(
+                                       "continue from the newest save in the state directory "
+                                       "and the journal after it")(
+      "journal-sync", po::value(&journal_sync)->default_value(journal_sync),
+      "when journal records reach the disk: always (before their ok), everysec, no (the OS)")(
+      "no-journal", po::bool_switch(&no_journal), "keep saves but no command journal")(
       "autosave",
       po::value(&so.mission.autosave_period_s)->default_value(so.mission.autosave_period_s),
       "wall seconds between autosaves (0: only on shutdown)")(
@@ -318,6 +378,13 @@ int serve_command(const std::vector<std::string>& args) {
   drm1::server::set_log_level(level);
   if (http_port < 0 || http_port > 65535 || !(so.history.period_s >= 0.01) ||
       !(so.history.retention_s > 0) || so.history.max_rows < 1) {
+  const auto sync = drm1::server::parse_journal_sync(journal_sync);
+  if (!sync) {
+    std::cerr << "drm1-server serve: --journal-sync must be always, everysec or no\n";
+    return 2;
+  }
+  so.mission.journal_sync = *sync;
+  so.mission.journal = !no_journal;
     std::cerr << "drm1-server serve: --http-port 0..65535, --history-period-s >= 0.01, "
                  "--history-retention-s > 0, --history-max-rows >= 1\n";
     return 2;
@@ -456,4 +523,5 @@ int main(int argc, char** argv) {
   if (cmd == "user-add") return user_add_command(args);
   std::cerr << "drm1-server: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
+  if (cmd == "replay") return replay_command(args);
 }

@@ -27,6 +27,28 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+struct Owed {
+  std::int64_t steps = 0;
+  double owed_s = 0.0;
+  double dropped_s = 0.0;
+};
+
+// What a tick owes the physics after `wall_dt_s` at `warp`, capped as catch-up allows, and the
+// whole steps that pays for. The live tick and the nominal one share it, so that a tick on
+// schedule and under no budget gives the very bits the journal leaves out.
+Owed owe(double owed_s, double wall_dt_s, double warp, double dt, double period_s,
+         int max_catchup_ticks) {
+  Owed o;
+  o.owed_s = owed_s + std::max(0.0, wall_dt_s) * warp;
+  const double max_owed = std::max(dt, warp * period_s * max_catchup_ticks);
+  if (o.owed_s > max_owed) {
+    o.dropped_s = o.owed_s - max_owed;
+    o.owed_s = max_owed;
+  }
+  o.steps = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(o.owed_s / dt + 1e-9)));
+  return o;
+}
+
 }  // namespace
 
 const protocol::VesselReport* MissionSnapshot::find(std::string_view name) const {
@@ -71,6 +93,7 @@ void Mission::stop_saver() {
 
 void Mission::start() {
   if (running_.exchange(true)) return;
+  if (options_.journal && !options_.save_dir.empty() && !journal_) open_fresh_journal();
   last_autosave_ = Clock::now();
   thread_ = std::thread([this] { run_loop(); });
 }
@@ -87,11 +110,20 @@ void Mission::stop() {
       log(LogLevel::Error, "mission ", name_, ": final save failed: ", e.what());
     }
   }
+  if (journal_) {
+    // Where the mission stopped, so that a replay steps the last ticks too.
+    journal_append({{"tick", pending_tick_ - 1}, {"kind", "tick"}});
+    journal_->close();
+  }
 }
 
 std::int64_t Mission::submit(QueuedCommand c) {
+  return submit(std::move(c), {});
+}
+
+std::int64_t Mission::submit(QueuedCommand c, std::function<void(std::int64_t)> acknowledge) {
   std::lock_guard lock(queue_mutex_);
-  queue_.push_back(std::move(c));
+  queue_.push_back({std::move(c), std::move(acknowledge)});
   return next_tick_;
 }
 
@@ -137,17 +169,20 @@ void Mission::run_loop() {
   const auto period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
   auto next = Clock::now();
-  auto last = next;
   while (running_) {
-    const auto start = Clock::now();
-    const double wall_dt = std::chrono::duration<double>(start - last).count();
-    last = start;
-    tick_once(wall_dt);
+    // Each tick pays for one period of the schedule, not the wall time since the last: a late
+    // tick is caught up by the ticks that follow it at once, and the advance stays the nominal
+    // one that the journal need not record (README: "Replay and determinism").
+    tick_once(period_s);
     next += period;
     const auto end = Clock::now();
     // Far behind (a stall, a debugger, a suspended machine): restart the schedule from now
-    // rather than running a burst of ticks; the physics catch-up cap has already dropped it.
-    if (end - next > period * options_.max_catchup_ticks) next = end;
+    // rather than running a burst of ticks; what it skipped is dropped.
+    if (end - next > period * options_.max_catchup_ticks) {
+      std::lock_guard lock(stats_mutex_);
+      stats_.dropped_sim_s += std::chrono::duration<double>(end - next).count() * warp_effective_;
+      next = end;
+    }
     std::this_thread::sleep_until(next);
   }
 }
@@ -157,29 +192,42 @@ void Mission::tick_once(double wall_dt_s) {
   const double cpu0 = thread_cpu_ms();
   std::int64_t tick = 0;
   drain_and_apply(tick);
-  step_physics(wall_dt_s, 1.0 / options_.tick_hz);
+  const Advance nominal = nominal_advance();
+  journal_tick(tick, nominal, step_physics(wall_dt_s, 1.0 / options_.tick_hz));
   publish(tick);
   autosave_if_due();
   record_tick_duration(seconds_since(start) * 1e3, thread_cpu_ms() - cpu0, 1e3 / options_.tick_hz);
 }
 
 void Mission::drain_and_apply(std::int64_t& tick_out) {
-  std::vector<QueuedCommand> batch;
+  std::vector<Queued> batch;
   {
     std::lock_guard lock(queue_mutex_);
     batch.swap(queue_);
     tick_out = next_tick_++;
   }
-  for (auto& c : batch) {
+  pending_tick_ = tick_out;
+  for (auto& q : batch) {
+    QueuedCommand& c = q.command;
+    // Written down before it applies: a load hands its world over.
+    const auto record = journal_ ? journal_command(c.command) : std::nullopt;
     try {
       AppliedCommand applied{tick_out, 0.0, apply(c.command, tick_out)};
       applied.t_s = world_->mission_time_s();
+      if (record) {
+        journal_applied(q, *record, std::move(applied));
+        continue;
+      }
+      if (q.acknowledge) q.acknowledge(tick_out);
       if (c.reply) c.reply(std::move(applied));
     } catch (const std::exception& e) {
       // A command is validated before it is queued; one that still throws is a bug, and it
-      // must not take the mission down with it.
+      // must not take the mission down with it. Journalled all the same: a replay throws alike.
       log(LogLevel::Error, "mission ", name_, ": command from ", c.sender, " failed at tick ",
           tick_out, ": ", e.what());
+      if (record)
+        journal_append(
+            {{"tick", tick_out}, {"kind", "command"}, {"by", c.sender}, {"command", *record}});
     }
   }
 }
@@ -204,45 +252,61 @@ bool Mission::world_busy() const {
   return false;
 }
 
-void Mission::step_physics(double wall_dt_s, double tick_period_s) {
+std::int64_t Mission::step_physics(double wall_dt_s, double tick_period_s) {
   if (paused_) {
     warp_effective_ = 0.0;
-    return;
+    return 0;
   }
   const double dt = world_->options().dt_s;
   const bool busy = world_busy();
   const double cap =
       busy ? options_.busy_budget / std::max(cost_per_sim_s_, 1e-9) : options_.max_warp;
   warp_effective_ = std::min(warp_requested_, cap);
-  sim_owed_s_ += std::max(0.0, wall_dt_s) * warp_effective_;
-  const double max_owed =
-      std::max(dt, warp_effective_ * tick_period_s * options_.max_catchup_ticks);
-  if (sim_owed_s_ > max_owed) {
+  const Owed o =
+      owe(sim_owed_s_, wall_dt_s, warp_effective_, dt, tick_period_s, options_.max_catchup_ticks);
+  sim_owed_s_ = o.owed_s;
+  if (o.dropped_s > 0) {
     std::lock_guard lock(stats_mutex_);
-    stats_.dropped_sim_s += sim_owed_s_ - max_owed;
-    sim_owed_s_ = max_owed;
+    stats_.dropped_sim_s += o.dropped_s;
   }
-  auto steps = static_cast<std::int64_t>(std::floor(sim_owed_s_ / dt + 1e-9));
-  if (steps <= 0) return;
+  if (o.steps <= 0) return 0;
   const auto t0 = Clock::now();
-  // In slices: a flight that turns busy inside a long vacuum tick (a burn starting, the air
-  // reached at high warp) must not run the rest of the tick at vacuum warp. Once busy and over
-  // budget, the rest stays owed, and the next tick's busy cap decides what of it is run.
-  const auto slice = static_cast<std::int64_t>(kMaxCoastChunkS / dt);
-  std::int64_t done = 0;
-  while (done < steps) {
-    const std::int64_t n = std::min(slice, steps - done);
-    world_->advance(static_cast<double>(n) * dt);
-    done += n;
-    if (done < steps && seconds_since(t0) > options_.busy_budget * tick_period_s && world_busy())
-      break;
-  }
+  const std::int64_t done = run_steps(o.steps, options_.busy_budget * tick_period_s);
   sim_owed_s_ -= static_cast<double>(done) * dt;
   if (busy || world_busy()) {
     // Follow a rise at once (entering the air at high warp), forget it slowly.
     const double sample = seconds_since(t0) / (static_cast<double>(done) * dt);
     cost_per_sim_s_ = std::max(sample, 0.9 * cost_per_sim_s_ + 0.1 * sample);
   }
+  return done;
+}
+
+std::int64_t Mission::run_steps(std::int64_t steps, double budget_s) {
+  const auto t0 = Clock::now();
+  const double dt = world_->options().dt_s;
+  // In slices: a flight that turns busy inside a long vacuum tick (a burn starting, the air
+  // reached at high warp) must not run the rest of the tick at vacuum warp. Once busy and over
+  // budget, the rest stays owed, and the next tick's busy cap decides what of it is run. A
+  // replay runs the same slices, so that it calls the world with the same durations.
+  const auto slice = static_cast<std::int64_t>(kMaxCoastChunkS / dt);
+  std::int64_t done = 0;
+  while (done < steps) {
+    const std::int64_t n = std::min(slice, steps - done);
+    world_->advance(static_cast<double>(n) * dt);
+    done += n;
+    if (done < steps && std::isfinite(budget_s) && seconds_since(t0) > budget_s && world_busy())
+      break;
+  }
+  return done;
+}
+
+Mission::Advance Mission::nominal_advance() const {
+  if (paused_) return {0, sim_owed_s_};
+  const double dt = world_->options().dt_s;
+  const double period_s = 1.0 / options_.tick_hz;
+  const Owed o =
+      owe(sim_owed_s_, period_s, warp_requested_, dt, period_s, options_.max_catchup_ticks);
+  return {o.steps, o.owed_s - static_cast<double>(o.steps) * dt};
 }
 
 void Mission::publish(std::int64_t tick) {
@@ -313,7 +377,7 @@ void Mission::autosave_if_due() {
   if (seconds_since(last_autosave_) < options_.autosave_period_s) return;
   last_autosave_ = Clock::now();
   // Capturing the world must happen here, on the tick thread; writing it need not.
-  std::string text = scenario::write_scenario(scenario::capture_world(*world_, &original_));
+  std::string text = save_text();
   {
     std::lock_guard lock(save_mutex_);
     pending_save_.emplace(options_.save_dir / "autosave.scn", std::move(text));
@@ -324,8 +388,7 @@ void Mission::autosave_if_due() {
 std::filesystem::path Mission::write_save(const std::string& name) {
   if (options_.save_dir.empty()) throw std::runtime_error("this server has no state directory");
   const auto path = options_.save_dir / (name + ".scn");
-  write_text_file_atomic(path.string(),
-                         scenario::write_scenario(scenario::capture_world(*world_, &original_)));
+  write_text_file_atomic(path.string(), save_text());
   return path;
 }
 

@@ -18,7 +18,9 @@
 #include <vector>
 
 #include "protocol/telemetry.hpp"
+#include "server/journal.hpp"
 #include "server/mission_commands.hpp"
+#include "server/mission_journal.hpp"
 #include "world/scenario/scenario_text.hpp"
 
 namespace drm1 {
@@ -39,6 +41,11 @@ struct MissionOptions {
   double max_warp = 100000.0;
   /// Folder for this mission's saves; empty: never saved.
   std::filesystem::path save_dir;
+  /// A command journal beside the saves (when there are saves), synced as `journal_sync` says.
+  bool journal = true;
+  JournalSync journal_sync = JournalSync::EverySec;
+  /// What a fresh journal says it starts from: "scenario" or the save's name.
+  std::string journal_source = "scenario";
 };
 
 /// A world event with the tick it happened in.
@@ -107,6 +114,36 @@ class Mission {
 
   /// Queues a command; returns the tick at which it applies. Any thread.
   std::int64_t submit(QueuedCommand c);
+  /// Queues a command whose acknowledgement (`ok`) must wait until its journal record is on
+  /// disk: `acknowledge` runs with the tick once it is, before the reply sink. Call it only
+  /// where acknowledges_on_disk(); elsewhere acknowledge at once. Any thread.
+  std::int64_t submit(QueuedCommand c, std::function<void(std::int64_t tick)> acknowledge);
+  /// Whether an `ok` must wait for the journal (`--journal-sync always`).
+  bool acknowledges_on_disk() const {
+    return options_.journal && !options_.save_dir.empty() &&
+           options_.journal_sync == JournalSync::Always;
+  }
+
+  /// Before start(): continues the journal `scan` (of this mission's folder) from `from`, the
+  /// position of the world this mission was built from: replays the records after it, cuts off a
+  /// torn tail, and appends from there. Throws JournalError for a record that does not replay.
+  void resume_journal(const JournalScan& scan, const JournalPosition& from,
+                      const std::string& from_name);
+
+  struct ReplaySummary {
+    std::size_t commands = 0;
+    std::int64_t first_tick = 0, last_tick = 0;  // the ticks stepped
+    int resumes = 0;  // records of a mission resumed mid-journal (replay exact up to it)
+    bool reached_until = false;
+  };
+  /// Not running: applies `records` (a journal's, header first) after `from` as the live mission
+  /// did, tick by tick, stopping at mission time `until_s` if given. Throws JournalError.
+  ReplaySummary replay(const std::vector<nlohmann::json>& records, const JournalPosition& from,
+                       std::optional<double> until_s, const std::string& file);
+  /// Not running: the world now as a scenario (what a save would hold, without JOURNAL).
+  std::string capture_text() const;
+  /// Not running: the world.
+  const World& world() const { return *world_; }
   /// The newest snapshot. Any thread.
   std::shared_ptr<const MissionSnapshot> snapshot() const;
   /// Tick durations over the last `window` ticks (at most the kept window, one minute at 50 Hz).
@@ -116,8 +153,28 @@ class Mission {
   void tick_once(double wall_dt_s);
 
  private:
+  struct Queued {
+    QueuedCommand command;
+    std::function<void(std::int64_t)> acknowledge;
+  };
+  /// A tick's physics: whole steps of the world, and what stays owed.
+  struct Advance {
+    std::int64_t steps = 0;
+    double owed_s = 0.0;
+  };
   void run_loop();
   void drain_and_apply(std::int64_t& tick_out);
+  // The journal (server/mission_journal.cpp).
+  void open_fresh_journal();
+  void journal_append(nlohmann::json record, std::function<void()> on_durable = {});
+  void journal_applied(Queued& q, const nlohmann::json& command, AppliedCommand applied);
+  /// After a tick's physics: its advance where it was not the nominal one, a mark now and then.
+  void journal_tick(std::int64_t tick, const Advance& nominal, std::int64_t steps);
+  JournalPosition position() const;
+  void restore_position(const JournalPosition& p);
+  std::string save_text();
+  /// What a tick on schedule and under no budget does: a pure function of the journalled state.
+  Advance nominal_advance() const;
   // One per command kind, on the tick thread (server/mission_apply.cpp).
   CommandResult apply(MissionCommand& c, std::int64_t tick);
   CommandResult apply(const WorldCommand& c, std::int64_t tick);
@@ -131,7 +188,10 @@ class Mission {
   CommandResult apply(const RenderRequest& c, std::int64_t tick);
   /// A load: the new world and its document replace the old; the event log carries on.
   void replace_world(std::unique_ptr<World> world, scenario::ScenarioDoc original);
-  void step_physics(double wall_dt_s, double tick_period_s);
+  /// Returns the steps run.
+  std::int64_t step_physics(double wall_dt_s, double tick_period_s);
+  /// Runs `steps` in slices; stops early once past `budget_s` of wall time with the world busy.
+  std::int64_t run_steps(std::int64_t steps, double budget_s);
   void publish(std::int64_t tick);
   void record_tick_duration(double ms, double cpu_ms, double period_ms);
   bool world_busy() const;
@@ -148,13 +208,17 @@ class Mission {
 
   // Commands: stamped and drained under one mutex so that a stamp is the tick that drains it.
   std::mutex queue_mutex_;
-  std::vector<QueuedCommand> queue_;
+  std::vector<Queued> queue_;
   std::int64_t next_tick_ = 1;
 
   mutable std::mutex snapshot_mutex_;
   std::shared_ptr<const MissionSnapshot> snapshot_;
 
   // Tick-thread state.
+  std::int64_t pending_tick_ = 1;  // the first tick whose physics has not run
+  std::unique_ptr<JournalWriter> journal_;
+  std::string journal_id_;
+  std::uint64_t next_seq_ = 0;
   double warp_requested_ = 1.0;
   double warp_effective_ = 1.0;
   bool paused_ = false;

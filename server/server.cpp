@@ -59,14 +59,52 @@ std::unique_ptr<Mission> Server::make_mission(const std::string& name,
   MissionOptions mo = options_.mission;
   if (!options_.state_dir.empty()) mo.save_dir = options_.state_dir / name;
   std::filesystem::path source = scenario_path;
-  if (resume && !mo.save_dir.empty())
-    if (auto newest = newest_save(mo.save_dir)) source = *newest;
+  std::optional<std::filesystem::path> newest;
+  if (resume && !mo.save_dir.empty()) newest = newest_save(mo.save_dir);
+  // A journal to continue: from the newest save when it says where in this journal it stands,
+  // else from the scenario the journal began with.
+  const auto journal_file = mo.save_dir / kJournalFile;
+  std::optional<JournalScan> journal;
+  std::optional<JournalPosition> from;
+  if (resume && mo.journal && !mo.save_dir.empty() && std::filesystem::exists(journal_file)) {
+    journal = read_journal(journal_file);
+    if (journal->records.empty())
+      throw JournalError("journal " + journal_file.string() + " holds no whole record");
+    const JournalHeader header = read_header(journal->records.front(), journal_file.string());
+    if (newest) {
+      const auto at = journal_section(
+          scenario::parse_scenario(read_text_file(newest->string()), newest->string()));
+      if (at && at->journal_id == header.start.journal_id) {
+        source = *newest;
+        from = *at;
+      } else {
+        log(LogLevel::Warn, "mission ", name, ": the newest save ", newest->filename().string(),
+            " is not of this journal; resuming from the start of the journal");
+      }
+    }
+    if (!from) {
+      if (header.source != "scenario")
+        throw JournalError("journal " + journal_file.string() + " starts from the save '" +
+                           header.source + "', and no save of it is left to resume from");
+      from = header.start;
+    }
+  } else if (newest) {
+    source = *newest;
+  }
   const std::string text = read_text_file(source.string());
   scenario::ScenarioDoc doc = scenario::parse_scenario(text, source.string());
+  if (journal && source == scenario_path &&
+      read_header(journal->records.front(), journal_file.string()).fingerprint !=
+          scenario_fingerprint(doc))
+    throw JournalError("journal " + journal_file.string() +
+                       " was recorded from another scenario than " + source.string());
+  if (source != scenario_path) mo.journal_source = source.filename().string();
   auto world = scenario::build_world(doc, source.string());
   log(LogLevel::Info, "mission ", name, ": ", source.string(), ", ", world->vessels().size(),
       " vessels, MJD ", world->mjd());
-  return std::make_unique<Mission>(name, std::move(world), std::move(doc), mo);
+  auto mission = std::make_unique<Mission>(name, std::move(world), std::move(doc), mo);
+  if (journal) mission->resume_journal(*journal, *from, source.filename().string());
+  return mission;
 }
 
 void Server::add_mission(std::unique_ptr<Mission> mission) {

@@ -128,6 +128,10 @@ class Server {
   using Handler = void (Server::*)(Session&, const nlohmann::json&, const nlohmann::json&);
   static const std::map<std::string, Handler, std::less<>>& handlers();
 
+  /// Queues `command` and sends `ok` with its "tick": at once, or, where the mission acknowledges
+  /// on disk (`--journal-sync always`), once its journal record is. Returns the tick it applies.
+  std::int64_t submit_with_ok(Session& s, Mission& mission, QueuedCommand command,
+                              nlohmann::json ok);
   void on_hello(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_ping(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_bye(Session&, const nlohmann::json&, const nlohmann::json&);

@@ -346,21 +346,34 @@ void Server::on_key(Session& s, const json& m, const json& id) {
   require_commander(s, vessel);
   auto reply = replier(s);
   const std::string label = key_label({key.key, key.shift, key.ctrl, {}});
-  const std::int64_t tick =
-      mission_of(s).submit({command, s.name, [vessel, label, reply, ref = id](AppliedCommand a) {
-                              const auto& r = std::get<CommandOutcome>(a.result);
-                              reply({{"type", "key_applied"},
-                                     {"ref", ref},
-                                     {"vessel", vessel},
-                                     {"key", label},
-                                     {"tick", a.tick},
-                                     {"t", a.t_s},
-                                     {"accepted", r.accepted},
-                                     {"message", r.message}});
-                            }});
-  json r = protocol::ok_reply(id);
-  r["tick"] = tick;
-  s.send(r);
+  submit_with_ok(s, mission_of(s),
+                 {command, s.name,
+                  [vessel, label, reply, ref = id](AppliedCommand a) {
+                    const auto& r = std::get<CommandOutcome>(a.result);
+                    reply({{"type", "key_applied"},
+                           {"ref", ref},
+                           {"vessel", vessel},
+                           {"key", label},
+                           {"tick", a.tick},
+                           {"t", a.t_s},
+                           {"accepted", r.accepted},
+                           {"message", r.message}});
+                  }},
+                 protocol::ok_reply(id));
+}
+
+std::int64_t Server::submit_with_ok(Session& s, Mission& mission, QueuedCommand command, json ok) {
+  if (!mission.acknowledges_on_disk()) {
+    const std::int64_t tick = mission.submit(std::move(command));
+    ok["tick"] = tick;
+    s.send(ok);
+    return tick;
+  }
+  return mission.submit(std::move(command),
+                        [reply = replier(s), ok = std::move(ok)](std::int64_t tick) mutable {
+                          ok["tick"] = tick;
+                          reply(std::move(ok));
+                        });
 }
 
 void Server::on_control(Session& s, const json& m, const json& id) {
@@ -375,9 +388,7 @@ void Server::on_control(Session& s, const json& m, const json& id) {
         {std::move(command), s.name, vessel_reply(replier(s), id, std::move(name), nullptr)});
     return;
   }
-  json r = protocol::ok_reply(id);
-  r["tick"] = mission_of(s).submit({std::move(command), s.name, {}});
-  s.send(r);
+  submit_with_ok(s, mission_of(s), {std::move(command), s.name, {}}, protocol::ok_reply(id));
 }
 
 void Server::on_spawn(Session& s, const json& m, const json& id) {
@@ -487,9 +498,8 @@ void Server::on_warp(Session& s, const json& m, const json& id) {
   json r = protocol::ok_reply(id);
   r["requested"] = factor;
   if (s.role == Role::Admin) {
-    mission.submit({SetWarp{factor}, s.name, {}});
     r["effective"] = mission.snapshot()->warp;
-    s.send(r);
+    submit_with_ok(s, mission, {SetWarp{factor}, s.name, {}}, r);
     notify(mission, s.name + " set warp " + json(factor).dump(), {{"warp", factor}});
     return;
   }
@@ -516,9 +526,8 @@ void Server::set_paused(Session& s, const json& id, bool paused) {
   require_admin(s, paused ? "pause" : "resume");
   Mission& mission = mission_of(s);
   json r = protocol::ok_reply(id);
-  r["tick"] = mission.submit({SetPaused{paused}, s.name, {}});
   r["paused"] = paused;
-  s.send(r);
+  submit_with_ok(s, mission, {SetPaused{paused}, s.name, {}}, r);
   notify(mission, s.name + (paused ? " paused the mission" : " resumed the mission"),
          {{"paused", paused}});
 }
@@ -575,9 +584,9 @@ void Server::on_load(Session& s, const json& m, const json& id) {
   }
   json r = protocol::ok_reply(id);
   r["name"] = name;
-  r["tick"] = mission.submit({LoadWorld{name, std::move(world), std::move(doc)}, s.name, {}});
-  s.send(r);
-  notify(mission, s.name + " loaded save " + name, {{"tick", r["tick"]}});
+  const std::int64_t tick = submit_with_ok(
+      s, mission, {LoadWorld{name, std::move(world), std::move(doc)}, s.name, {}}, r);
+  notify(mission, s.name + " loaded save " + name, {{"tick", tick}});
 }
 
 void Server::on_open(Session& s, const json& m, const json& id) {

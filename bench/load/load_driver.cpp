@@ -46,6 +46,7 @@ struct Options {
   std::string scenario = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
   std::string json_out;
   bool ws = false;  // the clients over WebSocket
+  std::string journal_sync;  // empty: no state directory, so no journal
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -83,11 +84,15 @@ class LoadServer {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     std::ofstream(dir / "token") << "load-token\n";
-    return drm1::test::ServerProcess(
-        o.server, dir / "port",
-        {"--state-dir", "", "--admin-token-file", (dir / "token").string(), "--scenario",
-         o.scenario, "--max-clients", std::to_string(o.clients + 16), "--log-level", "warn",
-         "--http-port", std::to_string(http_port)});
+    // A journal needs a state directory; no autosaves, so that the journal is all that differs.
+    const bool journal = !o.journal_sync.empty();
+    std::vector<std::string> args = {"--state-dir", journal ? (dir / "state").string() : "",
+                                     "--admin-token-file", (dir / "token").string(),
+                                     "--scenario", o.scenario, "--max-clients",
+                                     std::to_string(o.clients + 16), "--log-level", "warn",
+                                     "--http-port", std::to_string(http_port)};
+    if (journal) args.insert(args.end(), {"--autosave", "0", "--journal-sync", o.journal_sync});
+    return drm1::test::ServerProcess(o.server, dir / "port", args);
   }
   std::filesystem::path dir_;
   unsigned short http_port_;
@@ -301,7 +306,9 @@ int main(int argc, char** argv) {
       "warmup", po::value(&o.warmup_s)->default_value(o.warmup_s), "seconds before measuring")(
       "server", po::value(&o.server)->default_value(o.server), "drm1-server binary")(
       "json", po::value(&o.json_out), "also write the figures here")(
-      "ws", po::bool_switch(&o.ws), "the clients over WebSocket (/ws) instead of TCP lines");
+      "ws", po::bool_switch(&o.ws), "the clients over WebSocket (/ws) instead of TCP lines")(
+      "journal-sync", po::value(&o.journal_sync),
+      "serve with a state directory and this journal sync (always, everysec, no); default none");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, desc), vm);

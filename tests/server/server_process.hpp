@@ -3,6 +3,7 @@
 // if still running when it goes out of scope.
 #pragma once
 
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
@@ -55,18 +56,39 @@ inline ProcessRun run_to_end(const std::string& command) {
   return r;
 }
 
+/// An empty folder of the temporary directory for one test (by name and process id), holding
+/// the file `token` with `admin_token` for --admin-token-file.
+inline std::filesystem::path fresh_test_dir(const std::string& name,
+                                            const std::string& admin_token) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "token") << admin_token << "\n";
+  return dir;
+}
+
 class ServerProcess {
  public:
-  /// Runs `binary` with `args` and `--port 0 --port-file PORT_FILE` added in front.
+  /// Runs `binary` with `args` and `--port 0 --port-file PORT_FILE` added in front; its stdout
+  /// and stderr go to `output` when one is given.
   ServerProcess(const std::string& binary, const std::filesystem::path& port_file,
-                std::vector<std::string> args)
+                std::vector<std::string> args, const std::filesystem::path& output = {})
       : port_file_(port_file) {
     std::filesystem::remove(port_file_);
     args.insert(args.begin(), {binary, "--port", "0", "--port-file", port_file_.string()});
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    if (!output.empty()) {
+      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, output.c_str(),
+                                       O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    }
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    posix_spawn_file_actions_destroy(&actions);
   }
   ~ServerProcess() {
     if (pid_ > 0) {

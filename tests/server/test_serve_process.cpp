@@ -29,11 +29,7 @@ ServerProcess serve(const fs::path& dir, const std::vector<std::string>& extra) 
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const auto dir = fs::temp_directory_path() / (name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir / "token") << kAdminToken << "\n";
-  return dir;
+  return fresh_test_dir(name, kAdminToken);
 }
 
 double mjd_after_some_warp(unsigned short port) {
