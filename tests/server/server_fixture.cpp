@@ -168,6 +168,36 @@ json MessageClient::hello(const std::string& name, const json& extra) {
   return request(m);
 }
 
+void subscribe_to_ticks(MessageClient& c) {
+  // Asked above the tick rate, the server streams every tick.
+  const json ok = c.request(
+      {{"type", "subscribe"}, {"vessels", {"*"}}, {"rate", 1000}, {"fields", {"status"}}});
+  if (ok.value("type", "") != "ok") throw std::runtime_error("subscribe refused: " + ok.dump());
+}
+
+json wait_for_tick(MessageClient& c, std::int64_t tick, std::chrono::milliseconds timeout) {
+  const auto state = c.wait_for(
+      [tick](const json& j) {
+        return j.value("type", "") == "state" && j["tick"].get<std::int64_t>() >= tick;
+      },
+      timeout);
+  if (!state) throw std::runtime_error("no state of tick " + std::to_string(tick) + " or later");
+  return *state;
+}
+
+json ask_each_tick_until(MessageClient& c, const json& m,
+                         const std::function<bool(const json&)>& pred,
+                         std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  for (;;) {
+    json reply = c.request(m);
+    if (pred(reply) || Clock::now() >= deadline) return reply;
+    if (!reply.contains("tick"))
+      throw std::runtime_error("a reply without its tick: " + reply.dump());
+    wait_for_tick(c, reply["tick"].get<std::int64_t>() + 1);
+  }
+}
+
 bool MessageClient::closed_by_server(std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -84,6 +85,21 @@ class MessageClient {
   std::deque<nlohmann::json> kept_;
   int next_id_ = 1000;
 };
+
+/// Subscribes `c` to the state of every tick (each vessel's name and status only): the mission's
+/// clock, for a test that waits on ticks rather than on the wall clock.
+void subscribe_to_ticks(MessageClient& c);
+/// The first `state` of tick `tick` or later; other messages before it are dropped. A state
+/// already read ahead counts, so count ticks from a reply's "tick", never from an old state.
+/// `c` must be subscribed with subscribe_to_ticks(). Fails the test (throws) on timeout.
+nlohmann::json wait_for_tick(MessageClient& c, std::int64_t tick,
+                             std::chrono::milliseconds timeout = std::chrono::seconds(10));
+/// Sends `m` (a request answered with its "tick": stats, snapshot, list) once a tick until `pred`
+/// holds of its reply, and returns the last reply (one `pred` does not hold of at the timeout).
+/// `c` must be subscribed with subscribe_to_ticks().
+nlohmann::json ask_each_tick_until(MessageClient& c, const nlohmann::json& m,
+                                   const std::function<bool(const nlohmann::json&)>& pred,
+                                   std::chrono::milliseconds timeout = std::chrono::seconds(10));
 
 /// One JSON object per line over TCP.
 class LineClient final : public MessageClient {

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <stdexcept>
 
 #include "server_fixture.hpp"
 #include "server_process.hpp"
@@ -32,12 +34,26 @@ fs::path fresh_dir(const std::string& name) {
   return fresh_test_dir(name, kAdminToken);
 }
 
-double mjd_after_some_warp(unsigned short port) {
-  LineClient admin(port);
-  admin.hello("root", {{"token", kAdminToken}});
+// Sets warp 2000 until the mission is 2500 s past where `admin` (subscribed to the ticks)
+// found it; returns the mjd then.
+double mjd_after_some_warp(LineClient& admin) {
+  const double start = admin.request({{"type", "snapshot"}})["mjd"];
   admin.request({{"type", "warp"}, {"factor", 2000}});
-  std::this_thread::sleep_for(1500ms);
+  const auto far = admin.wait_for(
+      [&](const json& j) {
+        return j["type"] == "state" && j["mjd"].get<double>() > start + 2500.0 / 86400.0;
+      },
+      30s);
+  if (!far) throw std::runtime_error("the mission did not get 2500 s ahead");
   return admin.request({{"type", "snapshot"}})["mjd"];
+}
+
+// An admin of the server at `port`, subscribed to its ticks.
+std::unique_ptr<LineClient> admin_watching_ticks(unsigned short port) {
+  auto admin = std::make_unique<LineClient>(port);
+  admin->hello("root", {{"token", kAdminToken}});
+  subscribe_to_ticks(*admin);
+  return admin;
 }
 
 TEST(ServeProcess, SigtermSavesAndResumeContinuesFromTheSave) {
@@ -47,7 +63,7 @@ TEST(ServeProcess, SigtermSavesAndResumeContinuesFromTheSave) {
     ServerProcess server = serve(dir, {"--autosave", "0"});
     const auto port = server.port();
     ASSERT_NE(port, 0) << "the server did not start";
-    mjd_before_stop = mjd_after_some_warp(port);
+    mjd_before_stop = mjd_after_some_warp(*admin_watching_ticks(port));
     EXPECT_EQ(server.stop(SIGTERM, 10s), 0);
   }
   const auto save = dir / "state" / "main" / "autosave.scn";
@@ -74,7 +90,23 @@ TEST(ServeProcess, AKilledServerLeavesASaveToResumeFrom) {
     ServerProcess server = serve(dir, {"--autosave", "0.2"});
     const auto port = server.port();
     ASSERT_NE(port, 0);
-    mjd_after_some_warp(port);
+    const auto admin = admin_watching_ticks(port);
+    mjd_after_some_warp(*admin);
+    // An autosave well past the epoch is written (looked for once a tick) before the kill.
+    const double past_epoch = 54613.125 + 1000.0 / 86400.0;
+    const auto autosave = dir / "state" / "main" / "autosave.scn";
+    const auto autosave_mjd = [&] {
+      if (!fs::exists(autosave)) return 0.0;
+      std::ifstream in(autosave);
+      const std::string text((std::istreambuf_iterator<char>(in)),
+                             std::istreambuf_iterator<char>());
+      return scenario::parse_scenario(text, autosave.string()).mjd;
+    };
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    for (std::int64_t tick = admin->request({{"type", "stats"}})["tick"];
+         autosave_mjd() <= past_epoch && std::chrono::steady_clock::now() < deadline;)
+      tick = wait_for_tick(*admin, tick + 1)["tick"];
+    ASSERT_GT(autosave_mjd(), past_epoch) << "no autosave 1000 s past the epoch";
     EXPECT_EQ(server.stop(SIGKILL, 5s), 128 + SIGKILL);
   }
   // Saves are atomic: whatever the kill interrupted, what is there is whole.

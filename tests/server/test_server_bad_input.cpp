@@ -37,8 +37,10 @@ TEST_P(ServerBadInput, EveryMistakeHasItsCodeAndLeavesTheMissionUntouched) {
   TestServer server(options());
   LineClient admin(server.port());
   admin.hello("root", {{"token", kAdminToken}});
-  ASSERT_EQ(admin.request({{"type", "pause"}})["type"], "ok");
-  std::this_thread::sleep_for(100ms);  // the pause applies at the next tick
+  subscribe_to_ticks(admin);
+  const json paused = admin.request({{"type", "pause"}});
+  ASSERT_EQ(paused["type"], "ok") << paused;
+  wait_for_tick(admin, paused["tick"]);  // the pause applies at the tick its `ok` names
   const json before = vessel_view(admin);
 
   auto client = connect(server);
@@ -190,10 +192,13 @@ TEST_P(ServerBadInput, ClientsThatVanishMidLineLeaveNoTrace) {
     auto c = connect(server);
     c->send_raw("{\"type\":\"hello\",\"protocol\":1,\"na");
   }
-  std::this_thread::sleep_for(300ms);  // let the server see them go
   auto ok = connect(server);
   EXPECT_EQ(ok->hello("alice")["type"], "welcome");
-  EXPECT_EQ(ok->request({{"type", "stats"}})["clients"], 1);
+  // Once the server has seen them go, alice is its only client.
+  subscribe_to_ticks(*ok);
+  EXPECT_EQ(ask_each_tick_until(*ok, {{"type", "stats"}},
+                                [](const json& r) { return r["clients"] == 1; })["clients"],
+            1);
 }
 
 TEST_P(ServerBadInput, TheServerRefusesClientsBeyondItsLimit) {

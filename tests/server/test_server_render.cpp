@@ -67,17 +67,23 @@ TEST(ServerRender, ABurstIsRefusedBeyondTheQueueAndLeavesTheTickAlone) {
   TestServer server(test_options());
   LineClient c(server.port());
   c.hello("painter");
+  // The mission's clock, on a connection of its own: the painter's carries only pictures.
+  LineClient clock(server.port());
+  clock.hello("clock", {{"role", "observer"}});
+  subscribe_to_ticks(clock);
   // Warm the renderer (its context and terrain) so the burst measures steady work.
   ASSERT_EQ(
       c.request({{"type", "render"}, {"vessel", "cargo_lander1"}, {"width", 64}, {"height", 48}},
                 60s)["type"],
       "ok");
-  std::this_thread::sleep_for(3s);
+  // The ticks so far (up to 150), for the message below: what a tick cost before the burst.
   const json before = c.request({{"type", "stats"}, {"window", 150}});
-  // Three seconds of bursts: ten requests at once, every 300 ms, far more than the queue holds.
+  // 150 ticks (three seconds at 50 Hz) of bursts: ten requests at once every 15 ticks, far more
+  // than the queue holds.
   int ok = 0, busy = 0, sent = 0;
   const auto t0 = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() - t0 < 3s) {
+  const std::int64_t first_tick = clock.request({{"type", "stats"}})["tick"];
+  for (std::int64_t tick = first_tick; tick < first_tick + 150;) {
     std::string burst;
     for (int i = 0; i < 10; ++i, ++sent)
       burst += json({{"type", "render"},
@@ -88,7 +94,7 @@ TEST(ServerRender, ABurstIsRefusedBeyondTheQueueAndLeavesTheTickAlone) {
                    .dump() +
                "\n";
     c.send_raw(burst);
-    std::this_thread::sleep_for(300ms);
+    tick = wait_for_tick(clock, tick + 15)["tick"];
   }
   const double burst_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -144,8 +144,12 @@ TEST(ServerSessions, ADisconnectedOwnerResumesItsClaim) {
   }
   LineClient b(server.port());
   b.hello("bob");
-  // The claim is held for alice during the grace period.
-  std::this_thread::sleep_for(200ms);
+  // The claim is held for alice during the grace period, once the server has seen her go: she
+  // is no longer counted among the clients.
+  subscribe_to_ticks(b);
+  const json stats =
+      ask_each_tick_until(b, {{"type", "stats"}}, [](const json& r) { return r["clients"] == 1; });
+  ASSERT_EQ(stats["clients"], 1) << "the server did not see alice go: " << stats;
   EXPECT_EQ(b.request({{"type", "claim"}, {"vessel", "cargo_lander1"}})["code"], "claimed");
 
   LineClient a2(server.port());
