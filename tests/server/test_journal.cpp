@@ -88,16 +88,21 @@ const std::string& crew_scenario() {
   return path;
 }
 
-ServerProcess serve(const fs::path& dir, std::vector<std::string> extra,
-                    const fs::path& output = {}) {
+ServerProcess serve_scenario(const fs::path& dir, const std::string& scenario,
+                             std::vector<std::string> extra, const fs::path& output = {}) {
   std::vector<std::string> args = {"--state-dir",        (dir / "state").string(),
                                    "--admin-token-file", (dir / "token").string(),
-                                   "--scenario",         crew_scenario(),
-                                   "--autosave",         "0",
+                                   "--scenario",         scenario,
                                    "--log-level",        "info"};
   args.insert(args.end(), extra.begin(), extra.end());
   return ServerProcess(DRM1_SERVER_BINARY, dir / "port", args,
                        output.empty() ? dir / "server.log" : output);
+}
+
+ServerProcess serve(const fs::path& dir, std::vector<std::string> extra,
+                    const fs::path& output = {}) {
+  extra.insert(extra.end(), {"--autosave", "0"});
+  return serve_scenario(dir, crew_scenario(), std::move(extra), output);
 }
 
 // `drm1-server replay` of the crew scenario and `journal`, with more `options`.
@@ -260,6 +265,62 @@ TEST(Journal, AnOkUnderJournalSyncAlwaysSurvivesSigkillAndResume) {
   EXPECT_EQ(resumed.stop(SIGTERM, 20s), 0);
   const std::string said = file_text(log);
   EXPECT_NE(said.find("resumed from mid.scn and its journal"), std::string::npos) << said;
+  fs::remove_all(dir);
+}
+
+// The flight software's state is in the save and the journal brings the mission on from it: a
+// lander killed under its parachutes lands on target once resumed.
+TEST(Journal, ALanderKilledUnderItsParachutesLandsOnTargetAfterResume) {
+  const auto dir = fresh_test_dir("drm1-journal-edl", kAdminToken);
+  const std::string scenario = source_path("scenarios/deorbit-autopilot.scn");
+  {
+    ServerProcess server =
+        serve_scenario(dir, scenario, {"--autosave", "0.5", "--journal-sync", "always"});
+    const auto port = server.port();
+    ASSERT_NE(port, 0) << file_text(dir / "server.log");
+    LineClient root(port);
+    root.hello("root", {{"token", kAdminToken}});
+    expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "q"}});
+    expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "u"}});
+    expect_ok(root, {{"type", "warp"}, {"factor", 100000}});
+    expect_ok(root, {{"type", "subscribe"},
+                     {"vessels", {"cargo_lander1"}},
+                     {"rate", 2},
+                     {"fields", {"status"}}});
+    const auto chutes = root.wait_for(
+        [](const json& j) {
+          return j["type"] == "event" && j["vessel"] == "cargo_lander1" &&
+                 (j["event"] == "parachutes_deploy" || j["event"] == "crash");
+        },
+        240s);
+    ASSERT_TRUE(chutes);
+    ASSERT_EQ((*chutes)["event"], "parachutes_deploy");
+    EXPECT_EQ(server.stop(SIGKILL, 5s), 128 + SIGKILL);
+  }
+  ServerProcess resumed = serve_scenario(dir, scenario, {"--resume"}, dir / "resume.log");
+  const auto port = resumed.port();
+  ASSERT_NE(port, 0) << file_text(dir / "resume.log");
+  LineClient c(port);
+  c.hello("carol");
+  const json before = c.request({{"type", "snapshot"}, {"vessels", {"cargo_lander1"}}});
+  EXPECT_EQ(before["vessels"][0]["status"], "flying") << before;
+  expect_ok(
+      c,
+      {{"type", "subscribe"}, {"vessels", {"cargo_lander1"}}, {"rate", 2}, {"fields", {"status"}}});
+  const auto down = c.wait_for(
+      [](const json& j) {
+        return j["type"] == "event" && j["vessel"] == "cargo_lander1" &&
+               (j["event"] == "touchdown" || j["event"] == "crash");
+      },
+      240s);
+  ASSERT_TRUE(down) << file_text(dir / "resume.log");
+  EXPECT_EQ((*down)["event"], "touchdown");
+  const json v = c.request({{"type", "snapshot"}, {"vessels", {"cargo_lander1"}}})["vessels"][0];
+  EXPECT_EQ(v["status"], "landed");
+  EXPECT_LT(v["touchdown"]["miss_m"].get<double>(), 100.0) << v;
+  EXPECT_LT(v["touchdown"]["v_vertical_mps"].get<double>(), 2.0) << v;
+  EXPECT_EQ(resumed.stop(SIGTERM, 20s), 0);
+  EXPECT_NE(file_text(dir / "resume.log").find("and its journal"), std::string::npos);
   fs::remove_all(dir);
 }
 
