@@ -23,7 +23,8 @@ void EngineEffector::prepare(const EffectorContext& ctx) {
   force_B_ = Vec3::Zero();
   torque_B_ = Vec3::Zero();
   burn_kg_.assign(tanks.size(), 0.0);
-  std::vector<double> demand(tanks.size(), 0.0);
+  std::vector<double>& demand = demand_;
+  demand.assign(tanks.size(), 0.0);
   auto flow = [](double thrust, double isp) { return isp > 0 ? thrust / (isp * kG0) : 0.0; };
   const auto feeds = [&](const Thruster& t) {
     return t.enabled && t.level > 0.0 && t.tank >= 0 && t.tank < static_cast<int>(tanks.size());
@@ -40,7 +41,8 @@ void EngineEffector::prepare(const EffectorContext& ctx) {
   if (rcs_on) demand[rcs.tank] += flow(rcs_jets * rcs.jet_thrust_n, rcs.isp_s) * h;
 
   // A tank that cannot feed the whole step scales every consumer down alike.
-  std::vector<double> scale(tanks.size(), 1.0);
+  std::vector<double>& scale = scale_;
+  scale.assign(tanks.size(), 1.0);
   for (std::size_t i = 0; i < tanks.size(); ++i) {
     const double avail = tanks[i].present ? tanks[i].mass_kg : 0.0;
     if (demand[i] > avail) scale[i] = demand[i] > 0 ? avail / demand[i] : 0.0;

@@ -30,6 +30,9 @@ class EngineEffector final : public Effector {
   Vec3 force_B_ = Vec3::Zero();
   Vec3 torque_B_ = Vec3::Zero();
   std::vector<double> burn_kg_;  // per tank, this step
+  // Per tank, this step: what the consumers ask and the share they get (kept to spare the
+  // allocations of a step).
+  std::vector<double> demand_, scale_;
 };
 
 /// The vessel's aerodynamics (parachutes included) in the air it flies through; the wind is

@@ -222,6 +222,7 @@ class Drm1Lander : public Vessel, public Dispersible {
   std::vector<std::pair<std::string, double>> mass_table_kg_;
   mutable Kept<MassProperties> flight_computer_mass_;  // by mass_version()
   mutable Kept<MassSum> flight_computer_parts_;        // the table's parts, by parts_generation()
+  mutable Kept<std::pair<double, double>> trim_cos_sin_;  // by the trim angle's bits
 };
 
 class Drm1CargoLander final : public Drm1Lander {

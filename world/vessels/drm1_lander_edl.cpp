@@ -1,6 +1,7 @@
 // The DRM1 lander's entry, descent and landing hardware: centre-of-mass trim, bank through the
 // RCS, the back-flip, the four parachutes, the jettison sequence, legs, and touchdown.
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "world/gnc/edl_autopilot.hpp"
@@ -149,7 +150,11 @@ AeroForces Drm1Lander::aerodynamics(const AeroInput& in) const {
   const AngleOfAttack aoa = angle_of_attack(v_hat);
   const double sin_beta = std::clamp(v_hat.y(), -1.0, 1.0);
   const double trim = flipped_ ? kPi : edl::backflip_trim_rad(trim_aoa_rad(), flip);
-  const double sin_off_trim = aoa.sin_alpha * std::cos(trim) - aoa.cos_alpha * std::sin(trim);
+  // The trim moves only with the CoM and the flip; the moments are asked for five times a step.
+  const auto [cos_trim, sin_trim] = trim_cos_sin_.get(std::bit_cast<std::uint64_t>(trim), [&] {
+    return std::pair{std::cos(trim), std::sin(trim)};
+  });
+  const double sin_off_trim = aoa.sin_alpha * cos_trim - aoa.cos_alpha * sin_trim;
   const double stiffness =
       kMomentCoefficient * in.dynamic_pressure_pa * kBiconicReferenceAreaM2 * kShellLengthM;
   const Mat3& I = in.inertia_B;
