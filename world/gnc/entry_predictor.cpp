@@ -89,10 +89,14 @@ Sample accel(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, d
   if (ev.flipping) {
     blend = edl::backflip_progress(t - ev.flip_t0);
     // As on the vehicle, the shell's trimmed share walks from the trim angle to 180 deg,
-    // through broadside, where its drag is three times the trimmed figure.
-    const AeroCoefficients c = biconic_coefficients(edl::backflip_trim_rad(k.alpha_trim, blend));
-    cds_shell = c.cd * k.area_drag;
-    cls_shell = c.cl * k.area_lift;
+    // through broadside, where its drag is three times the trimmed figure. Once the flip is
+    // done (blend 1, under the canopies too) that share weighs nothing.
+    if (blend < 1.0) {
+      const AeroCoefficients c =
+          biconic_coefficients(edl::backflip_trim_rad(k.alpha_trim, blend));
+      cds_shell = c.cd * k.area_drag;
+      cls_shell = c.cl * k.area_lift;
+    }
   }
   double drag_area = (1.0 - blend) * cds_shell + blend * k.cds_flipped;
   if (ev.chute) drag_area += edl::chute_drag_area_m2(t - ev.chute_t0);
