@@ -3,7 +3,7 @@
 
 DEBIAN_PACKAGES := cmake ninja-build g++ pkg-config libboost-dev libboost-program-options-dev \
   libeigen3-dev nlohmann-json3-dev libbullet-dev libosmesa6-dev libpng-dev libgtest-dev \
-  libgmock-dev libbenchmark-dev libsqlite3-dev python3 python3-yaml libssl-dev
+  libgmock-dev libbenchmark-dev libsqlite3-dev python3 python3-yaml libssl-dev openssl
 # The browser application's (web/, README "Mission control in the browser"): Chromium for its
 # tests, and Debian's node and npm unless an npm is there already (a node that brings its own npm
 # conflicts with Debian's). Not in DEBIAN_PACKAGES: the Docker image, which installs that list,

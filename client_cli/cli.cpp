@@ -15,11 +15,12 @@ namespace po = boost::program_options;
 
 namespace {
 
-constexpr const char* kCommands[] = {"shell", "key", "state", "hud", "list", "ping",
+constexpr const char* kCommands[] = {"shell",  "key", "state",  "hud",     "list", "ping",
                                      "record", "run", "render", "capture", "help"};
 
 // Common options that take a value: their value is never the command.
-constexpr const char* kValueOptions[] = {"--host", "--port", "--name", "--token-file", "--mission", "--timeout"};
+constexpr const char* kValueOptions[] = {"--host",    "--port",    "--name", "--token-file",
+                                         "--mission", "--timeout", "--ca"};
 
 bool takes_value(const std::string& arg) {
   for (const char* o : kValueOptions)
@@ -47,7 +48,12 @@ options (anywhere on the line):
   --host HOST          server address (default 127.0.0.1)
   --port PORT          server port (default 7777)
   --name NAME          the name other users see (default drm1-cli)
-  --token-file FILE    admin token, read from FILE (commands any vessel, sets warp alone)
+  --token-file FILE    the token to say hello with, read from FILE: the admin token (commands
+                       any vessel, sets warp alone), or on a server with users the token of
+                       the user --name names
+  --tls                speak TLS (a server started with --tls-cert and --tls-key)
+  --ca FILE            with --tls: trust the server's certificate if FILE (PEM) signed it
+                       (default: the system's certificate authorities)
   --mission M          join mission M instead of the server's default one
   --observer           join as an observer (reads everything, commands nothing)
   --timeout SECONDS    connect and reply timeout (default 10; ping: 5)
@@ -128,21 +134,27 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
   std::optional<double> duration, max_time;
   po::options_description desc;
   desc.add_options()("help,h", po::bool_switch(&inv.help))("host", po::value(&inv.client.host))(
-      "port", po::value(&port))("name", po::value(&inv.client.name))("token-file", po::value(&inv.token_file))(
-      "mission", po::value(&inv.client.mission))("observer", po::bool_switch(&inv.client.observer))(
-      "timeout", po::value(&timeout_s))("pos", po::value(&positional));
+      "port", po::value(&port))("name", po::value(&inv.client.name))(
+      "token-file", po::value(&inv.token_file))("mission", po::value(&inv.client.mission))(
+      "observer", po::bool_switch(&inv.client.observer))("timeout", po::value(&timeout_s))(
+      "tls", po::bool_switch(&inv.client.tls.enabled))("ca", po::value(&inv.client.tls.ca_file))(
+      "pos", po::value(&positional));
   const std::string& c = inv.command;
-  if (c == "key") desc.add_options()("shift", po::bool_switch(&inv.shift))("ctrl", po::bool_switch(&inv.ctrl));
-  if (c == "state" || c == "hud" || c == "list") desc.add_options()("json", po::bool_switch(&inv.json_output));
+  if (c == "key")
+    desc.add_options()("shift", po::bool_switch(&inv.shift))("ctrl", po::bool_switch(&inv.ctrl));
+  if (c == "state" || c == "hud" || c == "list")
+    desc.add_options()("json", po::bool_switch(&inv.json_output));
   if (c == "record")
     desc.add_options()("vessel", po::value(&inv.vessel))("rate", po::value(&inv.rate_hz))(
         "out", po::value(&inv.out))("duration", po::value<double>())("fields", po::value(&fields));
   if (c == "run") desc.add_options()("var", po::value(&vars))("max-time", po::value<double>());
   if (c == "render" || c == "capture")
-    desc.add_options()("camera", po::value(&inv.camera))("size", po::value(&size))("hud", po::bool_switch(&inv.hud));
+    desc.add_options()("camera", po::value(&inv.camera))("size", po::value(&size))(
+        "hud", po::bool_switch(&inv.hud));
   if (c == "render") desc.add_options()("output,o", po::value(&inv.out));
   if (c == "capture")
-    desc.add_options()("every", po::value<double>())("out", po::value(&inv.out))("rate", po::value(&inv.rate_hz));
+    desc.add_options()("every", po::value<double>())("out", po::value(&inv.out))(
+        "rate", po::value(&inv.rate_hz));
   po::positional_options_description pos;
   pos.add("pos", -1);
   po::variables_map vm;
@@ -161,10 +173,13 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
   if (vm.count("every")) inv.every_s = vm["every"].as<double>();
 
   if (port < 1 || port > 65535) throw UsageError("--port must be from 1 to 65535");
+  if (!inv.client.tls.ca_file.empty() && !inv.client.tls.enabled)
+    throw UsageError("--ca goes with --tls");
   inv.client.port = static_cast<std::uint16_t>(port);
   positive("--timeout", timeout_s, 0.001, 86400);
   inv.client.timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
-  if (inv.client.name.empty() || inv.client.name.size() > 64) throw UsageError("--name must be 1 to 64 characters");
+  if (inv.client.name.empty() || inv.client.name.size() > 64)
+    throw UsageError("--name must be 1 to 64 characters");
 
   auto want_positional = [&](std::size_t lo, std::size_t hi, const char* usage) {
     if (positional.size() < lo || positional.size() > hi)
@@ -183,35 +198,43 @@ Invocation parse_command_line(const std::vector<std::string>& args) {
     want_positional(1, 1, "hud VESSEL [--json]");
     inv.vessel = positional[0];
   } else if (c == "record") {
-    want_positional(0, 0, "record --vessel V --rate HZ --out FILE.csv [--duration S] [--fields F1,F2]");
+    want_positional(0, 0,
+                    "record --vessel V --rate HZ --out FILE.csv [--duration S] [--fields F1,F2]");
     if (inv.vessel.empty() || inv.out.empty())
-      throw UsageError("usage: drm1-cli record --vessel V --rate HZ --out FILE.csv [--duration S] [--fields F1,F2]");
+      throw UsageError(
+          "usage: drm1-cli record --vessel V --rate HZ --out FILE.csv [--duration S] [--fields "
+          "F1,F2]");
     positive("--rate", inv.rate_hz, 0.1, 50);
     if (duration) inv.duration_s = positive("--duration", *duration, 0, 1e9);
     std::stringstream s(fields);
     std::string f;
     while (std::getline(s, f, ','))
       if (!f.empty()) inv.fields.push_back(f);
-    if (!fields.empty() && inv.fields.empty()) throw UsageError("--fields expects names such as lat_deg,alt_m");
+    if (!fields.empty() && inv.fields.empty())
+      throw UsageError("--fields expects names such as lat_deg,alt_m");
   } else if (c == "run") {
     want_positional(1, 1, "run BOT [--var NAME=VALUE]... [--max-time S]");
     inv.bot_file = positional[0];
     for (const auto& v : vars) {
       const auto eq = v.find('=');
-      if (eq == std::string::npos || eq == 0) throw UsageError("--var expects NAME=VALUE, got '" + v + "'");
+      if (eq == std::string::npos || eq == 0)
+        throw UsageError("--var expects NAME=VALUE, got '" + v + "'");
       inv.vars[v.substr(0, eq)] = v.substr(eq + 1);
     }
     if (max_time) inv.max_time_s = positive("--max-time", *max_time, 0.001, 1e9);
   } else if (c == "render" || c == "capture") {
-    want_positional(1, 1, c == "render" ? "render VESSEL [--camera C] [--size WxH] [--hud] -o FILE.png"
-                                        : "capture VESSEL --every SIM_SECONDS --out DIR [--camera C] [--size WxH]");
+    want_positional(1, 1,
+                    c == "render"
+                        ? "render VESSEL [--camera C] [--size WxH] [--hud] -o FILE.png"
+                        : "capture VESSEL --every SIM_SECONDS --out DIR [--camera C] [--size WxH]");
     inv.vessel = positional[0];
-    if (!inv.camera.empty() && inv.camera != "chase" && inv.camera != "target" && inv.camera != "ground" &&
-        inv.camera != "orbit")
+    if (!inv.camera.empty() && inv.camera != "chase" && inv.camera != "target" &&
+        inv.camera != "ground" && inv.camera != "orbit")
       throw UsageError("--camera expects chase, target, ground or orbit, got '" + inv.camera + "'");
     if (!size.empty()) std::tie(inv.width, inv.height) = parse_size(size);
     if (inv.out.empty())
-      throw UsageError(c == "render" ? "drm1-cli render needs -o FILE.png" : "drm1-cli capture needs --out DIR");
+      throw UsageError(c == "render" ? "drm1-cli render needs -o FILE.png"
+                                     : "drm1-cli capture needs --out DIR");
     if (c == "capture") {
       if (!vm.count("every")) throw UsageError("drm1-cli capture needs --every SIM_SECONDS");
       positive("--every", inv.every_s, 0.001, 1e9);

@@ -7,7 +7,9 @@ namespace drm1::client {
 
 Client::Client(ClientOptions options) : options_(std::move(options)) {}
 
-void Client::connect() { connection_.connect(options_.host, options_.port, options_.timeout); }
+void Client::connect() {
+  connection_.connect(options_.host, options_.port, options_.timeout, options_.tls);
+}
 
 json Client::connect_and_hello() {
   connect();
@@ -33,15 +35,18 @@ std::optional<json> Client::read_message(Clock::time_point deadline) {
     if (line->empty()) continue;
     json message = json::parse(*line, nullptr, false);
     if (message.is_discarded() || !message.is_object())
-      throw ConnectionError("the server sent a line that is not a JSON object: " + line->substr(0, 200));
+      throw ConnectionError("the server sent a line that is not a JSON object: " +
+                            line->substr(0, 200));
     if (message.value("type", std::string{}) == "disconnect")
-      disconnect_reason_ = "server said disconnect " + message.value("reason", std::string{"?"}) + ": " +
-                           message.value("message", std::string{});
+      disconnect_reason_ = "server said disconnect " + message.value("reason", std::string{"?"}) +
+                           ": " + message.value("message", std::string{});
     return message;
   }
 }
 
-json Client::request(json message) { return request(std::move(message), options_.timeout); }
+json Client::request(json message) {
+  return request(std::move(message), options_.timeout);
+}
 
 json Client::request(json message, std::chrono::milliseconds timeout) {
   const std::int64_t id = next_id_++;
@@ -51,11 +56,14 @@ json Client::request(json message, std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   for (;;) {
     auto reply = read_message(deadline);
-    if (!reply) throw TimeoutError("no reply to '" + type + "' within " + std::to_string(timeout.count()) + " ms");
+    if (!reply)
+      throw TimeoutError("no reply to '" + type + "' within " + std::to_string(timeout.count()) +
+                         " ms");
     const auto it = reply->find("id");
     if (it != reply->end() && *it == id) {
       if (reply->value("type", std::string{}) == "error")
-        throw ServerError(reply->value("code", std::string{"?"}), reply->value("message", std::string{}));
+        throw ServerError(reply->value("code", std::string{"?"}),
+                          reply->value("message", std::string{}));
       return std::move(*reply);
     }
     // An error without an id answers a message we sent without one.
@@ -72,7 +80,9 @@ std::optional<json> Client::next_message(Clock::time_point deadline) {
   return read_message(deadline);
 }
 
-void Client::send(const json& message) { connection_.write_line(message.dump(), options_.timeout); }
+void Client::send(const json& message) {
+  connection_.write_line(message.dump(), options_.timeout);
+}
 
 void Client::bye() {
   if (!connection_.is_open()) return;

@@ -36,6 +36,7 @@ struct ClientOptions {
   std::string mission;  // empty: the server's default mission
   bool observer = false;
   std::chrono::milliseconds timeout{10000};  // connect and each reply
+  TlsOptions tls;
 };
 
 class Client : public MessageLink {

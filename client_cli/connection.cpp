@@ -5,10 +5,12 @@
 #include "client_cli/connection.hpp"
 
 #include <array>
+#include <optional>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl.hpp>
 #include <boost/asio/write.hpp>
 
 #include "client_cli/errors.hpp"
@@ -18,10 +20,29 @@ namespace drm1::client {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
+namespace ssl = asio::ssl;
+
 struct LineConnection::Impl {
   asio::io_context io;
   tcp::socket socket{io};
-  std::string buffer;  // bytes read but not yet returned as lines
+  std::optional<ssl::context> tls_context;
+  std::optional<ssl::stream<tcp::socket&>> tls;  // over `socket` once the handshake is done
+
+  template <class Buffers, class Handler>
+  void async_write_all(const Buffers& buffers, Handler&& handler) {
+    if (tls)
+      asio::async_write(*tls, buffers, std::forward<Handler>(handler));
+    else
+      asio::async_write(socket, buffers, std::forward<Handler>(handler));
+  }
+  template <class Buffers, class Handler>
+  void async_read_some(const Buffers& buffers, Handler&& handler) {
+    if (tls)
+      tls->async_read_some(buffers, std::forward<Handler>(handler));
+    else
+      socket.async_read_some(buffers, std::forward<Handler>(handler));
+  }
+  std::string buffer;       // bytes read but not yet returned as lines
   std::size_t scanned = 0;  // buffer[0, scanned) holds no newline
   bool eof = false;
 
@@ -45,9 +66,12 @@ struct LineConnection::Impl {
 };
 
 LineConnection::LineConnection() : impl_(std::make_unique<Impl>()) {}
-LineConnection::~LineConnection() { close(); }
+LineConnection::~LineConnection() {
+  close();
+}
 
-void LineConnection::connect(const std::string& host, std::uint16_t port, Clock::duration timeout) {
+void LineConnection::connect(const std::string& host, std::uint16_t port, Clock::duration timeout,
+                             const TlsOptions& tls) {
   const auto deadline = Clock::now() + timeout;
   boost::system::error_code ec;
   tcp::resolver resolver(impl_->io);
@@ -62,19 +86,62 @@ void LineConnection::connect(const std::string& host, std::uint16_t port, Clock:
                       });
   if (!impl_->run_until(done, deadline)) {
     close();
-    throw TimeoutError("no answer from " + host + ":" + std::to_string(port) + " (connect timed out)");
+    throw TimeoutError("no answer from " + host + ":" + std::to_string(port) +
+                       " (connect timed out)");
   }
   if (result) {
     close();
     if (result == asio::error::connection_refused)
       throw ConnectionError("cannot connect to " + host + ":" + std::to_string(port) +
                             ": connection refused (is drm1-server serve running there?)");
-    throw ConnectionError("cannot connect to " + host + ":" + std::to_string(port) + ": " + result.message());
+    throw ConnectionError("cannot connect to " + host + ":" + std::to_string(port) + ": " +
+                          result.message());
   }
   impl_->socket.set_option(tcp::no_delay(true), ec);
+  impl_->tls.reset();
+  if (tls.enabled) handshake(host, port, tls, deadline);
   impl_->buffer.clear();
   impl_->scanned = 0;
   impl_->eof = false;
+}
+
+void LineConnection::handshake(const std::string& host, std::uint16_t port, const TlsOptions& tls,
+                               Clock::time_point deadline) {
+  const std::string where = host + ":" + std::to_string(port);
+  auto& context = impl_->tls_context.emplace(ssl::context::tls_client);
+  context.set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 |
+                      ssl::context::no_sslv3 | ssl::context::no_tlsv1 | ssl::context::no_tlsv1_1);
+  boost::system::error_code ec;
+  if (tls.ca_file.empty())
+    context.set_default_verify_paths(ec);
+  else
+    context.load_verify_file(tls.ca_file, ec);
+  if (ec) {
+    close();
+    throw ConnectionError("--ca " + tls.ca_file + ": not a readable PEM certificate (" +
+                          ec.message() + ")");
+  }
+  context.set_verify_mode(ssl::verify_peer);
+  auto& stream = impl_->tls.emplace(impl_->socket, context);
+  stream.set_verify_callback(ssl::host_name_verification(host));
+  SSL_set_tlsext_host_name(stream.native_handle(), host.c_str());
+  bool done = false;
+  boost::system::error_code result;
+  stream.async_handshake(ssl::stream_base::client, [&](const boost::system::error_code& e) {
+    result = e;
+    done = true;
+  });
+  if (!impl_->run_until(done, deadline)) {
+    close();
+    throw TimeoutError("no TLS handshake from " + where + " (is it serving TLS?)");
+  }
+  if (result) {
+    close();
+    throw ConnectionError("TLS handshake with " + where + " failed: " + result.message() +
+                          " (a server without --tls-cert, or a certificate not signed by the CA "
+                          "given or not for '" +
+                          host + "')");
+  }
 }
 
 void LineConnection::write_line(std::string_view line, Clock::duration timeout) {
@@ -83,7 +150,7 @@ void LineConnection::write_line(std::string_view line, Clock::duration timeout) 
   data += '\n';
   bool done = false;
   boost::system::error_code result;
-  asio::async_write(impl_->socket, asio::buffer(data), [&](const boost::system::error_code& e, std::size_t) {
+  impl_->async_write_all(asio::buffer(data), [&](const boost::system::error_code& e, std::size_t) {
     result = e;
     done = true;
   });
@@ -114,16 +181,17 @@ std::optional<std::string> LineConnection::read_line(Clock::time_point deadline)
     bool done = false;
     boost::system::error_code result;
     std::size_t got = 0;
-    impl_->socket.async_read_some(asio::buffer(chunk), [&](const boost::system::error_code& e, std::size_t n) {
-      result = e;
-      got = n;
-      done = true;
-    });
+    impl_->async_read_some(asio::buffer(chunk),
+                           [&](const boost::system::error_code& e, std::size_t n) {
+                             result = e;
+                             got = n;
+                             done = true;
+                           });
     const bool completed = impl_->run_until(done, deadline);
     // A read cancelled at the deadline may still have delivered bytes.
     b.append(chunk.data(), got);
     if (!completed && got == 0) return std::nullopt;
-    if (result == asio::error::eof) {
+    if (result == asio::error::eof || result == ssl::error::stream_truncated) {
       impl_->eof = true;
     } else if (result && result != asio::error::operation_aborted) {
       throw ConnectionError("connection lost: " + result.message());
@@ -136,8 +204,11 @@ void LineConnection::close() {
   boost::system::error_code ignored;
   impl_->socket.shutdown(tcp::socket::shutdown_both, ignored);
   impl_->socket.close(ignored);
+  impl_->tls.reset();
 }
 
-bool LineConnection::is_open() const { return impl_->socket.is_open(); }
+bool LineConnection::is_open() const {
+  return impl_->socket.is_open();
+}
 
 }  // namespace drm1::client

@@ -13,6 +13,13 @@ namespace drm1::client {
 
 using Clock = std::chrono::steady_clock;
 
+/// TLS to the server (drm1-cli --tls [--ca FILE]): the server's certificate must be signed by
+/// `ca_file` (PEM), or by the system's authorities when it is empty, and name the host.
+struct TlsOptions {
+  bool enabled = false;
+  std::string ca_file;
+};
+
 class LineConnection {
  public:
   /// Longest line accepted from the server: `render` replies carry whole PNGs, far past the
@@ -24,8 +31,10 @@ class LineConnection {
   LineConnection(const LineConnection&) = delete;
   LineConnection& operator=(const LineConnection&) = delete;
 
-  /// Throws ConnectionError (refused, unreachable, bad host) or TimeoutError.
-  void connect(const std::string& host, std::uint16_t port, Clock::duration timeout);
+  /// Throws ConnectionError (refused, unreachable, bad host, a TLS handshake that failed:
+  /// a server without TLS, a certificate not trusted or not for `host`) or TimeoutError.
+  void connect(const std::string& host, std::uint16_t port, Clock::duration timeout,
+               const TlsOptions& tls = {});
 
   /// Writes `line` and a newline. Throws ConnectionError or TimeoutError.
   void write_line(std::string_view line, Clock::duration timeout);
@@ -41,6 +50,8 @@ class LineConnection {
   bool is_open() const;
 
  private:
+  void handshake(const std::string& host, std::uint16_t port, const TlsOptions& tls,
+                 Clock::time_point deadline);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

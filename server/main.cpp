@@ -343,6 +343,8 @@ int serve_command(const std::vector<std::string>& args) {
       "users-file", po::value(&users_file),
       "users and their token hashes (drm1-server user-add): hello must give a user's token; "
       "needed to listen on an address other machines reach")(
+      "tls-cert", po::value(&so.tls_cert), "PEM certificate chain: the TCP port speaks TLS")(
+      "tls-key", po::value(&so.tls_key), "PEM private key of --tls-cert")(
       "state-dir", po::value(&state_dir)->default_value(state_dir),
       "saves live here ('' for none)")("resume", po::bool_switch(&o.resume),
                                        "continue from the newest save in the state directory "
@@ -376,8 +378,6 @@ int serve_command(const std::vector<std::string>& args) {
     return 2;
   }
   drm1::server::set_log_level(level);
-  if (http_port < 0 || http_port > 65535 || !(so.history.period_s >= 0.01) ||
-      !(so.history.retention_s > 0) || so.history.max_rows < 1) {
   const auto sync = drm1::server::parse_journal_sync(journal_sync);
   if (!sync) {
     std::cerr << "drm1-server serve: --journal-sync must be always, everysec or no\n";
@@ -385,6 +385,8 @@ int serve_command(const std::vector<std::string>& args) {
   }
   so.mission.journal_sync = *sync;
   so.mission.journal = !no_journal;
+  if (http_port < 0 || http_port > 65535 || !(so.history.period_s >= 0.01) ||
+      !(so.history.retention_s > 0) || so.history.max_rows < 1) {
     std::cerr << "drm1-server serve: --http-port 0..65535, --history-period-s >= 0.01, "
                  "--history-retention-s > 0, --history-max-rows >= 1\n";
     return 2;
@@ -416,6 +418,10 @@ int serve_command(const std::vector<std::string>& args) {
       std::cerr << "drm1-server serve: the admin token file '" << token_file << "' is empty\n";
       return 2;
     }
+  }
+  if (so.tls_cert.empty() != so.tls_key.empty()) {
+    std::cerr << "drm1-server serve: TLS needs both --tls-cert and --tls-key\n";
+    return 2;
   }
   if (!users_file.empty()) {
     try {
@@ -517,11 +523,11 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   if (cmd == "serve") return serve_command(args);
   if (cmd == "run") return run_command(args);
+  if (cmd == "replay") return replay_command(args);
   if (cmd == "montecarlo") return montecarlo_command(args);
   if (cmd == "montecarlo-merge") return montecarlo_merge_command(args);
   if (cmd == "wind-section") return wind_section_command(args);
   if (cmd == "user-add") return user_add_command(args);
   std::cerr << "drm1-server: unknown command '" << cmd << "'\n" << kUsage;
   return 2;
-  if (cmd == "replay") return replay_command(args);
 }

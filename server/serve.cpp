@@ -38,7 +38,7 @@ int serve(const ServeOptions& options) {
   std::cout << "drm1-server: mission '" << options.mission_name << "' (" << options.scenario_path
             << ") on " << options.server.host << ":" << server.port() << "\n"
             << "  connect:  drm1-cli --host " << options.server.host << " --port " << server.port()
-            << " shell\n";
+            << (options.server.tls_cert.empty() ? "" : " --tls --ca CERT.pem") << " shell\n";
   if (server.http_port() != 0)
     std::cout << "  http:     http://" << options.server.host << ":" << server.http_port()
               << "/  (/ws, /history, /render)\n";

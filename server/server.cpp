@@ -145,6 +145,8 @@ Mission* Server::find_mission(std::string_view name) {
 
 void Server::listen() {
   const tcp::endpoint ep(asio::ip::make_address(options_.host), options_.port);
+  if (!options_.tls_cert.empty() || !options_.tls_key.empty())
+    tls_ = make_tls_server_context(options_.tls_cert, options_.tls_key);
   acceptor_.open(ep.protocol());
   acceptor_.set_option(tcp::acceptor::reuse_address(true));
   acceptor_.bind(ep);
@@ -154,7 +156,7 @@ void Server::listen() {
     http_ = std::make_unique<HttpGateway>(io_, *this, options_.host, options_.http_port);
   asio::co_spawn(io_, accept_loop(), asio::detached);
   housekeeping();
-  log(LogLevel::Info, "listening on ", options_.host, ":", bound_port_);
+  log(LogLevel::Info, "listening on ", options_.host, ":", bound_port_, tls_ ? " (TLS)" : "");
 }
 
 json Server::refusal_if_full() const {
@@ -181,6 +183,10 @@ asio::awaitable<void> Server::accept_loop() {
       log(LogLevel::Warn, "accept failed: ", ec.message());
       continue;
     }
+    if (tls_) {
+      asio::co_spawn(io_, adopt_after_handshake(std::move(socket)), asio::detached);
+      continue;
+    }
     if (const json refusal = refusal_if_full(); !refusal.is_null()) {
       const std::string line = protocol::to_line(refusal);
       socket.non_blocking(true, ec);
@@ -189,6 +195,28 @@ asio::awaitable<void> Server::accept_loop() {
       continue;
     }
     adopt(make_line_transport(std::move(socket), options_.limits.send_buffer_bytes));
+  }
+}
+
+asio::awaitable<void> Server::adopt_after_handshake(tcp::socket socket) {
+  const std::string remote = [&] {
+    boost::system::error_code ec;
+    const auto ep = socket.remote_endpoint(ec);
+    return ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
+  }();
+  auto transport = co_await accept_tls(std::move(socket), tls_, std::chrono::seconds(10));
+  if (!transport) {
+    log(LogLevel::Info, "client ", remote, ": no TLS handshake; closed");
+    co_return;
+  }
+  if (shutting_down_) co_return;
+  const json refusal = refusal_if_full();
+  adopt(std::move(transport));
+  if (!refusal.is_null()) {
+    // Over TLS the refusal can only be said inside the session: the newest one.
+    Session& s = *std::prev(sessions_.end())->second;
+    s.send(refusal);
+    s.disconnect("server_full", refusal["message"].get<std::string>());
   }
 }
 

@@ -22,6 +22,7 @@
 #include "server/history.hpp"
 #include "server/mission.hpp"
 #include "server/session.hpp"
+#include "server/tls.hpp"
 #include "server/users.hpp"
 
 namespace drm1::server {
@@ -35,6 +36,8 @@ struct ServerOptions {
   std::string admin_token;     // empty: nobody can be admin
   /// Set: every `hello` must carry its user's token, and claims belong to users (--users-file).
   std::shared_ptr<const UserTable> users;
+  /// Both set: the TCP port speaks TLS (PEM files; --tls-cert, --tls-key).
+  std::filesystem::path tls_cert, tls_key;
   std::filesystem::path state_dir;
   int max_clients = 256;
   bool warp_vote = false;
@@ -110,6 +113,8 @@ class Server {
   };
 
   asio::awaitable<void> accept_loop();
+  /// A TLS client's handshake, then the session (off the accept loop: a slow peer waits alone).
+  asio::awaitable<void> adopt_after_handshake(tcp::socket socket);
   void housekeeping();
   void fan_out(Hub& hub, std::shared_ptr<const MissionSnapshot> snap);
   /// Serves the next few sessions of a fan-out, then yields to the io loop so that commands
@@ -123,15 +128,15 @@ class Server {
   void set_paused(Session& s, const nlohmann::json& id, bool paused);
   /// Routes a reply from the tick thread back to a session on the io thread.
   std::function<void(nlohmann::json)> replier(Session& s);
+  /// Queues `command` and sends `ok` with its "tick": at once, or, where the mission acknowledges
+  /// on disk (`--journal-sync always`), once its journal record is. Returns the tick it applies.
+  std::int64_t submit_with_ok(Session& s, Mission& mission, QueuedCommand command,
+                              nlohmann::json ok);
 
   void dispatch(Session& s, const nlohmann::json& m, const nlohmann::json& id);
   using Handler = void (Server::*)(Session&, const nlohmann::json&, const nlohmann::json&);
   static const std::map<std::string, Handler, std::less<>>& handlers();
 
-  /// Queues `command` and sends `ok` with its "tick": at once, or, where the mission acknowledges
-  /// on disk (`--journal-sync always`), once its journal record is. Returns the tick it applies.
-  std::int64_t submit_with_ok(Session& s, Mission& mission, QueuedCommand command,
-                              nlohmann::json ok);
   void on_hello(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_ping(Session&, const nlohmann::json&, const nlohmann::json&);
   void on_bye(Session&, const nlohmann::json&, const nlohmann::json&);
@@ -213,6 +218,7 @@ class Server {
   std::map<std::string, HeldSession> held_;         // by session token
   std::unique_ptr<RenderGateway> render_;
   std::unique_ptr<HttpGateway> http_;
+  std::shared_ptr<asio::ssl::context> tls_;  // set: the TCP port speaks TLS
 };
 
 }  // namespace drm1::server
