@@ -18,12 +18,15 @@ class WindModel {
   /// Wind at a point: north, east, up components (m/s), relative to the ground.
   virtual Vec3 wind_H(double alt_above_ground_m, double lon_rad, double lat_rad,
                       double t_s) const = 0;
+  /// Still air everywhere: a caller may skip working out where to ask.
+  virtual bool calm() const { return false; }
 };
 
 /// Still air.
 class CalmWind final : public WindModel {
  public:
   Vec3 wind_H(double, double, double, double) const override { return Vec3::Zero(); }
+  bool calm() const override { return true; }
 };
 
 /// A seeded low-level wind for dispersions: a horizontal wind whose speed and direction vary

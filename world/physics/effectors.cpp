@@ -75,6 +75,10 @@ void EngineEffector::finish(Vessel& v) {
 void AeroEffector::prepare(const EffectorContext& ctx) {
   const RigidState& s0 = ctx.vessel.state();
   geo0_ = mars::geo_from_fixed(ctx.frames.position_N_to_P(s0.r_N, ctx.mjd));
+  if (ctx.wind.calm()) {
+    wind_N_ = Vec3::Zero();  // and no ground height to look up for it
+    return;
+  }
   const double agl0 = geo0_.alt_m - mars::terrain_elevation_m(geo0_.lon_rad, geo0_.lat_rad);
   wind_N_ = ctx.frames.R_NP(ctx.mjd) * mars::R_PH(geo0_.lon_rad, geo0_.lat_rad) *
             ctx.wind.wind_H(agl0, geo0_.lon_rad, geo0_.lat_rad, ctx.mission_time_s);
