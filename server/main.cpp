@@ -419,6 +419,11 @@ int serve_command(const std::vector<std::string>& args) {
       return 2;
     }
   }
+  if (so.http && !drm1::server::is_loopback_host(so.host)) {
+    std::cerr << "drm1-server serve: the HTTP port has neither users nor TLS yet: it listens on "
+                 "loopback only; drop --http-port, or serve it on 127.0.0.1 behind a proxy\n";
+    return 2;
+  }
   if (so.tls_cert.empty() != so.tls_key.empty()) {
     std::cerr << "drm1-server serve: TLS needs both --tls-cert and --tls-key\n";
     return 2;
