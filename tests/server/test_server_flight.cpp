@@ -262,11 +262,13 @@ TEST(ServerMissions, AnAdminOpensASecondMissionThatKeepsToItself) {
     EXPECT_NE(std::find(w["vessels"].begin(), w["vessels"].end(), "cargo_lander3"),
               w["vessels"].end())
         << w;
-    // A claim in the default mission is not heard in the second one.
+    // A claim in the default mission is not heard in the second one. Its event goes out as the
+    // claim is answered, so one meant for bob would reach him before his answer to a request
+    // sent after that (a session's messages keep their order): none is kept before it.
     ASSERT_EQ(admin.request({{"type", "claim"}, {"vessel", "cargo_lander1"}})["type"], "ok");
-    EXPECT_FALSE(b.wait_for([](const json& j) { return j["type"] == "event"; },
-                            std::chrono::milliseconds(300)));
     const json list = b.request({{"type", "list"}});
+    EXPECT_FALSE(b.wait_for([](const json& j) { return j["type"] == "event"; },
+                            std::chrono::milliseconds(0)));
     EXPECT_EQ(list["missions"], json::array({"main", "second"}));
   }
   std::filesystem::remove_all(dir);
