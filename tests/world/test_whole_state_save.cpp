@@ -226,6 +226,17 @@ std::string without_ground_figures(const std::string& text,
   return scenario::write_scenario(doc);
 }
 
+void expect_same_save(const std::string& got, const std::string& want) {
+  std::map<std::string, GroundFigures> a, b;
+  EXPECT_EQ(without_ground_figures(got, b), without_ground_figures(want, a));
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [ship, f] : a) {
+    EXPECT_NEAR(f.lon_deg, b[ship].lon_deg, 1e-9) << ship;  // degrees: 0.1 mm
+    EXPECT_NEAR(f.lat_deg, b[ship].lat_deg, 1e-9) << ship;
+    EXPECT_NEAR(f.alt_m, b[ship].alt_m, 1e-6) << ship;
+  }
+}
+
 TEST(WholeStateSave, EveryShippedScenarioSavesAndReadsBackToTheSameSave) {
   const std::filesystem::path dir = std::filesystem::path(DRM1_SOURCE_DIR) / "scenarios";
   int files = 0;
@@ -239,16 +250,48 @@ TEST(WholeStateSave, EveryShippedScenarioSavesAndReadsBackToTheSameSave) {
     world->advance(3.0);  // clocks, settling bodies and flight software under way
     const std::string first = save_text(*world, doc);
     auto again = scenario::load_world(first, "saved-" + name);
-    std::map<std::string, GroundFigures> a, b;
-    EXPECT_EQ(without_ground_figures(save_text(*again, doc), b), without_ground_figures(first, a));
-    ASSERT_EQ(a.size(), b.size());
-    for (const auto& [ship, f] : a) {
-      EXPECT_NEAR(f.lon_deg, b[ship].lon_deg, 1e-9) << ship;  // degrees: 0.1 mm
-      EXPECT_NEAR(f.lat_deg, b[ship].lat_deg, 1e-9) << ship;
-      EXPECT_NEAR(f.alt_m, b[ship].alt_m, 1e-6) << ship;
-    }
+    expect_same_save(save_text(*again, doc), first);
+    // And both go on alike: balloons in the air, walkers' suits, crews' stores, clocks.
+    world->advance(30.0);
+    again->advance(30.0);
+    expect_same_save(save_text(*again, doc), save_text(*world, doc));
   }
   EXPECT_GE(files, 10);
+}
+
+// Saved in mid-flight and mid-countdown, the other classes fly on as the world that never stopped:
+// the hydrogen balloon launched, the solar one warming on the ground (its heat balance), and the
+// sounding rocket fired from the tele-rover (its samples of the air, its place and times).
+TEST(WholeStateSave, BalloonsAndASoundingRocketSavedInFlightFlyOnAlike) {
+  struct Case {
+    const char* scenario;
+    std::vector<std::pair<std::string, std::string>> keys;  // vessel, key
+    double before_s, after_s;
+  };
+  const std::vector<Case> cases = {
+      {"balloons.scn", {{"gas_balloon", "2"}}, 120.0, 300.0},
+      {"telerover-base.scn", {{"telerover1", "3"}}, 30.0, 200.0},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.scenario);
+    const auto doc =
+        scenario::parse_scenario(fixtures::shipped_scenario_text(c.scenario), c.scenario);
+    auto world = scenario::build_world(doc, c.scenario);
+    for (const auto& [vessel, k] : c.keys)
+      ASSERT_TRUE(world->press_key(vessel, {k}).accepted) << vessel << " " << k;
+    world->advance(c.before_s);
+    auto again = scenario::load_world(save_text(*world, doc), "saved.scn");
+    world->advance(c.after_s);
+    again->advance(c.after_s);
+    for (const auto& v : world->vessels()) {
+      const Vessel* w = again->find_vessel(v->name());
+      ASSERT_NE(w, nullptr) << v->name();
+      if (v->landed()) continue;  // (stood in a site: ground figures, above)
+      EXPECT_EQ(v->state().r_N, w->state().r_N) << v->name();
+      EXPECT_EQ(v->state().v_N, w->state().v_N) << v->name();
+    }
+    expect_same_save(save_text(*again, doc), save_text(*world, doc));
+  }
 }
 
 TEST(WholeStateSave, AnEditedDateOrADamagedRecordIsRefusedWithTheReason) {

@@ -12,6 +12,7 @@
 #include "world/physics/buoyancy.hpp"
 #include "world/physics/gravity.hpp"
 #include "world/scenario/scenario_text.hpp"
+#include "world/scenario/state_record.hpp"
 
 namespace drm1 {
 namespace {
@@ -174,6 +175,23 @@ bool Drm1Balloon::load_state_line(std::string_view key, std::string_view value,
       error = StateLineError{"HUD: expected 0 or 1, got '" + std::string(value) + "'"};
     return true;
   }
+  if (scenario::key_equals(key, "BALLOON_STATE")) {
+    // After LAUNCHED, which it refines: the air and sun it last read, its launch point exactly.
+    std::optional<mars::Geo> launch = launch_geo_;
+    if (auto e = scenario::read_record("BALLOON_STATE", value, [&](scenario::StateIo& io) {
+          io.values(air_.temperature_k, air_.pressure_pa, air_.density_kgm3,
+                    air_.speed_of_sound_mps, gravity_mps2_, local_time_h_, sun_elevation_deg_);
+          bool has = launch.has_value();
+          io.value(has);
+          if (!has) return launch.reset();
+          if (!launch) launch.emplace();
+          io.values(launch->lon_rad, launch->lat_rad, launch->alt_m);
+        }))
+      error = StateLineError{*e};
+    else if (launched_ && launch)
+      launch_geo_ = launch;
+    return true;
+  }
   if (scenario::key_equals(key, "LAUNCHED")) {
     // LAUNCHED 1 LON LAT: launched from LON LAT (degrees); LAUNCHED 0: never launched.
     std::istringstream in{std::string(value)};
@@ -205,6 +223,16 @@ void Drm1Balloon::save_state(std::vector<std::pair<std::string, std::string>>& l
                                        degrees_text(launch_geo_->lat_rad / kDegToRad));
   else
     lines.emplace_back("LAUNCHED", "0");
+  auto air = air_;
+  double g = gravity_mps2_, hour = local_time_h_, sun = sun_elevation_deg_;
+  auto launch = launch_geo_;
+  lines.emplace_back("BALLOON_STATE", scenario::record_text([&](scenario::StateIo& io) {
+                       io.values(air.temperature_k, air.pressure_pa, air.density_kgm3,
+                                 air.speed_of_sound_mps, g, hour, sun);
+                       bool has = launch.has_value();
+                       io.value(has);
+                       if (has) io.values(launch->lon_rad, launch->lat_rad, launch->alt_m);
+                     }));
 }
 
 // ---- solar ----------------------------------------------------------------------------------
@@ -342,6 +370,14 @@ bool Drm1SolarBalloon::load_state_line(std::string_view key, std::string_view va
           StateLineError{"VENT: expected 0 (shut) or 1 (open), got '" + std::string(value) + "'"};
     return true;
   }
+  if (scenario::key_equals(key, "ENVELOPE")) {
+    // After INSIDE_T, which it refines: the heat balance as it stood.
+    if (auto e = scenario::read_record("ENVELOPE", value, [&](scenario::StateIo& io) {
+          io.values(inside_k_, absorbed_w_, surroundings_k_, time_constant_s_);
+        }))
+      error = StateLineError{*e};
+    return true;
+  }
   if (scenario::key_equals(key, "INSIDE_T")) {
     std::istringstream in{std::string(value)};
     double k = 0.0;
@@ -361,6 +397,10 @@ void Drm1SolarBalloon::save_state(std::vector<std::pair<std::string, std::string
   Drm1Balloon::save_state(lines);
   lines.emplace_back("VENT", vent_open_ ? "1" : "0");
   if (inside_k_ > 0.0) lines.emplace_back("INSIDE_T", fixed_text(inside_k_, 9));
+  double inside = inside_k_, sun = absorbed_w_, around = surroundings_k_, tau = time_constant_s_;
+  lines.emplace_back("ENVELOPE", scenario::record_text([&](scenario::StateIo& io) {
+                       io.values(inside, sun, around, tau);
+                     }));
 }
 
 // ---- hydrogen -------------------------------------------------------------------------------

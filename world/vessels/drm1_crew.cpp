@@ -11,6 +11,7 @@
 #include "world/mars/terrain.hpp"
 #include "world/mars/wind.hpp"
 #include "world/scenario/scenario_text.hpp"
+#include "world/scenario/state_record.hpp"
 
 namespace drm1 {
 
@@ -120,6 +121,16 @@ bool Drm1Walker::load_state_line(std::string_view key, std::string_view value,
       set_member(*l.member);
     return true;
   }
+  if (scenario::key_equals(key, "WALK")) {
+    // The walk control held, the pace it has come to and the wind's push on it.
+    if (auto e = scenario::read_record("WALK", value, [&](scenario::StateIo& io) {
+          io.values(forward_, turn_, speed_mps_, wind_push_n_);
+        }))
+      error = StateLineError{*e};
+    else if (std::abs(forward_) > 1.0 || std::abs(turn_) > 1.0)
+      error = StateLineError{"WALK: forward and turn are -1..1"};
+    return true;
+  }
   if (scenario::key_equals(key, "DEAD")) {
     died_of_ = std::string(value);
     return true;
@@ -151,6 +162,10 @@ void Drm1Walker::save_state(std::vector<std::pair<std::string, std::string>>& li
   o.precision(17);
   o << o2_kg_;
   lines.emplace_back("O2", o.str());
+  double forward = forward_, turn = turn_, speed = speed_mps_, push = wind_push_n_;
+  lines.emplace_back("WALK", scenario::record_text([&](scenario::StateIo& io) {
+                       io.values(forward, turn, speed, push);
+                     }));
   if (!alive()) lines.emplace_back("DEAD", died_of_.empty() ? "unknown" : died_of_);
 }
 

@@ -628,6 +628,21 @@ KeyResult Drm1Habitat::toggle_passage(StepContext& ctx) {
                            : "passageway undocked from '" + undocked + "' and retracted");
 }
 
+bool Drm1Habitat::load_state_line(std::string_view key, std::string_view value,
+                                  std::optional<StateLineError>& error) {
+  std::optional<std::string> bad;
+  if (drive_.load_state_line(key, value, bad)) {
+    if (bad) error = StateLineError{*bad};
+    return true;
+  }
+  return Drm1Lander::load_state_line(key, value, error);
+}
+
+void Drm1Habitat::save_state(std::vector<std::pair<std::string, std::string>>& lines) const {
+  Drm1Lander::save_state(lines);
+  drive_.save_state_lines(lines);
+}
+
 void Drm1Habitat::dock_event(int port, Vessel* mate) {
   if (port != kPassagePort) return;
   passage_mate_ = mate ? mate->name() : std::string();

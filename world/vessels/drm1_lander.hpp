@@ -294,6 +294,10 @@ class Drm1Habitat final : public Drm1Lander {
   /// Key 0: extends the passageway, or undocks it and draws it in.
   KeyResult toggle_passage(StepContext& ctx) override;
   void dock_event(int port, Vessel* mate) override;
+  /// The lander's lines and its wheels' DRIVE.
+  bool load_state_line(std::string_view key, std::string_view value,
+                       std::optional<StateLineError>& error) override;
+  void save_state(std::vector<std::pair<std::string, std::string>>& lines) const override;
   /// The vessel its passageway is sealed to; empty when none.
   const std::string& passage_mate() const { return passage_mate_; }
   void pre_step(StepContext& ctx) override;

@@ -16,6 +16,7 @@
 #include "world/mars/wind.hpp"
 #include "world/physics/effector.hpp"
 #include "world/scenario/scenario_text.hpp"
+#include "world/scenario/state_record.hpp"
 
 namespace drm1 {
 namespace {
@@ -315,6 +316,15 @@ bool Drm1SoundingRocket::load_state_line(std::string_view key, std::string_view 
     pending_fix_mjd_ = (*n)[0];
     return true;
   }
+  if (scenario::key_equals(key, "ROCKET_STATE")) {
+    ExactRecord r;
+    if (auto e = scenario::read_record("ROCKET_STATE", value,
+                                       [&](scenario::StateIo& io) { exchange(io, r); }))
+      error = StateLineError{*e};
+    else
+      pending_exact_ = std::move(r);
+    return true;
+  }
   if (scenario::key_equals(key, "SAMPLE")) {
     const auto n = scenario::exact_numbers(value, 12);
     if (!n || !valid_place((*n)[1], (*n)[2]) || (*n)[8] < 0.0 || (*n)[9] < 0.0 || (*n)[10] <= 0.0 ||
@@ -342,7 +352,60 @@ std::optional<Vessel::ReferenceError> Drm1SoundingRocket::resolve_references(Wor
   pending_sample_mjd_.clear();
   if (pending_fix_mjd_ && fix_) fix_->t_s = seconds(*pending_fix_mjd_);
   pending_fix_mjd_.reset();
+  // The exact record replaces what the degrees and dates gave, unless they were edited since.
+  if (pending_exact_) {
+    const ExactRecord& x = *pending_exact_;
+    const auto near = [](double a, double b) { return std::abs(a - b) < 1e-6; };
+    const auto same_place = [&](const Fix& a, double lon, double lat) {
+      return near(a.lon_rad, lon) && near(a.lat_rad, lat);
+    };
+    bool agrees = x.launch.has_value() == launch_geo_.has_value() &&
+                  x.fix.has_value() == fix_.has_value() && x.samples.size() == samples_.size() &&
+                  near(x.elevation_rad, elevation_rad_) && near(x.heading_rad, heading_rad_);
+    if (agrees && x.launch)
+      agrees = near(x.launch->lon_rad, launch_geo_->lon_rad) &&
+               near(x.launch->lat_rad, launch_geo_->lat_rad);
+    if (agrees && x.fix)
+      agrees = near(x.fix->t_s, fix_->t_s) && same_place(*x.fix, fix_->lon_rad, fix_->lat_rad);
+    for (std::size_t i = 0; agrees && i < samples_.size(); ++i)
+      agrees = near(x.samples[i].t_s, samples_[i].t_s) &&
+               same_place(x.samples[i], samples_[i].lon_rad, samples_[i].lat_rad);
+    if (agrees) {
+      launch_geo_ = x.launch;
+      elevation_rad_ = x.elevation_rad;
+      heading_rad_ = x.heading_rad;
+      apogee_told_ = x.apogee_told;
+      if (x.fix) fix_ = x.fix;
+      for (std::size_t i = 0; i < samples_.size(); ++i) {
+        samples_[i].t_s = x.samples[i].t_s;
+        samples_[i].lon_rad = x.samples[i].lon_rad;
+        samples_[i].lat_rad = x.samples[i].lat_rad;
+      }
+    }
+    pending_exact_.reset();
+  }
   return std::nullopt;
+}
+
+void Drm1SoundingRocket::exchange(scenario::StateIo& io, ExactRecord& r) {
+  bool launched = r.launch.has_value();
+  io.value(launched);
+  if (launched) {
+    if (!r.launch) r.launch.emplace();
+    io.values(r.launch->lon_rad, r.launch->lat_rad, r.launch->alt_m);
+  }
+  io.values(r.elevation_rad, r.heading_rad, r.apogee_told);
+  bool fixed = r.fix.has_value();
+  io.value(fixed);
+  if (fixed) {
+    if (!r.fix) r.fix.emplace();
+    io.values(r.fix->t_s, r.fix->lon_rad, r.fix->lat_rad, r.fix->alt_m);
+  }
+  std::int64_t n = static_cast<std::int64_t>(r.samples.size());
+  io.value(n);
+  if (io.reading())
+    r.samples.resize(static_cast<std::size_t>(std::clamp<std::int64_t>(n, 0, 100000)));
+  for (Fix& f : r.samples) io.values(f.t_s, f.lon_rad, f.lat_rad);
 }
 
 void Drm1SoundingRocket::save_state(std::vector<std::pair<std::string, std::string>>& lines) const {
@@ -367,6 +430,10 @@ void Drm1SoundingRocket::save_state(std::vector<std::pair<std::string, std::stri
         "SAMPLE", join({mjd(s.t_s), s.lon_rad / kDegToRad, s.lat_rad / kDegToRad, s.alt_m, s.agl_m,
                         s.wind_east_mps, s.wind_north_mps, s.wind_up_mps, s.density_kgm3,
                         s.pressure_pa, s.temperature_k, s.ascending ? 1.0 : 0.0}));
+  ExactRecord x{launch_geo_, elevation_rad_, heading_rad_, apogee_told_, fix_, {}};
+  for (const AirSample& s : samples_) x.samples.push_back({s.t_s, s.lon_rad, s.lat_rad, 0.0});
+  lines.emplace_back("ROCKET_STATE",
+                     scenario::record_text([&](scenario::StateIo& io) { exchange(io, x); }));
 }
 
 // ---- keys -------------------------------------------------------------------------------------

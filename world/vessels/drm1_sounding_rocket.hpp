@@ -15,6 +15,10 @@
 
 namespace drm1 {
 
+namespace scenario {
+class StateIo;
+}
+
 struct EffectorContext;
 
 class Drm1SoundingRocket final : public Vessel, public AirProfile {
@@ -100,6 +104,17 @@ class Drm1SoundingRocket final : public Vessel, public AirProfile {
   // Times read from a scenario (MJD) until the world's clock is known (resolve_references).
   std::vector<double> pending_sample_mjd_;
   std::optional<double> pending_fix_mjd_;
+  /// ROCKET_STATE: what LAUNCH, FIX and SAMPLE give in degrees and dates, exactly (the rail's
+  /// place and angles, the fix's and the samples' times and places), and the apogee told.
+  struct ExactRecord {
+    std::optional<mars::Geo> launch;
+    double elevation_rad = 0.0, heading_rad = 0.0;
+    bool apogee_told = false;
+    std::optional<Fix> fix;
+    std::vector<Fix> samples;  // time and place of each SAMPLE (alt_m unused)
+  };
+  static void exchange(scenario::StateIo& io, ExactRecord& r);
+  std::optional<ExactRecord> pending_exact_;
 };
 
 }  // namespace drm1

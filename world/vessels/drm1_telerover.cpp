@@ -11,6 +11,7 @@
 #include "world/gnc/hud.hpp"
 #include "world/mars/frames.hpp"
 #include "world/scenario/scenario_text.hpp"
+#include "world/scenario/state_record.hpp"
 #include "world/vessels/drm1_sounding_rocket.hpp"
 
 namespace drm1 {
@@ -285,6 +286,18 @@ bool Drm1Telerover::load_state_line(std::string_view key, std::string_view value
     countdown_end_s_.reset();
     return true;
   }
+  if (scenario::key_equals(key, "RAIL_CLOCK")) {
+    // After COUNTDOWN, which it refines: the countdown's zero and the rail's clock, exactly.
+    std::optional<double> end;
+    double now = 0.0;
+    if (auto e = scenario::read_record("RAIL_CLOCK", value,
+                                       [&](scenario::StateIo& io) { io.values(end, now); })) {
+      error = StateLineError{*e};
+    } else if (end) {
+      rail_clock_ = std::pair{*end, now};
+    }
+    return true;
+  }
   if (scenario::key_equals(key, "LAST_ROCKET")) {
     if (w.size() != 1 || !scenario::is_valid_vessel_name(w[0]))
       return bad("the name of the rocket fired last");
@@ -298,8 +311,13 @@ std::optional<Vessel::ReferenceError> Drm1Telerover::resolve_references(WorldSer
   now_s_ = world.mission_time_s();
   if (pending_countdown_s_) {
     countdown_end_s_ = now_s_ + *pending_countdown_s_;
+    // The exact zero, unless the clock or the countdown was edited since.
+    if (rail_clock_ && rail_clock_->second == now_s_ &&
+        std::abs(rail_clock_->first - *countdown_end_s_) < 1e-6)
+      countdown_end_s_ = rail_clock_->first;
     pending_countdown_s_.reset();
   }
+  rail_clock_.reset();
   return WheeledVessel::resolve_references(world);
 }
 
@@ -316,6 +334,12 @@ void Drm1Telerover::save_state(std::vector<std::pair<std::string, std::string>>&
     lines.emplace_back("COUNTDOWN", buf);
   }
   if (!last_rocket_.empty()) lines.emplace_back("LAST_ROCKET", last_rocket_);
+  if (countdown_left_s(now_s_)) {
+    std::optional<double> end = countdown_end_s_;
+    double now = now_s_;
+    lines.emplace_back("RAIL_CLOCK",
+                       scenario::record_text([&](scenario::StateIo& io) { io.values(end, now); }));
+  }
 }
 
 // ---- keys -------------------------------------------------------------------------------------

@@ -83,6 +83,7 @@ class Drm1Telerover final : public WheeledVessel {
   std::optional<double> pending_countdown_s_;  // read from a scenario, until the clock is known
   double now_s_ = 0.0;                         // mission time when last stepped or keyed
   std::string last_rocket_;
+  std::optional<std::pair<double, double>> rail_clock_;  // RAIL_CLOCK, until the clock is known
 };
 
 }  // namespace drm1

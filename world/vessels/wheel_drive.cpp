@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "world/scenario/scenario_text.hpp"
+#include "world/scenario/state_record.hpp"
 
 namespace drm1 {
 namespace {
@@ -57,8 +58,24 @@ std::optional<double> WheelDrive::range_km(double weight_n) const {
   return per_m > 0.0 ? energy_j_ / per_m / 1000.0 : 0.0;
 }
 
-bool WheelDrive::load_energy_line(std::string_view key, std::string_view value,
-                                  std::optional<std::string>& error) {
+bool WheelDrive::load_state_line(std::string_view key, std::string_view value,
+                                 std::optional<std::string>& error) {
+  if (scenario::key_equals(key, "DRIVE")) {
+    double throttle = 0, steer = 0, brake = 0, energy = energy_j_;
+    error = scenario::read_record(
+        "DRIVE", value, [&](scenario::StateIo& io) { io.values(throttle, steer, brake, energy); });
+    if (!error &&
+        (std::abs(throttle) > 1.0 || std::abs(steer) > 1.0 || brake < 0.0 || brake > 1.0 ||
+         (has_battery() && !(energy >= 0.0 && energy <= spec_.battery_kwh * 3.6e6))))
+      error = "DRIVE: expected throttle and steer in -1..1, brake 0..1 and the charge in J";
+    if (!error) {
+      throttle_ = throttle;
+      steer_ = steer;
+      brake_ = brake;
+      if (has_battery()) energy_j_ = energy;
+    }
+    return true;
+  }
   if (!has_battery() || !scenario::key_equals(key, "ENERGY")) return false;
   std::istringstream in{std::string(value)};
   double kwh = -1.0;
@@ -74,12 +91,18 @@ bool WheelDrive::load_energy_line(std::string_view key, std::string_view value,
   return true;
 }
 
-void WheelDrive::save_energy_line(std::vector<std::pair<std::string, std::string>>& lines) const {
-  if (!has_battery()) return;
-  std::ostringstream o;
-  o.precision(17);
-  o << energy_kwh();
-  lines.emplace_back("ENERGY", o.str());
+void WheelDrive::save_state_lines(std::vector<std::pair<std::string, std::string>>& lines) const {
+  if (has_battery()) {
+    std::ostringstream o;
+    o.precision(17);
+    o << energy_kwh();
+    lines.emplace_back("ENERGY", o.str());
+  }
+  // After ENERGY, which it refines.
+  double throttle = throttle_, steer = steer_, brake = brake_, energy = energy_j_;
+  lines.emplace_back("DRIVE", scenario::record_text([&](scenario::StateIo& io) {
+                       io.values(throttle, steer, brake, energy);
+                     }));
 }
 
 void WheelDrive::add_extras(std::vector<ReportExtra>& out, double speed_mps,

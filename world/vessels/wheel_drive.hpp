@@ -45,10 +45,11 @@ class WheelDrive {
   void set_energy_kwh(double kwh) { energy_j_ = kwh * 3.6e6; }
   /// How far the charge takes it on the level; nothing on base power.
   std::optional<double> range_km(double weight_n) const;
-  /// The scenario line `ENERGY kWh` (0 to the battery's size); false for another key.
-  bool load_energy_line(std::string_view key, std::string_view value,
-                        std::optional<std::string>& error);
-  void save_energy_line(std::vector<std::pair<std::string, std::string>>& lines) const;
+  /// The scenario lines `ENERGY kWh` (0 to the battery's size) and `DRIVE` (the controls held
+  /// and the charge in joules, exactly); false for another key.
+  bool load_state_line(std::string_view key, std::string_view value,
+                       std::optional<std::string>& error);
+  void save_state_lines(std::vector<std::pair<std::string, std::string>>& lines) const;
   /// `throttle`, `steer`, `brake`, `speed_mps`, `drive_force_n`, and with a battery
   /// `energy_kwh` and `range_km`.
   void add_extras(std::vector<ReportExtra>& out, double speed_mps, double weight_n) const;

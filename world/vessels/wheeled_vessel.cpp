@@ -63,13 +63,13 @@ double WheeledVessel::max_coast_step_s(double now_s) const {
 bool WheeledVessel::load_state_line(std::string_view key, std::string_view value,
                                     std::optional<StateLineError>& error) {
   std::optional<std::string> bad;
-  const bool mine = drive_.load_energy_line(key, value, bad);
+  const bool mine = drive_.load_state_line(key, value, bad);
   if (bad) error = StateLineError{*bad};
   return mine;
 }
 
 void WheeledVessel::save_state(std::vector<std::pair<std::string, std::string>>& lines) const {
-  drive_.save_energy_line(lines);
+  drive_.save_state_lines(lines);
 }
 
 std::vector<ReportExtra> WheeledVessel::report_extras() const {
