@@ -19,7 +19,7 @@ RUN_ARGS ?= --key cargo_lander1:q --key cargo_lander1:u --until landed
 .PHONY: deps build web run land test test-sanitize test-fuzz test-docker bench format clean
 
 deps:
-	@missing=$$(for p in $(DEBIAN_PACKAGES) $(WEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
+	@missing=$$(for p in $(DEBIAN_PACKAGES) $(WEB_PACKAGES) $(EXTRA_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
 	  grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "installing Debian packages:" $$missing; \

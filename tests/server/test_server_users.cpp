@@ -40,14 +40,6 @@ struct UsersFile {
   }
 };
 
-// Waits until the server counts `n` connections (it has seen a dropped one go).
-bool clients_become(MessageClient& c, std::size_t n) {
-  const auto deadline = std::chrono::steady_clock::now() + 10s;
-  while (std::chrono::steady_clock::now() < deadline)
-    if (c.request({{"type", "stats"}})["clients"] == n) return true;
-  return false;
-}
-
 server::ServerOptions options_with(const UsersFile& users) {
   auto options = test_options();
   options.users = std::make_shared<const server::UserTable>(server::UserTable::load(users.path));
@@ -90,7 +82,10 @@ TEST(ServerUsers, ClaimsFollowTheUserAcrossReconnects) {
     ASSERT_EQ(a.request({{"type", "claim"}, {"vessel", "cargo_lander1"}})["type"], "ok");
     a.close();  // dropped without a bye: the claim is held for alice
   }
-  ASSERT_TRUE(clients_become(watcher, 1));
+  subscribe_to_ticks(watcher);
+  const json stats = ask_each_tick_until(watcher, {{"type", "stats"}},
+                                         [](const json& r) { return r["clients"] == 1; });
+  ASSERT_EQ(stats["clients"], 1) << "the server did not see alice go: " << stats;
   LineClient b(server.port());
   b.hello("bob", {{"token", bob}});
   EXPECT_EQ(b.request({{"type", "claim"}, {"vessel", "cargo_lander1"}})["code"], "claimed");
