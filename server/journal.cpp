@@ -125,7 +125,7 @@ JournalScan scan_journal(std::string_view bytes, const std::string& file_name) {
 
 JournalScan read_journal(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw JournalError("cannot read journal " + file.string());
+  if (!in) throw std::runtime_error("cannot read journal " + file.string());
   std::ostringstream s;
   s << in.rdbuf();
   return scan_journal(s.str(), file.string());
@@ -152,12 +152,15 @@ JournalWriter::~JournalWriter() {
 }
 
 void JournalWriter::append(std::string_view payload, std::function<void()> on_durable) {
+  bool was_empty = false;
   {
     std::lock_guard lock(mutex_);
+    was_empty = pending_.empty();
     pending_ += frame_record(payload);
     if (on_durable) pending_callbacks_.push_back(std::move(on_durable));
   }
-  cv_.notify_one();
+  // The writer waits for a first record; the ones after it, in the same turn, need no wake-up.
+  if (was_empty) cv_.notify_one();
 }
 
 void JournalWriter::close() {

@@ -48,7 +48,7 @@ struct JournalScan {
 /// fails with nothing but zeros (or nothing) after it, is torn and reported in torn_bytes; a
 /// record that fails its checksum with records after it throws JournalError.
 JournalScan scan_journal(std::string_view bytes, const std::string& file_name);
-/// The file's bytes, scanned; throws JournalError when it cannot be read.
+/// The file's bytes, scanned; throws std::runtime_error when it cannot be read.
 JournalScan read_journal(const std::filesystem::path& file);
 
 /// Appends records to a journal file from one thread (the tick thread) without waiting on the

@@ -377,5 +377,31 @@ TEST(Journal, ATornLastRecordIsDroppedWithAWarningAndACorruptOneIsRefused) {
   fs::remove_all(dir);
 }
 
+TEST(Journal, BadJournalOptionsAndFilesGetTheirOwnExitCodes) {
+  const auto dir = fresh_test_dir("drm1-journal-bad", kAdminToken);
+  ServerProcess sometimes = serve(dir, {"--journal-sync", "sometimes"});
+  EXPECT_EQ(sometimes.stop(0, 10s), 2);
+  EXPECT_NE(file_text(dir / "server.log").find("--journal-sync must be always, everysec or no"),
+            std::string::npos);
+  const std::string binary = DRM1_SERVER_BINARY;
+  EXPECT_EQ(run_to_end(binary + " replay --scenario " + crew_scenario()).exit_code, 2);
+  // A scenario is no journal.
+  const ProcessRun not_journal = replay(crew_scenario(), "");
+  EXPECT_EQ(not_journal.exit_code, 4) << not_journal.output;
+  EXPECT_EQ(replay(dir / "nowhere.drm1j", "").exit_code, 1);
+  {
+    ServerProcess server = serve(dir, {});
+    ASSERT_NE(server.port(), 0) << file_text(dir / "server.log");
+    ASSERT_EQ(server.stop(SIGTERM, 20s), 0);
+  }
+  const ProcessRun other =
+      run_to_end(binary + " replay --scenario " + source_path("scenarios/deorbit-autopilot.scn") +
+                 " --journal " + journal_of(dir).string());
+  EXPECT_EQ(other.exit_code, 4) << other.output;
+  EXPECT_NE(other.output.find("recorded from another scenario"), std::string::npos) << other.output;
+  EXPECT_EQ(replay(journal_of(dir), " --until -1").exit_code, 2);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace drm1::test
