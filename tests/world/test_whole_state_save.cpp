@@ -88,6 +88,8 @@ struct SavePoint {
   std::string phase;
   std::string text;
   double t_s = 0.0;
+  Phase autopilot_phase = Phase::Off;
+  char hud_page = 0;
 };
 
 // Loads a save and flies it to touchdown; the final save of that world.
@@ -95,6 +97,11 @@ std::string fly_loaded(const SavePoint& p, const scenario::ScenarioDoc& original
                        Touchdown& touchdown) {
   auto loaded = scenario::load_world(p.text, "saved-" + p.phase + ".scn");
   EXPECT_EQ(loaded->mission_time_s(), p.t_s) << p.phase;
+  // The flight software comes back as it was: engaged, in its phase, on its HUD page.
+  const Drm1Lander& l = lander_of(*loaded);
+  EXPECT_TRUE(l.autopilot().engaged()) << p.phase;
+  EXPECT_EQ(l.autopilot().phase(), p.autopilot_phase) << p.phase;
+  EXPECT_EQ(l.hud_page(), p.hud_page) << p.phase;
   // Loading and saving again at once gives the same save: nothing was dropped or rounded.
   EXPECT_EQ(save_text(*loaded, original), p.text) << p.phase;
   fly_to_touchdown(*loaded);
@@ -128,7 +135,7 @@ TEST(WholeStateSave, TheTutorialSavedInEachPhaseLandsAsIfNeverStopped) {
     if (p == Phase::PoweredDescent) {
       ASSERT_GT(l.telemetry().agl_m, kSiteHeightM);
     }
-    saves.push_back({it->second.first, save_text(w, f.doc), w.mission_time_s()});
+    saves.push_back({it->second.first, save_text(w, f.doc), w.mission_time_s(), p, l.hud_page()});
   }
   ASSERT_EQ(saves.size(), wanted.size()) << "the tutorial did not fly every phase";
   const Touchdown never_stopped = touchdown_of(w);
@@ -142,6 +149,8 @@ TEST(WholeStateSave, TheTutorialSavedInEachPhaseLandsAsIfNeverStopped) {
     EXPECT_TRUE(t.landed);
     EXPECT_LT(apart_m(t, never_stopped), 1e-3);
     EXPECT_LT(t.miss_m, 100.0) << "on target";
+    RecordProperty(p.phase + " apart_m", std::to_string(apart_m(t, never_stopped)));
+    RecordProperty(p.phase + " miss_m", std::to_string(t.miss_m));
     EXPECT_EQ(final_loaded, final_save) << "the whole state at the end, bit for bit";
   }
 }
@@ -184,7 +193,8 @@ TEST(WholeStateSave, ADispersedLanderSavedInItsEntryFliesOnIdentically) {
     if (l.autopilot().phase() == Phase::GuidedEntry && entry_began < 0.0)
       entry_began = w.mission_time_s();
     if (!save && entry_began >= 0.0 && w.mission_time_s() >= entry_began + 40.0)
-      save = SavePoint{"dispersed entry", save_text(w, f.doc), w.mission_time_s()};
+      save = SavePoint{"dispersed entry", save_text(w, f.doc), w.mission_time_s(),
+                       l.autopilot().phase(), l.hud_page()};
   }
   ASSERT_TRUE(save);
   const Touchdown never_stopped = touchdown_of(w);
@@ -308,6 +318,18 @@ TEST(WholeStateSave, AnEditedDateOrADamagedRecordIsRefusedWithTheReason) {
     ADD_FAILURE() << "an edited Date was taken";
   } catch (const scenario::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("MissionClock disagrees with Date"), std::string::npos)
+        << e.what();
+  }
+  // An RPOS moved by hand wins over nothing: the exact state that no longer agrees is refused.
+  edited = text;
+  const auto rpos = edited.find("RPOS ");
+  ASSERT_NE(rpos, std::string::npos);
+  edited.replace(rpos, 5, "RPOS 1");
+  try {
+    scenario::load_world(edited, "moved.scn");
+    ADD_FAILURE() << "an edited RPOS was taken";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("STATE_N disagrees with RPOS/RVEL"), std::string::npos)
         << e.what();
   }
   // A record cut short says which and how.
