@@ -194,6 +194,13 @@ TEST(Journal, AServedMissionWithSeveralClientsAndItsReplayEndInTheSameWorld) {
     expect_ok(root,
               {{"type", "subscribe"}, {"vessels", {"Ride"}}, {"rate", 50}, {"fields", {"status"}}});
     wait_ticks(root, 20);
+    // A load is journalled with the text it loaded: the save is overwritten before the end.
+    expect_ok(root, {{"type", "save"}, {"name", "before"}});
+    expect_ok(bob, {{"type", "key"}, {"vessel", "habitat2"}, {"key", "p"}});
+    wait_ticks(root, 10);
+    expect_ok(root, {{"type", "load"}, {"name", "before"}});
+    wait_ticks(root, 10);
+    expect_ok(root, {{"type", "save"}, {"name", "before"}});
     expect_ok(root, {{"type", "pause"}});
     expect_ok(root, {{"type", "resume"}});
     expect_ok(bob, {{"type", "key"}, {"vessel", "habitat2"}, {"key", "p"}});
