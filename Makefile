@@ -54,10 +54,15 @@ test-docker: build
 	docker/ensure-engine.sh
 	DRM1_DOCKER_REQUIRED=1 ctest --preset release -L docker
 
+# The suite under ASan + UBSan, then the server's tests (sessions, tick loops, saver, journal,
+# history, gateway) under ThreadSanitizer.
 test-sanitize: deps
 	cmake --preset asan >/dev/null
 	cmake --build --preset asan
 	ctest --preset asan -LE browser
+	cmake --preset tsan >/dev/null
+	cmake --build --preset tsan
+	ctest --preset tsan
 
 # The libFuzzer targets (tests/fuzz: the protocol's line decoder and world-command validation,
 # the scenario parser, the bot parser), clang-built, FUZZ_SECONDS each from their seed corpora.
