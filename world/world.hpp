@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "world/mars/atmosphere.hpp"
@@ -176,6 +177,12 @@ class World final : public WorldServices {
   /// The surface site a vessel is a body of (it stands there, or is about to touch down), by
   /// name; nothing for a vessel in flight or one pinned to the ground without contact shape.
   std::optional<std::string> site_of(const Vessel& v) const;
+  /// Where the surface site of a vessel still in flight is anchored (longitude, latitude): it came
+  /// down within a few hundred metres of the ground. Nothing for the others (a save's SITE line).
+  std::optional<std::pair<double, double>> flight_site_anchor(const Vessel& v) const;
+  /// A vessel in flight being loaded joins the site anchored there (made again if none is), as it
+  /// belonged to it when saved, rather than one made where it is now.
+  void rejoin_site(Vessel& v, double lon_rad, double lat_rad);
   /// How many surface sites there are (each a Bullet world).
   std::size_t site_count() const;
   /// No body awake in any site: the surface costs nothing to step.

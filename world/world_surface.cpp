@@ -114,6 +114,24 @@ std::optional<std::string> World::site_of(const Vessel& v) const {
   return p.site->name();
 }
 
+std::optional<std::pair<double, double>> World::flight_site_anchor(const Vessel& v) const {
+  const SurfaceSites::Place p = sites_->find(v);
+  if (!p || v.landed() || v.crashed()) return std::nullopt;
+  return std::pair{p.site->contact().anchor_lon_rad(), p.site->contact().anchor_lat_rad()};
+}
+
+void World::rejoin_site(Vessel& v, double lon_rad, double lat_rad) {
+  SurfaceSite* site = nullptr;
+  for (auto& s : sites_->all())
+    if (s->contact().anchor_lon_rad() == lon_rad && s->contact().anchor_lat_rad() == lat_rad)
+      site = s.get();
+  if (!site) site = &sites_->create(lon_rad, lat_rad);
+  if (sites_->find(v))
+    sites_->move(v, *site);
+  else
+    sites_->join(*site, v);
+}
+
 std::size_t World::site_count() const {
   return sites_->all().size();
 }
@@ -167,13 +185,15 @@ void World::place_at_rest(Vessel& v, double lon_rad, double lat_rad, double head
 }
 
 void World::leave_site(const Vessel& v) {
-  if (const SurfaceSites::Place p = sites_->find(v); p && p.member->body >= 0) {
+  // Every member leaves, one still flying above its site's ground too: a deleted vessel's
+  // membership must not outlive it.
+  const SurfaceSites::Place p = sites_->find(v);
+  if (!p) return;
+  if (p.member->body >= 0) {
     p.site->contact().remove_body(p.member->body);
     p.member->body = -1;
-    p.member->leaving = true;
-  } else if (p && p.member->kinematic) {
-    p.member->leaving = true;
   }
+  p.member->leaving = true;
 }
 
 void World::place_in_site(Vessel& v, const ContactBodyShape& shape) {

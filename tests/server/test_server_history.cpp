@@ -138,11 +138,12 @@ TEST(ServerHistory, KeptAcrossARestartAndAResumeAndCountedFromTheMissionsStart) 
   }
   EXPECT_TRUE(std::filesystem::exists(dir / "main" / "history.sqlite"));
   {
-    // --resume: the world continues from the save, its own clock from 0; history seconds go on.
+    // --resume: the world continues from the save, its clock too (MissionClock); history seconds
+    // go on.
     TestServer server(o, source_path("scenarios/deorbit-autopilot.scn"), true);
     LineClient admin(server.port());
     admin.hello("root", {{"token", kAdminToken}});
-    fly_until(admin, 10, 10.0);
+    fly_until(admin, 10, first_end + 10.0);
     const json h = history(admin, "cargo_lander1", "alt_m", 0, 1e9);
     ASSERT_EQ(h["type"], "ok") << h;
     const auto& s = h["samples"];

@@ -155,6 +155,41 @@ TEST(WholeStateSave, TheTutorialSavedInEachPhaseLandsAsIfNeverStopped) {
   }
 }
 
+// Saved in its last hundred metres, a member of the surface site it is coming down in (SITE: the
+// site is made again at its anchor, not where the loaded lander is), it lands as if never
+// stopped; saved in its last dozen, its body in the site's Bullet world (made again from its
+// exact state, README "What a save holds"), within a millimetre of the same point.
+TEST(WholeStateSave, TheTutorialSavedInItsSurfaceSiteLandsAsIfNeverStopped) {
+  Flight f = tutorial();
+  World& w = *f.world;
+  Drm1Lander& l = lander_of(w);
+  std::optional<SavePoint> above_body, with_body;
+  while (!down(l) && w.mission_time_s() < 20000.0) {
+    w.advance(1.0);
+    if (l.autopilot().phase() != Phase::PoweredDescent) continue;
+    const double agl = l.telemetry().agl_m;
+    if (!above_body && agl < 100.0)
+      above_body = SavePoint{"in the surface site", save_text(w, f.doc), w.mission_time_s(),
+                             l.autopilot().phase(), l.hud_page()};
+    if (!with_body && agl < 12.0)
+      with_body = SavePoint{"with its Bullet body", save_text(w, f.doc), w.mission_time_s(),
+                            l.autopilot().phase(), l.hud_page()};
+  }
+  ASSERT_TRUE(above_body && with_body);
+  const Touchdown never_stopped = touchdown_of(w);
+  ASSERT_TRUE(never_stopped.landed);
+  EXPECT_NE(above_body->text.find("SITE "), std::string::npos);
+  Touchdown t;
+  const std::string final_loaded = fly_loaded(*above_body, f.doc, t);
+  EXPECT_TRUE(t.landed);
+  EXPECT_LT(apart_m(t, never_stopped), 1e-3);
+  EXPECT_EQ(final_loaded, save_text(w, f.doc)) << "the whole state at the end, bit for bit";
+  fly_loaded(*with_body, f.doc, t);
+  EXPECT_TRUE(t.landed);
+  EXPECT_LT(apart_m(t, never_stopped), 1e-3);
+  RecordProperty("with its Bullet body apart_m", std::to_string(apart_m(t, never_stopped)));
+}
+
 TEST(WholeStateSave, ADispersedLanderSavedInItsEntryFliesOnIdentically) {
   WorldOptions o;
   o.seed = 4242;

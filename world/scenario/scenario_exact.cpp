@@ -83,6 +83,12 @@ bool read_exact_line(const Line& line, ExactLines& out, std::string_view file) {
     read_or_fail(line, file,
                  [&](StateIo& io) { io.values(t.accel_nongrav_N, t.peak_g, t.peak_g_t_s); });
     out.telemetry = t;
+  } else if (key_equals(k, "SITE")) {
+    std::pair<double, double> a;
+    read_or_fail(line, file, [&](StateIo& io) { io.values(a.first, a.second); });
+    if (!(std::abs(a.second) <= kPi / 2) || !std::isfinite(a.first))
+      fail(file, line, "SITE: expected the site's anchor longitude and latitude in radians");
+    out.site = a;
   } else if (key_equals(k, "HUD_INFO")) {
     std::pair<bool, bool> h;
     read_or_fail(line, file, [&](StateIo& io) { io.values(h.first, h.second); });
@@ -126,6 +132,8 @@ void write_exact_lines(const World& world, const Vessel& v,
                          io.values(i.accel_nongrav_N, i.peak_g, i.peak_g_t_s);
                        }));
   }
+  if (auto a = world.flight_site_anchor(v))
+    lines.emplace_back("SITE", record_text([&](StateIo& io) { io.values(a->first, a->second); }));
   bool crew = v.cabin() && v.cabin()->show_info;
   bool cargo = v.cargo_bay() && v.cargo_bay()->show_info;
   if (crew || cargo)
@@ -185,6 +193,10 @@ void apply_exact_contents(Vessel& v, const ExactLines& x, std::string_view file)
     if (CrewCabin* c = v.cabin()) c->show_info = x.hud_info->first;
     if (CargoBay* b = v.cargo_bay()) b->show_info = x.hud_info->second;
   }
+}
+
+void apply_exact_site(World& world, Vessel& v, const ExactLines& x) {
+  if (x.site && !v.landed() && !v.crashed()) world.rejoin_site(v, x.site->first, x.site->second);
 }
 
 void apply_exact_telemetry(Vessel& v, const ExactLines& x) {

@@ -10,6 +10,7 @@
 //                CONTROLS rx ry rz tx ty tz                        RCS commands held
 //                TELEMETRY ax ay az PEAK_G PEAK_G_T_S              the accelerometer's last
 //                HUD_INFO CREW CARGO                               the b and 8 pages shown
+//                SITE LON_RAD LAT_RAD     in flight near the ground: its surface site's anchor
 // Each must agree with the Orbiter line it refines (Date, RPOS/RVEL/AROT/VROT, POS/HEADING): a
 // file whose Orbiter lines were edited by hand is refused with the reason, never half-applied.
 #pragma once
@@ -42,6 +43,7 @@ struct ExactLines {
   };
   std::optional<Instruments> telemetry;
   std::optional<std::pair<bool, bool>> hud_info;
+  std::optional<std::pair<double, double>> site;  // SITE: the anchor of its surface site
 };
 
 /// Consumes one of the vessel lines above (false for another key); throws ScenarioError for a
@@ -60,6 +62,8 @@ RigidState exact_state(const ExactLines& x, const RigidState& from_orbiter_lines
 SurfaceFix exact_fix(const ExactLines& x, const SurfaceFix& from_pos, std::string_view file);
 /// Tanks, controls and HUD pages (after PRPLEVEL and the class's finish_load).
 void apply_exact_contents(Vessel& v, const ExactLines& x, std::string_view file);
+/// A vessel in flight rejoins the surface site it was saved in (after its state is set).
+void apply_exact_site(World& world, Vessel& v, const ExactLines& x);
 /// The instruments, after the world's telemetry of a load (which reads no accelerometer).
 void apply_exact_telemetry(Vessel& v, const ExactLines& x);
 

@@ -347,6 +347,7 @@ Vessel& load_ship(World& world, const ShipBlock& ship, std::string_view file,
     if (vrot) s.w_B = -body_from_orbiter(*vrot * kDegToRad);
     s = exact_state(exact, s, rpos && rvel, arot && vrot, file);
     added.set_state(s);
+    apply_exact_site(world, added, exact);
   }
   if (crashed) added.set_crashed();
   return added;
