@@ -92,8 +92,7 @@ Sample accel(const Vehicle& k, const Events& ev, const Vec3& r, const Vec3& v, d
     // through broadside, where its drag is three times the trimmed figure. Once the flip is
     // done (blend 1, under the canopies too) that share weighs nothing.
     if (blend < 1.0) {
-      const AeroCoefficients c =
-          biconic_coefficients(edl::backflip_trim_rad(k.alpha_trim, blend));
+      const AeroCoefficients c = biconic_coefficients(edl::backflip_trim_rad(k.alpha_trim, blend));
       cds_shell = c.cd * k.area_drag;
       cls_shell = c.cl * k.area_lift;
     }

@@ -202,8 +202,8 @@ constexpr double kVerticalShapes[] = {1.0, 2.0 / 3.0, 1.0 / 3.0, 0.0};
 // Whether some shape's plan may keep the end's limit on the vertical deceleration. That end
 // acceleration, azf + mu + g with mu = -shape (az0 - azf) / 3, is monotonic in the shape in
 // floating point as in exact arithmetic, so the extreme shape that lowers it most decides for all.
-bool some_shape_keeps_the_end(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g,
-                              double t_go, const PlanLimits& lim) {
+bool some_shape_keeps_the_end(const Vec3& dr, const Vec3& v, const Vec3& v_f, double g, double t_go,
+                              const PlanLimits& lim) {
   const double t = t_go;
   const double t2 = t * t;
   // As evaluate_plan works them out, to the bit.
