@@ -339,6 +339,35 @@ TEST(WholeStateSave, BalloonsAndASoundingRocketSavedInFlightFlyOnAlike) {
   }
 }
 
+// The HUD's selections come back: the crew page shown and the member selected on the habitat, the
+// cargo page and the catalogue item chosen on both.
+TEST(WholeStateSave, HudPagesAndSelectionsComeBack) {
+  const char* file = "base-cargo.scn";
+  const auto doc = scenario::parse_scenario(fixtures::shipped_scenario_text(file), file);
+  auto w = scenario::build_world(doc, file);
+  for (const KeyPress& k : {KeyPress{"b"}, KeyPress{"9"}, KeyPress{"9", false, true},
+                            KeyPress{"9", false, true}, KeyPress{"8", false, true}})
+    ASSERT_TRUE(w->press_key("habitat1", k).accepted) << k.key;
+  ASSERT_TRUE(w->press_key("cargo1", {"9"}).accepted);
+  auto again = scenario::load_world(save_text(*w, doc), "saved.scn");
+  for (const char* name : {"habitat1", "cargo1"}) {
+    SCOPED_TRACE(name);
+    const Vessel& a = *w->find_vessel(name);
+    const Vessel& b = *again->find_vessel(name);
+    EXPECT_EQ(a.cargo_bay()->selected, b.cargo_bay()->selected);
+    EXPECT_EQ(a.cargo_bay()->show_info, b.cargo_bay()->show_info);
+    if (a.cabin()) {
+      EXPECT_EQ(a.cabin()->selected, b.cabin()->selected);
+      EXPECT_EQ(a.cabin()->show_info, b.cabin()->show_info);
+    }
+  }
+  const Vessel& h = *again->find_vessel("habitat1");
+  EXPECT_TRUE(h.cabin()->show_info);
+  EXPECT_TRUE(h.cargo_bay()->show_info);
+  EXPECT_EQ(h.cargo_bay()->selected, 2u);
+  EXPECT_EQ(again->find_vessel("cargo1")->cargo_bay()->selected, 1u);
+}
+
 TEST(WholeStateSave, AnEditedDateOrADamagedRecordIsRefusedWithTheReason) {
   Flight f = tutorial();
   f.world->advance(10.0);

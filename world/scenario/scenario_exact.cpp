@@ -90,9 +90,17 @@ bool read_exact_line(const Line& line, ExactLines& out, std::string_view file) {
       fail(file, line, "SITE: expected the site's anchor longitude and latitude in radians");
     out.site = a;
   } else if (key_equals(k, "HUD_INFO")) {
-    std::pair<bool, bool> h;
-    read_or_fail(line, file, [&](StateIo& io) { io.values(h.first, h.second); });
+    ExactLines::Pages h;
+    read_or_fail(line, file, [&](StateIo& io) { io.values(h.crew, h.cargo, h.member, h.item); });
     out.hud_info = h;
+    out.hud_line = &line;
+  } else if (key_equals(k, "GRAPPLED")) {
+    std::vector<std::string> names;
+    for (std::string_view w : words(line.value)) {
+      if (!is_valid_vessel_name(w)) fail(file, line, "GRAPPLED: expected vessel names");
+      names.emplace_back(w);
+    }
+    out.grappled = std::move(names);
   } else {
     return false;
   }
@@ -134,10 +142,24 @@ void write_exact_lines(const World& world, const Vessel& v,
   }
   if (auto a = world.flight_site_anchor(v))
     lines.emplace_back("SITE", record_text([&](StateIo& io) { io.values(a->first, a->second); }));
-  bool crew = v.cabin() && v.cabin()->show_info;
-  bool cargo = v.cargo_bay() && v.cargo_bay()->show_info;
-  if (crew || cargo)
-    lines.emplace_back("HUD_INFO", record_text([&](StateIo& io) { io.values(crew, cargo); }));
+  ExactLines::Pages h;
+  if (const CrewCabin* cabin = v.cabin()) {
+    h.crew = cabin->show_info;
+    h.member = cabin->selected;
+  }
+  if (const CargoBay* b = v.cargo_bay()) {
+    h.cargo = b->show_info;
+    h.item = static_cast<std::int64_t>(b->selected);
+    if (!b->grapple_order.empty()) {
+      std::string names;
+      for (const std::string& n : b->grapple_order) names += (names.empty() ? "" : " ") + n;
+      lines.emplace_back("GRAPPLED", names);
+    }
+  }
+  if (h.crew || h.cargo || h.member != 0 || h.item != 0)
+    lines.emplace_back("HUD_INFO", record_text([&](StateIo& io) {
+                         io.values(h.crew, h.cargo, h.member, h.item);
+                       }));
 }
 
 RigidState exact_state(const ExactLines& x, const RigidState& o, bool had_rpos, bool had_arot,
@@ -190,9 +212,26 @@ void apply_exact_contents(Vessel& v, const ExactLines& x, std::string_view file)
   }
   if (x.controls) v.controls() = *x.controls;
   if (x.hud_info) {
-    if (CrewCabin* c = v.cabin()) c->show_info = x.hud_info->first;
-    if (CargoBay* b = v.cargo_bay()) b->show_info = x.hud_info->second;
+    const ExactLines::Pages& h = *x.hud_info;
+    const CrewCabin* c = std::as_const(v).cabin();
+    const CargoBay* b = std::as_const(v).cargo_bay();
+    const auto members = c ? static_cast<std::int64_t>(c->members.size()) : 0;
+    const auto items = static_cast<std::int64_t>(cargo_catalogue().size());
+    if (h.member < 0 || (h.member > 0 && h.member >= members) || h.item < 0 ||
+        (h.item > 0 && (!b || h.item >= items)))
+      fail(file, *x.hud_line,
+           "HUD_INFO: expected the pages shown (0|1 0|1), a member aboard and a catalogue item");
+    if (CrewCabin* cabin = v.cabin()) {
+      cabin->show_info = h.crew;
+      cabin->selected = static_cast<int>(h.member);
+    }
+    if (CargoBay* bay = v.cargo_bay()) {
+      bay->show_info = h.cargo;
+      bay->selected = static_cast<std::size_t>(h.item);
+    }
   }
+  if (x.grappled)
+    if (CargoBay* bay = v.cargo_bay()) bay->grapple_order = *x.grappled;
 }
 
 void apply_exact_site(World& world, Vessel& v, const ExactLines& x) {

@@ -9,7 +9,8 @@
 //                TANK_KG m0 m1 ...                                 propellant in each tank
 //                CONTROLS rx ry rz tx ty tz                        RCS commands held
 //                TELEMETRY ax ay az PEAK_G PEAK_G_T_S              the accelerometer's last
-//                HUD_INFO CREW CARGO                               the b and 8 pages shown
+//                HUD_INFO CREW CARGO MEMBER ITEM    the b and 8 pages, the selections
+//                GRAPPLED NAME ...                  the items grappled, oldest first
 //                SITE LON_RAD LAT_RAD     in flight near the ground: its surface site's anchor
 // Each must agree with the Orbiter line it refines (Date, RPOS/RVEL/AROT/VROT, POS/HEADING): a
 // file whose Orbiter lines were edited by hand is refused with the reason, never half-applied.
@@ -42,8 +43,15 @@ struct ExactLines {
     double peak_g_t_s = 0.0;
   };
   std::optional<Instruments> telemetry;
-  std::optional<std::pair<bool, bool>> hud_info;
-  std::optional<std::pair<double, double>> site;  // SITE: the anchor of its surface site
+  /// HUD_INFO: the crew and cargo pages shown, the member and the catalogue item selected.
+  struct Pages {
+    bool crew = false, cargo = false;
+    std::int64_t member = 0, item = 0;
+  };
+  std::optional<Pages> hud_info;
+  const Line* hud_line = nullptr;
+  std::optional<std::vector<std::string>> grappled;  // GRAPPLED: oldest first
+  std::optional<std::pair<double, double>> site;     // SITE: the anchor of its surface site
 };
 
 /// Consumes one of the vessel lines above (false for another key); throws ScenarioError for a
