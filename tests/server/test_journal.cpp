@@ -331,6 +331,60 @@ TEST(Journal, ALanderKilledUnderItsParachutesLandsOnTargetAfterResume) {
   fs::remove_all(dir);
 }
 
+// Twenty kills spread over a landing at warp, each at a tick further on (the first ones just
+// after the acknowledged q, u and warp, the last ones under the parachutes or on the ground):
+// every resumed mission lands on target.
+TEST(Journal, ALandingKilledAtTwentyTicksLandsOnTargetAfterEveryResume) {
+  const std::string scenario = source_path("scenarios/deorbit-autopilot.scn");
+  for (int kill = 0; kill < 20; ++kill) {
+    SCOPED_TRACE("killed at tick " + std::to_string(4 + 2 * kill));
+    const auto dir = fresh_test_dir("drm1-journal-kills", kAdminToken);
+    {
+      ServerProcess server =
+          serve_scenario(dir, scenario, {"--autosave", "0.2", "--journal-sync", "always"});
+      const auto port = server.port();
+      ASSERT_NE(port, 0) << file_text(dir / "server.log");
+      LineClient root(port);
+      root.hello("root", {{"token", kAdminToken}});
+      expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "q"}});
+      expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "u"}});
+      expect_ok(root, {{"type", "warp"}, {"factor", 100000}});
+      expect_ok(root, {{"type", "subscribe"},
+                       {"vessels", {"cargo_lander1"}},
+                       {"rate", 50},
+                       {"fields", {"status"}}});
+      ASSERT_TRUE(root.wait_for(
+          [&](const json& j) {
+            return j["type"] == "state" && j["tick"].get<int>() >= 4 + 2 * kill;
+          },
+          60s));
+      ASSERT_EQ(server.stop(SIGKILL, 5s), 128 + SIGKILL);
+    }
+    ServerProcess resumed = serve_scenario(dir, scenario, {"--resume"}, dir / "resume.log");
+    const auto port = resumed.port();
+    ASSERT_NE(port, 0) << file_text(dir / "resume.log");
+    LineClient c(port);
+    c.hello("carol");
+    expect_ok(c, {{"type", "subscribe"},
+                  {"vessels", {"cargo_lander1"}},
+                  {"rate", 10},
+                  {"fields", {"status"}}});
+    ASSERT_TRUE(c.wait_for(
+        [](const json& j) {
+          return j["type"] == "state" &&
+                 (j["vessels"][0]["status"] == "landed" || j["vessels"][0]["status"] == "crashed");
+        },
+        120s))
+        << file_text(dir / "resume.log");
+    const json v = c.request({{"type", "snapshot"}, {"vessels", {"cargo_lander1"}}})["vessels"][0];
+    EXPECT_EQ(v["status"], "landed") << v;
+    EXPECT_LT(v["touchdown"]["miss_m"].get<double>(), 100.0) << v;
+    EXPECT_LT(v["touchdown"]["v_vertical_mps"].get<double>(), 2.0) << v;
+    EXPECT_EQ(resumed.stop(SIGTERM, 20s), 0);
+    fs::remove_all(dir);
+  }
+}
+
 TEST(Journal, ATornLastRecordIsDroppedWithAWarningAndACorruptOneIsRefused) {
   const auto dir = fresh_test_dir("drm1-journal-torn", kAdminToken);
   {
