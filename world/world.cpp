@@ -192,7 +192,9 @@ void World::update_telemetry() {
         v->landed() && !joints_.contains(v->id()) && (!p || p.member->body < 0))
       hold_landed(*v);
   place_all_children();
-  for (auto& v : vessels_) update_telemetry(*v, Vec3::Zero());
+  // The accelerometer keeps its last reading: a ship loaded or spawned beside a flight must not
+  // blank the flight computer's sensed acceleration until the next step.
+  for (auto& v : vessels_) update_telemetry(*v, Vec3(v->telemetry().accel_nongrav_N));
 }
 
 void World::run_chunk(std::int64_t steps) {
