@@ -2,6 +2,7 @@
 // scenario lines; every bad request refused with its reason and the world left as it was.
 #include <gtest/gtest.h>
 
+#include "flight_fixtures.hpp"
 #include "world/mars/terrain.hpp"
 #include "world/scenario/scenario_world.hpp"
 #include "world/scenario/spawn.hpp"
@@ -120,4 +121,15 @@ TEST(Spawn, BadRequestsAreRefusedAndChangeNothing) {
     c.config = config;
     expect_refused(c, SpawnRefusal::BadConfig);
   }
+}
+
+TEST(Spawn, ACrateSpawnedBesideAFlightLeavesItsAccelerometerReadingAlone) {
+  auto w = fixtures::lander_in_flight(30e3, 3000.0, -10.0);
+  w->advance(2.0);  // in the air: drag on the accelerometer
+  const Vec3 sensed = w->find_vessel("lander")->telemetry().accel_nongrav_N;
+  ASSERT_GT(sensed.norm(), 1.0);
+  auto r = crate("box3");
+  r.at = scenario::SpawnAt{-128.18, 17.61, 90.0, std::nullopt};
+  ASSERT_FALSE(scenario::spawn_vessel(*w, r).refusal);
+  EXPECT_EQ(w->find_vessel("lander")->telemetry().accel_nongrav_N, sensed);
 }
