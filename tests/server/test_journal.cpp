@@ -275,25 +275,54 @@ TEST(Journal, AnOkUnderJournalSyncAlwaysSurvivesSigkillAndResume) {
   fs::remove_all(dir);
 }
 
+const std::string& tutorial() {
+  static const std::string path = source_path("scenarios/deorbit-autopilot.scn");
+  return path;
+}
+
+// The tutorial's landing begun by `root` (q, u, warp 100000, all acknowledged), with the
+// lander's status streamed at `rate`.
+void begin_the_landing(MessageClient& root, double rate) {
+  root.hello("root", {{"token", kAdminToken}});
+  expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "q"}});
+  expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "u"}});
+  expect_ok(root, {{"type", "warp"}, {"factor", 100000}});
+  expect_ok(root, {{"type", "subscribe"},
+                   {"vessels", {"cargo_lander1"}},
+                   {"rate", rate},
+                   {"fields", {"status"}}});
+}
+
+// Waits for the resumed server's lander to be down, and finds it landed on target.
+void expect_it_lands_on_target(MessageClient& c, const fs::path& log) {
+  expect_ok(c, {{"type", "subscribe"},
+                {"vessels", {"cargo_lander1"}},
+                {"rate", 10},
+                {"fields", {"status"}}});
+  ASSERT_TRUE(c.wait_for(
+      [](const json& j) {
+        return j["type"] == "state" &&
+               (j["vessels"][0]["status"] == "landed" || j["vessels"][0]["status"] == "crashed");
+      },
+      240s))
+      << file_text(log);
+  const json v = c.request({{"type", "snapshot"}, {"vessels", {"cargo_lander1"}}})["vessels"][0];
+  EXPECT_EQ(v["status"], "landed") << v;
+  EXPECT_LT(v["touchdown"]["miss_m"].get<double>(), 100.0) << v;
+  EXPECT_LT(v["touchdown"]["v_vertical_mps"].get<double>(), 2.0) << v;
+}
+
 // The flight software's state is in the save and the journal brings the mission on from it: a
 // lander killed under its parachutes lands on target once resumed.
 TEST(Journal, ALanderKilledUnderItsParachutesLandsOnTargetAfterResume) {
   const auto dir = fresh_test_dir("drm1-journal-edl", kAdminToken);
-  const std::string scenario = source_path("scenarios/deorbit-autopilot.scn");
   {
     ServerProcess server =
-        serve_scenario(dir, scenario, {"--autosave", "0.5", "--journal-sync", "always"});
+        serve_scenario(dir, tutorial(), {"--autosave", "0.5", "--journal-sync", "always"});
     const auto port = server.port();
     ASSERT_NE(port, 0) << file_text(dir / "server.log");
     LineClient root(port);
-    root.hello("root", {{"token", kAdminToken}});
-    expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "q"}});
-    expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "u"}});
-    expect_ok(root, {{"type", "warp"}, {"factor", 100000}});
-    expect_ok(root, {{"type", "subscribe"},
-                     {"vessels", {"cargo_lander1"}},
-                     {"rate", 2},
-                     {"fields", {"status"}}});
+    begin_the_landing(root, 2);
     const auto chutes = root.wait_for(
         [](const json& j) {
           return j["type"] == "event" && j["vessel"] == "cargo_lander1" &&
@@ -304,28 +333,14 @@ TEST(Journal, ALanderKilledUnderItsParachutesLandsOnTargetAfterResume) {
     ASSERT_EQ((*chutes)["event"], "parachutes_deploy");
     EXPECT_EQ(server.stop(SIGKILL, 5s), 128 + SIGKILL);
   }
-  ServerProcess resumed = serve_scenario(dir, scenario, {"--resume"}, dir / "resume.log");
+  ServerProcess resumed = serve_scenario(dir, tutorial(), {"--resume"}, dir / "resume.log");
   const auto port = resumed.port();
   ASSERT_NE(port, 0) << file_text(dir / "resume.log");
   LineClient c(port);
   c.hello("carol");
   const json before = c.request({{"type", "snapshot"}, {"vessels", {"cargo_lander1"}}});
   EXPECT_EQ(before["vessels"][0]["status"], "flying") << before;
-  expect_ok(
-      c,
-      {{"type", "subscribe"}, {"vessels", {"cargo_lander1"}}, {"rate", 2}, {"fields", {"status"}}});
-  const auto down = c.wait_for(
-      [](const json& j) {
-        return j["type"] == "event" && j["vessel"] == "cargo_lander1" &&
-               (j["event"] == "touchdown" || j["event"] == "crash");
-      },
-      240s);
-  ASSERT_TRUE(down) << file_text(dir / "resume.log");
-  EXPECT_EQ((*down)["event"], "touchdown");
-  const json v = c.request({{"type", "snapshot"}, {"vessels", {"cargo_lander1"}}})["vessels"][0];
-  EXPECT_EQ(v["status"], "landed");
-  EXPECT_LT(v["touchdown"]["miss_m"].get<double>(), 100.0) << v;
-  EXPECT_LT(v["touchdown"]["v_vertical_mps"].get<double>(), 2.0) << v;
+  expect_it_lands_on_target(c, dir / "resume.log");
   EXPECT_EQ(resumed.stop(SIGTERM, 20s), 0);
   EXPECT_NE(file_text(dir / "resume.log").find("and its journal"), std::string::npos);
   fs::remove_all(dir);
@@ -335,24 +350,16 @@ TEST(Journal, ALanderKilledUnderItsParachutesLandsOnTargetAfterResume) {
 // after the acknowledged q, u and warp, the last ones under the parachutes or on the ground):
 // every resumed mission lands on target.
 TEST(Journal, ALandingKilledAtTwentyTicksLandsOnTargetAfterEveryResume) {
-  const std::string scenario = source_path("scenarios/deorbit-autopilot.scn");
   for (int kill = 0; kill < 20; ++kill) {
     SCOPED_TRACE("killed at tick " + std::to_string(4 + 2 * kill));
     const auto dir = fresh_test_dir("drm1-journal-kills", kAdminToken);
     {
       ServerProcess server =
-          serve_scenario(dir, scenario, {"--autosave", "0.2", "--journal-sync", "always"});
+          serve_scenario(dir, tutorial(), {"--autosave", "0.2", "--journal-sync", "always"});
       const auto port = server.port();
       ASSERT_NE(port, 0) << file_text(dir / "server.log");
       LineClient root(port);
-      root.hello("root", {{"token", kAdminToken}});
-      expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "q"}});
-      expect_ok(root, {{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "u"}});
-      expect_ok(root, {{"type", "warp"}, {"factor", 100000}});
-      expect_ok(root, {{"type", "subscribe"},
-                       {"vessels", {"cargo_lander1"}},
-                       {"rate", 50},
-                       {"fields", {"status"}}});
+      begin_the_landing(root, 50);
       ASSERT_TRUE(root.wait_for(
           [&](const json& j) {
             return j["type"] == "state" && j["tick"].get<int>() >= 4 + 2 * kill;
@@ -360,26 +367,12 @@ TEST(Journal, ALandingKilledAtTwentyTicksLandsOnTargetAfterEveryResume) {
           60s));
       ASSERT_EQ(server.stop(SIGKILL, 5s), 128 + SIGKILL);
     }
-    ServerProcess resumed = serve_scenario(dir, scenario, {"--resume"}, dir / "resume.log");
+    ServerProcess resumed = serve_scenario(dir, tutorial(), {"--resume"}, dir / "resume.log");
     const auto port = resumed.port();
     ASSERT_NE(port, 0) << file_text(dir / "resume.log");
     LineClient c(port);
     c.hello("carol");
-    expect_ok(c, {{"type", "subscribe"},
-                  {"vessels", {"cargo_lander1"}},
-                  {"rate", 10},
-                  {"fields", {"status"}}});
-    ASSERT_TRUE(c.wait_for(
-        [](const json& j) {
-          return j["type"] == "state" &&
-                 (j["vessels"][0]["status"] == "landed" || j["vessels"][0]["status"] == "crashed");
-        },
-        120s))
-        << file_text(dir / "resume.log");
-    const json v = c.request({{"type", "snapshot"}, {"vessels", {"cargo_lander1"}}})["vessels"][0];
-    EXPECT_EQ(v["status"], "landed") << v;
-    EXPECT_LT(v["touchdown"]["miss_m"].get<double>(), 100.0) << v;
-    EXPECT_LT(v["touchdown"]["v_vertical_mps"].get<double>(), 2.0) << v;
+    expect_it_lands_on_target(c, dir / "resume.log");
     EXPECT_EQ(resumed.stop(SIGTERM, 20s), 0);
     fs::remove_all(dir);
   }
@@ -455,9 +448,8 @@ TEST(Journal, BadJournalOptionsAndFilesGetTheirOwnExitCodes) {
     ASSERT_NE(server.port(), 0) << file_text(dir / "server.log");
     ASSERT_EQ(server.stop(SIGTERM, 20s), 0);
   }
-  const ProcessRun other =
-      run_to_end(binary + " replay --scenario " + source_path("scenarios/deorbit-autopilot.scn") +
-                 " --journal " + journal_of(dir).string());
+  const ProcessRun other = run_to_end(binary + " replay --scenario " + tutorial() + " --journal " +
+                                      journal_of(dir).string());
   EXPECT_EQ(other.exit_code, 4) << other.output;
   EXPECT_NE(other.output.find("recorded from another scenario"), std::string::npos) << other.output;
   EXPECT_EQ(replay(journal_of(dir), " --until -1").exit_code, 2);
