@@ -33,9 +33,11 @@ TEST(ServerWebSocket, TheTutorialLandsAndEveryStateAndEventArrivesAsOneFrame) {
   ASSERT_EQ(pilot.request({{"type", "key"}, {"vessel", "cargo_lander1"}, {"key", "u"}})["type"],
             "ok");
   ASSERT_EQ(pilot.request({{"type", "warp"}, {"factor", 100000}})["type"], "ok");
+  // 20 a second: at full warp the whole flight (its coast stepped in chunks) takes about a
+  // second of wall time.
   const json sub = pilot.request({{"type", "subscribe"},
                                   {"vessels", {"cargo_lander1"}},
-                                  {"rate", 5},
+                                  {"rate", 20},
                                   {"fields", {"status", "alt_m"}}});
   ASSERT_EQ(sub["type"], "ok") << sub;
   std::vector<std::string> events;
