@@ -449,21 +449,19 @@ class Parser {
 
   Operand parse_operand(const Token& t) {
     Operand o;
-    if (t.quoted) {
-      o.kind = Operand::Kind::String;
-      o.text = t.text;
-    } else if (t.text == "true" || t.text == "false") {
+    const auto number = t.quoted ? std::nullopt : parse_number(t.text);
+    if (!t.quoted && (t.text == "true" || t.text == "false")) {
       o.kind = Operand::Kind::Bool;
       o.boolean = t.text == "true";
-    } else if (const auto v = parse_number(t.text)) {
+    } else if (number) {
       o.kind = Operand::Kind::Number;
-      o.number = *v;
-    } else if (is_reference(t.text)) {
+      o.number = *number;
+    } else if (!t.quoted && is_reference(t.text)) {
       o.kind = Operand::Kind::Reference;
       o.text = t.text;
       note_reference(t.text);
     } else {
-      o.kind = Operand::Kind::String;  // a bare word: `status == landed`
+      o.kind = Operand::Kind::String;  // quoted, or a bare word: `status == landed`
       o.text = t.text;
     }
     return o;

@@ -98,6 +98,9 @@ enum class StatementKind {
   Profile,  // profile VESSEL [min COUNT]
 };
 
+// clang-tidy 14 takes the implicit constructors of an aggregate holding nlohmann::json as
+// throwing.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct Statement {
   StatementKind kind = StatementKind::Log;
   int line = 0;

@@ -138,8 +138,10 @@ void to_json(nlohmann::json& j, const VesselReport& r) {
   if (r.cargo) j["cargo"] = *r.cargo;
   if (!r.extras.empty()) {
     nlohmann::json extras = nlohmann::json::object();
-    for (const auto& [name, value] : r.extras)
-      std::visit([&](const auto& x) { extras[name] = x; }, value);
+    for (const auto& [name, value] : r.extras) {
+      const std::string& field = name;  // clang 14 lambdas cannot capture a structured binding
+      std::visit([&](const auto& x) { extras[field] = x; }, value);
+    }
     j["extras"] = std::move(extras);
   }
 }
