@@ -289,12 +289,7 @@ std::int64_t World::next_chunk_steps(std::int64_t remaining) const {
     const auto limit =
         static_cast<std::int64_t>(v->max_coast_step_s(mission_time_s()) / options_.dt_s);
     chunk = std::min(chunk, std::max<std::int64_t>(1, limit));
-    if (chunk > 1 && !can_coast(*v, static_cast<double>(chunk) * options_.dt_s)) {
-      // Fixed steps through the chunk (run_chunk), as long as its controls are held.
-      const auto held =
-          static_cast<std::int64_t>(v->controls_held_s(mission_time_s()) / options_.dt_s);
-      chunk = std::clamp<std::int64_t>(held, 1, chunk);
-    }
+    if (chunk > 1 && !can_coast(*v, static_cast<double>(chunk) * options_.dt_s)) chunk = 1;
   }
   // A capture is checked once a chunk: ports that may meet need every step.
   if (chunk > 1 && free_ports_near()) chunk = 1;

@@ -8,6 +8,7 @@
 #include "world/gnc/nav_modes.hpp"
 #include "world/gnc/powered_descent.hpp"
 #include "world/mars/constants.hpp"
+#include "world/mars/frames.hpp"
 #include "world/mars/terrain.hpp"
 #include "world/physics/orbit.hpp"
 #include "world/vessels/drm1_edl_figures.hpp"
@@ -17,26 +18,38 @@ namespace drm1 {
 
 std::string_view EdlAutopilot::phase_name(Phase p) {
   switch (p) {
-    case Phase::Off: return "Off";
-    case Phase::AwaitBurn: return "Deorbit";
-    case Phase::DeorbitBurn: return "Deorbit burn";
-    case Phase::Coast: return "Coast";
-    case Phase::EntryPrograde: return "Entry preparation";
-    case Phase::HoldLevel: return "Entry (level)";
-    case Phase::GuidedEntry: return "Entry";
-    case Phase::Backflip: return "Back-flip";
-    case Phase::Parachutes: return "Parachutes";
-    case Phase::Released: return "Powered descent (A: level)";
-    case Phase::PoweredDescent: return "Powered descent";
-    case Phase::Landed: return "Landed";
+    case Phase::Off:
+      return "Off";
+    case Phase::AwaitBurn:
+      return "Deorbit";
+    case Phase::DeorbitBurn:
+      return "Deorbit burn";
+    case Phase::Coast:
+      return "Coast";
+    case Phase::EntryPrograde:
+      return "Entry preparation";
+    case Phase::HoldLevel:
+      return "Entry (level)";
+    case Phase::GuidedEntry:
+      return "Entry";
+    case Phase::Backflip:
+      return "Back-flip";
+    case Phase::Parachutes:
+      return "Parachutes";
+    case Phase::Released:
+      return "Powered descent (A: level)";
+    case Phase::PoweredDescent:
+      return "Powered descent";
+    case Phase::Landed:
+      return "Landed";
   }
   return "Off";
 }
 
 namespace {
 
-// Farthest divert the descent is asked to fly (dispersed runs land from up to ~5 km): beyond it the lander lands softly short of the
-// target rather than run out of height trying.
+// Farthest divert the descent is asked to fly (dispersed runs land from up to ~5 km): beyond it the
+// lander lands softly short of the target rather than run out of height trying.
 constexpr double kMaxDivertM = 4000.0;
 // Heights above the ground between which the lander is let go when the drift brings it over the
 // target, about the manual's 4 km (at the floor whatever). The floor leaves the lander, which
@@ -90,7 +103,9 @@ NavState EdlAutopilot::navigate(StepContext& ctx) const {
   return n;
 }
 
-void EdlAutopilot::event(StepContext& ctx, std::string_view name) { ctx.world.emit_event(lander_, name); }
+void EdlAutopilot::event(StepContext& ctx, std::string_view name) {
+  ctx.world.emit_event(lander_, name);
+}
 
 KeyResult EdlAutopilot::toggle(StepContext& ctx) {
   engaged_ = !engaged_;
@@ -120,7 +135,8 @@ KeyResult EdlAutopilot::toggle(StepContext& ctx) {
     lander_.set_nav_mode(NavMode::Prograde);
   } else if (deorbit_.active()) {
     phase_ = Phase::AwaitBurn;
-  } else if (periapsis_radius(nav_.r_N, nav_.v_N) - mars::kReferenceRadiusM < edl::kEntryInterfaceAltM) {
+  } else if (periapsis_radius(nav_.r_N, nav_.v_N) - mars::kReferenceRadiusM <
+             edl::kEntryInterfaceAltM) {
     phase_ = Phase::Coast;
   } else {
     engaged_ = false;
@@ -131,7 +147,9 @@ KeyResult EdlAutopilot::toggle(StepContext& ctx) {
 
 KeyResult EdlAutopilot::activate_deorbit_program(StepContext& ctx) {
   target_ = lander_.ground_target(ctx.world);
-  if (!target_) return KeyResult::refused("no landing target: set TARGET in the scenario or pick one with w and the arrows");
+  if (!target_)
+    return KeyResult::refused(
+        "no landing target: set TARGET in the scenario or pick one with w and the arrows");
   if (lander_.landed()) return KeyResult::refused("the lander is on the ground");
   nav_ = navigate(ctx);
   DeorbitEngine engine;
@@ -159,11 +177,17 @@ KeyResult EdlAutopilot::toggle_programme(int n, StepContext&) {
     // The manual's entry programmes; switching one by hand hands the downrange and cross-range
     // to them (the predictor-corrector steps back).
     auto& c = entry_.config();
-    bool* p = n == 1 ? &c.programme_com : n == 2 ? &c.programme_bank : n == 3 ? &c.programme_rcs : nullptr;
+    bool* p = n == 1   ? &c.programme_com
+              : n == 2 ? &c.programme_bank
+              : n == 3 ? &c.programme_rcs
+                       : nullptr;
     if (!p) return KeyResult::refused("programme 4 is a powered-descent programme");
     *p = !*p;
     c.predictor_corrector = !(c.programme_com || c.programme_bank);
-    return KeyResult::ok(std::string(n == 1 ? "CoM" : n == 2 ? "bank" : "rcs") + (*p ? " on" : " off"));
+    return KeyResult::ok(std::string(n == 1   ? "CoM"
+                                     : n == 2 ? "bank"
+                                              : "rcs") +
+                         (*p ? " on" : " off"));
   }
   if (n < 1 || n > 4) return KeyResult::refused("programmes are 1 to 4");
   // The pilot takes the programmes: the autopilot lets go of the descent.
@@ -196,19 +220,15 @@ double EdlAutopilot::max_coast_step_s(double now_s) const {
   return std::min({limit, to_burn / 2.0, to_turn / 2.0});
 }
 
-double EdlAutopilot::controls_held_s() const {
-  // The coast's one decision is the entry interface; the deorbit program is off by then.
-  if (!engaged_ || phase_ != Phase::Coast || deorbit_.active()) return 0.0;
-  const RigidState& s = lander_.state();
-  const double r = s.r_N.norm();
-  const double above = r - mars::kReferenceRadiusM - edl::kEntryInterfaceAltM;
-  if (above <= 0.0) return 0.0;
-  // The fall within t is under descent * t + g t^2 (World::can_coast's bound); spending half
-  // the height left each time, the chunks close in on the crossing, which is single-stepped.
-  const double descent = std::max(0.0, -s.r_N.dot(s.v_N) / r);
-  const double g = mars::kGM / (r * r);
-  const double half = 0.5 * above;
-  return 2.0 * half / (descent + std::sqrt(descent * descent + 4.0 * g * half));
+bool EdlAutopilot::entry_attitude_settled() const {
+  // On the navigation state, as the attitude loop would judge it.
+  NavInput in;
+  in.q_NB = nav_.q_NB;
+  in.w_B = nav_.w_B;
+  in.r_N = nav_.r_N;
+  in.v_N = nav_.v_N;
+  in.v_surface_N = mars::velocity_over_ground_N(nav_.r_N, nav_.v_N);
+  return nav_settled(NavMode::Prograde, in);
 }
 
 void EdlAutopilot::on_contact() {
@@ -271,7 +291,8 @@ void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
   const double R = mars::kReferenceRadiusM;
   if (!descent_target_) {
     // Fixed once, at release: the target, or the point short of it the engines can reach.
-    GroundTarget t = target_.value_or(GroundTarget{nav_.geo.lon_rad, nav_.geo.lat_rad, nav_.geo.alt_m - nav_.agl_m});
+    GroundTarget t = target_.value_or(
+        GroundTarget{nav_.geo.lon_rad, nav_.geo.lat_rad, nav_.geo.alt_m - nav_.agl_m});
     const double dn = (t.lat_rad - nav_.geo.lat_rad) * R;
     const double de = wrap_pi(t.lon_rad - nav_.geo.lon_rad) * std::cos(nav_.geo.lat_rad) * R;
     const double off = std::hypot(dn, de);
@@ -290,7 +311,8 @@ void EdlAutopilot::fly_powered_descent(StepContext& ctx) {
   in.max_thrust_n = edl::kHoverEngineCount * edl::kHoverEngineThrustN;
   in.isp_s = edl::kHoverIspS;
   in.g_mps2 = mars::kGM / nav_.r_N.squaredNorm();
-  const Mat3 H_N = ctx.world.frames().R_NP(nav_.mjd) * mars::R_PH(nav_.geo.lon_rad, nav_.geo.lat_rad);
+  const Mat3 H_N =
+      ctx.world.frames().R_NP(nav_.mjd) * mars::R_PH(nav_.geo.lon_rad, nav_.geo.lat_rad);
   in.accel_meas_H = H_N.transpose() * lander_.telemetry().accel_nongrav_N;
   const Vec3 nose_H = H_N.transpose() * (nav_.q_NB * Vec3::UnitX());
   in.heading_rad = std::atan2(nose_H.y(), nose_H.x());
@@ -329,7 +351,8 @@ void EdlAutopilot::sequence(StepContext& ctx) {
       if (!deorbit_.active() || !deorbit_.status().solved) return;
       const double to_go = deorbit_.burn_time_s() - nav_.t_s;
       if (!lander_.engine_doors_open()) lander_.set_engine_doors(true);  // the manual's n
-      if (to_go * nav_.v_N.norm() < edl::kRetrogradeTurnDistanceM) lander_.set_nav_mode(NavMode::Retrograde);
+      if (to_go * nav_.v_N.norm() < edl::kRetrogradeTurnDistanceM)
+        lander_.set_nav_mode(NavMode::Retrograde);
       if (deorbit_.burn_now(nav_.t_s)) {
         // The burn is cut on the velocity the accelerometer has counted, not on the clock: at
         // ~80 km of downrange per m/s, a 1.6 % strong engine run for the planned time lands
@@ -360,7 +383,9 @@ void EdlAutopilot::sequence(StepContext& ctx) {
         return;
       }
       lander_.set_group_level(ThrusterGroup::Main, 0.0);
-      lander_.set_nav_mode(NavMode::None);
+      // Turn to the entry attitude, heat shield forward, while the orbit frame is followed; the
+      // coast then lets go of the jets (below).
+      lander_.set_nav_mode(NavMode::Prograde);
       event(ctx, "deorbit_burn_end");
       enter(Phase::Coast);
       return;
@@ -370,6 +395,12 @@ void EdlAutopilot::sequence(StepContext& ctx) {
         lander_.set_nav_mode(NavMode::Prograde);
         event(ctx, "entry_interface");
         enter(Phase::EntryPrograde);
+      } else if (lander_.nav_mode() == NavMode::Prograde && entry_attitude_settled()) {
+        // Prograde and turning with the orbit frame: the jets are let go, the command with them
+        // (the hold's last one would otherwise fire on through the coast and spin the lander
+        // up), and the lander coasts to the entry interface turning at the orbit's rate.
+        lander_.set_nav_mode(NavMode::None);
+        lander_.controls().rcs_rotation.setZero();
       }
       return;
     case Phase::EntryPrograde:
@@ -410,7 +441,8 @@ void EdlAutopilot::sequence(StepContext& ctx) {
     }
     case Phase::Parachutes:
       lander_.set_lateral_rcs(0.0);
-      if (agl < edl::kBackplateJettisonAglM && lander_.backplate_attached()) lander_.jettison_backplate(ctx);
+      if (agl < edl::kBackplateJettisonAglM && lander_.backplate_attached())
+        lander_.jettison_backplate(ctx);
       if (!lander_.backplate_attached() && release_now(agl)) {
         lander_.release_lander(ctx);
         enter(Phase::Released);

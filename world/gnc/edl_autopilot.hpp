@@ -59,9 +59,6 @@ class EdlAutopilot {
   void on_contact();
   /// Until its next decision from `now_s`: a re-plan, the turn to retrograde, the burn.
   double max_coast_step_s(double now_s) const;
-  /// How long the sequencer certainly decides nothing (Vessel::controls_held_s): in the coast
-  /// to the entry interface, until the lander could first reach it.
-  double controls_held_s() const;
 
   bool engaged() const { return engaged_; }
   Phase phase() const { return phase_; }
@@ -92,6 +89,8 @@ class EdlAutopilot {
   void sequence(StepContext& ctx);
   void event(StepContext& ctx, std::string_view name);
   void enter(Phase p) { phase_ = p; }
+  /// After the burn: prograde, following the orbit frame (nav_settled, on the navigation state)?
+  bool entry_attitude_settled() const;
   void fly_entry(StepContext& ctx);
   void fly_powered_descent(StepContext& ctx);
   /// The navigated position relative to a ground target: north, east, feet above its ground.

@@ -56,7 +56,6 @@ class Drm1Lander : public Vessel, public Dispersible {
   void on_ground_contact(StepContext& ctx) override;
   std::optional<ContactBodyShape> contact_shape() const override;
   double max_coast_step_s(double now_s) const override;
-  double controls_held_s(double now_s) const override;
 
   // ---- EDL hardware ------------------------------------------------------------------------
   /// Centre-of-mass shift along the heat shield (m): it sets the aerodynamic trim angle.

@@ -169,14 +169,6 @@ double Drm1Lander::max_coast_step_s(double now_s) const {
   return autopilot_->max_coast_step_s(now_s);
 }
 
-double Drm1Lander::controls_held_s(double) const {
-  // control_attitude acts every step on any of these; without them the RCS stays as it is.
-  if (landed() || crashed() || nav_mode() != NavMode::None || attitude_command_ || bank_command_ ||
-      lateral_rcs_ != 0.0 || flipping())
-    return 0.0;
-  return autopilot_->controls_held_s();
-}
-
 void Drm1Lander::pre_step(StepContext& ctx) {
   now_s_ = ctx.world.mission_time_s();
   if (flipping() && now_s_ - flip_started_s_ >= edl::kBackflipDurationS) flipped_ = true;

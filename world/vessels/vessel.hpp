@@ -31,7 +31,7 @@ inline constexpr double kMaxCoastChunkS = 10.0;
 namespace mars {
 class AtmosphereModel;
 class WindModel;
-}
+}  // namespace mars
 class Vessel;
 class World;
 class Effector;
@@ -202,11 +202,6 @@ class Vessel {
   /// Longest coast the vessel's own logic tolerates from mission time `now_s`: its next
   /// decision, so that each decision falls on the same step however the world is advanced.
   virtual double max_coast_step_s(double now_s) const;
-  /// How long from mission time `now_s` the vessel's flight software leaves its controls as
-  /// they stand and decides nothing, though they push (an RCS jet left firing): the world may
-  /// then step it through a chunk of fixed steps without its pre_step. 0, the default: it
-  /// decides every step.
-  virtual double controls_held_s(double /*now_s*/) const { return 0.0; }
 
   // ---- how the class describes itself to server, renderer and scenario loader ------------
   // (world/vessels/description.hpp): they never name a concrete class.
