@@ -1,16 +1,20 @@
 // HTTP/1.1 with Boost.Beast on the server's io context: one coroutine per connection, keep-alive
-// with an idle limit, and the WebSocket transport that makes a `/ws` client a session.
+// with an idle limit, and the WebSocket transport that makes a `/ws` client a session. With the
+// TCP port's TLS context the same code runs over Beast's SSL stream (HTTPS and wss://).
 #include "server/http_gateway.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <type_traits>
 
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
+#include <boost/beast/ssl.hpp>
 #include <boost/beast/websocket.hpp>
 #include <nlohmann/json.hpp>
 
@@ -19,12 +23,15 @@
 #include "server/log.hpp"
 #include "server/server.hpp"
 #include "server/transport.hpp"
+#include "server/users.hpp"
 
 namespace drm1::server {
 
 namespace beast = boost::beast;
 namespace http = beast::http;
 namespace websocket = beast::websocket;
+namespace ssl = asio::ssl;
+using TlsStream = beast::ssl_stream<beast::tcp_stream>;  // HTTPS; a wss:// client's next layer
 using json = nlohmann::json;
 using protocol::ErrorCode;
 
@@ -32,6 +39,7 @@ namespace {
 
 constexpr auto kIdle = std::chrono::seconds(30);           // a keep-alive connection's silence
 constexpr auto kAnswerTimeout = std::chrono::seconds(60);  // a picture or a history query
+constexpr auto kHandshake = std::chrono::seconds(10);      // TLS's, as on the TCP port
 constexpr const char* kServerName = "drm1-server";
 
 std::string endpoint_text(const tcp::socket& s) {
@@ -40,21 +48,32 @@ std::string endpoint_text(const tcp::socket& s) {
   return ec ? std::string("?") : ep.address().to_string() + ":" + std::to_string(ep.port());
 }
 
+tcp::socket& socket_of(tcp::socket& s) {
+  return s;
+}
+tcp::socket& socket_of(beast::tcp_stream& s) {
+  return s.socket();
+}
+
 /// One JSON message per text frame. Frames are read piece by piece so that an oversized one is
-/// caught at the protocol's limit and answered, as an oversized line is.
+/// caught at the protocol's limit and answered, as an oversized line is. `Ws` is a WebSocket over
+/// a plain socket or over TLS.
+template <class Ws>
 class WsTransport final : public Transport {
  public:
-  WsTransport(websocket::stream<tcp::socket> ws, std::string remote, int send_buffer_bytes)
+  WsTransport(Ws ws, std::string remote, int send_buffer_bytes)
       : ws_(std::move(ws)), remote_(std::move(remote)) {
     boost::system::error_code ec;
-    ws_.next_layer().set_option(tcp::no_delay(true), ec);
+    socket().set_option(tcp::no_delay(true), ec);
     if (send_buffer_bytes > 0)
-      ws_.next_layer().set_option(asio::socket_base::send_buffer_size(send_buffer_bytes), ec);
+      socket().set_option(asio::socket_base::send_buffer_size(send_buffer_bytes), ec);
     ws_.text(true);
   }
   asio::any_io_executor executor() override { return ws_.get_executor(); }
   std::string remote() const override { return remote_; }
-  std::string_view kind() const override { return "ws"; }
+  std::string_view kind() const override {
+    return std::is_same_v<Ws, websocket::stream<tcp::socket>> ? "ws" : "wss";
+  }
 
   asio::awaitable<ReadStatus> read(std::string_view& out) override {
     buffer_.consume(buffer_.size());
@@ -102,12 +121,14 @@ class WsTransport final : public Transport {
 
   void close() override {
     boost::system::error_code ec;
-    ws_.next_layer().shutdown(tcp::socket::shutdown_both, ec);
-    ws_.next_layer().close(ec);
+    socket().shutdown(tcp::socket::shutdown_both, ec);
+    socket().close(ec);
   }
 
  private:
-  websocket::stream<tcp::socket> ws_;
+  tcp::socket& socket() { return socket_of(beast::get_lowest_layer(ws_)); }
+
+  Ws ws_;
   std::string remote_;
   beast::flat_buffer buffer_;
 };
@@ -143,6 +164,51 @@ Response error_response(const Request& req, const json& error) {
 
 Response refusal(const Request& req, ErrorCode code, const std::string& message) {
   return error_response(req, protocol::error_reply(nullptr, code, message));
+}
+
+bool constant_time_equal(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned char diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+/// The name and token of `Authorization: Basic base64(name:token)`, or none when the header is
+/// not that (another scheme, bad base64, no colon).
+std::optional<std::pair<std::string, std::string>> basic_credentials(std::string_view header) {
+  constexpr std::string_view kScheme = "basic ";
+  if (header.size() < kScheme.size()) return std::nullopt;
+  for (std::size_t i = 0; i < kScheme.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(header[i])) != kScheme[i]) return std::nullopt;
+  auto decoded = protocol::base64_decode(header.substr(kScheme.size()));
+  if (!decoded) return std::nullopt;
+  const auto colon = decoded->find(':');
+  if (colon == std::string::npos) return std::nullopt;
+  return std::pair(decoded->substr(0, colon), decoded->substr(colon + 1));
+}
+
+/// Ends a connection's sending side: a FIN, or TLS's close_notify (bounded: a peer that has gone
+/// does not answer it).
+asio::awaitable<void> end_stream(beast::tcp_stream& stream) {
+  boost::system::error_code ec;
+  stream.socket().shutdown(tcp::socket::shutdown_send, ec);
+  co_return;
+}
+asio::awaitable<void> end_stream(TlsStream& stream) {
+  boost::system::error_code ec;
+  beast::get_lowest_layer(stream).expires_after(std::chrono::seconds(5));
+  co_await stream.async_shutdown(asio::redirect_error(asio::use_awaitable, ec));
+  beast::get_lowest_layer(stream).socket().close(ec);
+}
+
+/// The WebSocket that an upgraded connection becomes (the HTTP stream gives up its socket).
+websocket::stream<tcp::socket> to_websocket(beast::tcp_stream& stream) {
+  stream.expires_never();
+  return websocket::stream<tcp::socket>(stream.release_socket());
+}
+websocket::stream<TlsStream> to_websocket(TlsStream& stream) {
+  beast::get_lowest_layer(stream).expires_never();
+  return websocket::stream<TlsStream>(std::move(stream));
 }
 
 int hex_digit(char c) {
@@ -278,12 +344,13 @@ std::optional<std::filesystem::path> web_file(const std::filesystem::path& root,
 }  // namespace
 
 struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
-  Impl(asio::io_context& io_context, Server& owner)
-      : io(io_context), server(owner), acceptor(io_context) {}
+  Impl(asio::io_context& io_context, Server& owner, std::shared_ptr<ssl::context> tls_context)
+      : io(io_context), server(owner), acceptor(io_context), tls(std::move(tls_context)) {}
 
   asio::io_context& io;
   Server& server;
   tcp::acceptor acceptor;
+  std::shared_ptr<ssl::context> tls;  // set: HTTPS and wss:// (the TCP port's context)
   bool stopped = false;
   std::uint64_t next_id = 1;
   std::map<std::uint64_t, beast::tcp_stream*> open;  // connections, to close on stop
@@ -315,26 +382,50 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
   asio::awaitable<void> connection(tcp::socket socket) {
     auto self = shared_from_this();
     const std::string remote = endpoint_text(socket);
-    beast::tcp_stream stream(std::move(socket));
     const std::uint64_t id = next_id++;
-    open[id] = &stream;
     struct Forget {
       Impl& impl;
       std::uint64_t id;
       ~Forget() { impl.open.erase(id); }
     } forget{*this, id};
+    if (!tls) {
+      beast::tcp_stream stream(std::move(socket));
+      open[id] = &stream;
+      co_await requests(stream, remote, id);
+      co_return;
+    }
+    TlsStream stream(std::move(socket), *tls);
+    open[id] = &beast::get_lowest_layer(stream);
+    beast::get_lowest_layer(stream).expires_after(kHandshake);
+    boost::system::error_code ec;
+    co_await stream.async_handshake(ssl::stream_base::server,
+                                    asio::redirect_error(asio::use_awaitable, ec));
+    if (ec || stopped) {
+      // Plain HTTP to the HTTPS port, a scanner, a client that does not trust the certificate.
+      log(LogLevel::Debug, "http: ", remote, ": no TLS handshake (", ec.message(), "); closed");
+      beast::get_lowest_layer(stream).socket().close(ec);
+      co_return;
+    }
+    co_await requests(stream, remote, id);
+  }
+
+  /// A connection's requests, one after another (keep-alive), until it closes or upgrades.
+  template <class Stream>
+  asio::awaitable<void> requests(Stream& stream, const std::string& remote, std::uint64_t id) {
     beast::flat_buffer buffer;
     for (;;) {
       http::request_parser<http::string_body> parser;
       parser.header_limit(16 * 1024);
       parser.body_limit(16 * 1024);
-      stream.expires_after(kIdle);
+      beast::get_lowest_layer(stream).expires_after(kIdle);
       boost::system::error_code ec;
       co_await http::async_read(stream, buffer, parser,
                                 asio::redirect_error(asio::use_awaitable, ec));
+      // A TLS peer may close without close_notify (stream_truncated): done all the same.
       if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
-          ec == asio::error::operation_aborted || stopped) {
-        stream.socket().shutdown(tcp::socket::shutdown_send, ec);
+          ec == asio::error::operation_aborted || ec == asio::error::eof ||
+          ec == ssl::error::stream_truncated || stopped) {
+        co_await end_stream(stream);
         co_return;
       }
       if (ec) {
@@ -345,12 +436,12 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
             refusal(bad, ErrorCode::BadValue, "not an HTTP/1.1 request: " + ec.message());
         res.keep_alive(false);
         co_await http::async_write(stream, res, asio::redirect_error(asio::use_awaitable, ec));
-        stream.socket().shutdown(tcp::socket::shutdown_send, ec);
+        co_await end_stream(stream);
         co_return;
       }
       Request req = parser.release();
       if (websocket::is_upgrade(req)) {
-        co_await upgrade(stream, req, remote);
+        co_await upgrade(stream, req, remote, id);
         co_return;
       }
       bool keep_alive = req.keep_alive();
@@ -358,20 +449,21 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
         keep_alive = co_await send_file(stream, req, *file, ec);
       } else {
         Response res = co_await route(req);
-        stream.expires_after(kIdle);
+        beast::get_lowest_layer(stream).expires_after(kIdle);
         co_await http::async_write(stream, res, asio::redirect_error(asio::use_awaitable, ec));
         keep_alive = res.keep_alive();
       }
       if (ec || !keep_alive || stopped) {
-        stream.socket().shutdown(tcp::socket::shutdown_send, ec);
+        co_await end_stream(stream);
         co_return;
       }
     }
   }
 
   /// The connection becomes a session, or is refused and closed.
-  asio::awaitable<void> upgrade(beast::tcp_stream& stream, Request& req,
-                                const std::string& remote) {
+  template <class Stream>
+  asio::awaitable<void> upgrade(Stream& stream, Request& req, const std::string& remote,
+                                std::uint64_t id) {
     boost::system::error_code ec;
     const std::string_view path = split_target(req).first;
     std::optional<Response> refused;
@@ -385,11 +477,11 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
       // A client refused its upgrade would not send another request on this connection.
       refused->keep_alive(false);
       co_await http::async_write(stream, *refused, asio::redirect_error(asio::use_awaitable, ec));
-      stream.socket().shutdown(tcp::socket::shutdown_send, ec);
+      co_await end_stream(stream);
       co_return;
     }
-    stream.expires_never();
-    websocket::stream<tcp::socket> ws(stream.release_socket());
+    open.erase(id);  // the WebSocket takes the stream: a session, closed by the server's goodbye
+    auto ws = to_websocket(stream);
     ws.set_option(websocket::stream_base::decorator(
         [](websocket::response_type& res) { res.set(http::field::server, kServerName); }));
     ws.auto_fragment(false);
@@ -407,8 +499,8 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
                               asio::redirect_error(asio::use_awaitable, ec));
       co_return;
     }
-    server.adopt(std::make_unique<WsTransport>(std::move(ws), remote,
-                                               server.options().limits.send_buffer_bytes));
+    server.adopt(std::make_unique<WsTransport<decltype(ws)>>(
+        std::move(ws), remote, server.options().limits.send_buffer_bytes));
   }
 
   /// The web root's file a GET asks for, if the web root is served and the path is none of the
@@ -424,7 +516,8 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
 
   /// Streams a file from the disk (Beast's file body, a piece at a time); false when the
   /// connection should close after it.
-  asio::awaitable<bool> send_file(beast::tcp_stream& stream, const Request& req,
+  template <class Stream>
+  asio::awaitable<bool> send_file(Stream& stream, const Request& req,
                                   const std::filesystem::path& file,
                                   boost::system::error_code& ec) {
     http::file_body::value_type body;
@@ -442,7 +535,7 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
     res.keep_alive(req.keep_alive());
     res.body() = std::move(body);
     res.prepare_payload();
-    stream.expires_after(kAnswerTimeout);
+    beast::get_lowest_layer(stream).expires_after(kAnswerTimeout);
     co_await http::async_write(stream, res, asio::redirect_error(asio::use_awaitable, ec));
     co_return res.keep_alive();
   }
@@ -480,6 +573,35 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
     co_return std::move(*p->reply);
   }
 
+  /// With a users file, the mission's data is for its users: HTTP Basic with a user's name and
+  /// token (the admin token under any name, as in `hello`). Nothing when the request may go on;
+  /// otherwise the 401 that asks for credentials.
+  std::optional<Response> unauthorized(const Request& req) const {
+    const ServerOptions& options = server.options();
+    if (!options.users) return std::nullopt;
+    const auto header = req.find(http::field::authorization);
+    std::string why;
+    if (header == req.end()) {
+      why =
+          "this server admits its users only: give HTTP Basic credentials (Authorization: "
+          "Basic base64(name:token))";
+    } else if (const auto given = basic_credentials(
+                   std::string_view(header->value().data(), header->value().size()));
+               !given) {
+      why = "the Authorization header is not Basic base64(name:token)";
+    } else if (options.users->verify(given->first, given->second) ||
+               (!options.admin_token.empty() &&
+                constant_time_equal(given->second, options.admin_token))) {
+      return std::nullopt;
+    } else {
+      why = "no user with that name and token on this server";  // the name may not be UTF-8
+    }
+    Response res = refusal(req, ErrorCode::BadToken, why);
+    res.result(http::status::unauthorized);
+    res.set(http::field::www_authenticate, "Basic realm=\"drm1\"");
+    return res;
+  }
+
   asio::awaitable<Response> route(const Request& req) {
     const auto [path, query_text] = split_target(req);
     if (req.method() != http::verb::get) {
@@ -488,8 +610,11 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
       res.set(http::field::allow, "GET");
       co_return res;
     }
-    if (path == "/history") co_return co_await history(req, query_text);
-    if (path == "/render") co_return co_await render(req, query_text);
+    if (path == "/history" || path == "/render") {
+      if (auto refused = unauthorized(req)) co_return std::move(*refused);
+      if (path == "/history") co_return co_await history(req, query_text);
+      co_return co_await render(req, query_text);
+    }
     if (path == "/ws") {
       Response res =
           refusal(req, ErrorCode::BadValue, "/ws is a WebSocket: send an upgrade request");
@@ -574,8 +699,8 @@ struct HttpGateway::Impl : std::enable_shared_from_this<Impl> {
 };
 
 HttpGateway::HttpGateway(asio::io_context& io, Server& server, const std::string& host,
-                         unsigned short port)
-    : impl_(std::make_shared<Impl>(io, server)) {
+                         unsigned short port, std::shared_ptr<asio::ssl::context> tls)
+    : impl_(std::make_shared<Impl>(io, server, std::move(tls))) {
   const tcp::endpoint ep(asio::ip::make_address(host), port);
   impl_->acceptor.open(ep.protocol());
   impl_->acceptor.set_option(tcp::acceptor::reuse_address(true));
@@ -583,7 +708,8 @@ HttpGateway::HttpGateway(asio::io_context& io, Server& server, const std::string
   impl_->acceptor.listen();
   port_ = impl_->acceptor.local_endpoint().port();
   asio::co_spawn(io, impl_->accept_loop(), asio::detached);
-  log(LogLevel::Info, "http on ", host, ":", port_, " (/ws, /history, /render)");
+  log(LogLevel::Info, impl_->tls ? "https on " : "http on ", host, ":", port_,
+      " (/ws, /history, /render", server.options().users ? ", for the users file's users)" : ")");
   const auto& root = server.options().web_root;
   std::error_code ec;
   if (!root.empty() && std::filesystem::is_regular_file(root / "index.html", ec))

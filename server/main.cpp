@@ -419,11 +419,6 @@ int serve_command(const std::vector<std::string>& args) {
       return 2;
     }
   }
-  if (so.http && !drm1::server::is_loopback_host(so.host)) {
-    std::cerr << "drm1-server serve: the HTTP port has neither users nor TLS yet: it listens on "
-                 "loopback only; drop --http-port, or serve it on 127.0.0.1 behind a proxy\n";
-    return 2;
-  }
   if (so.tls_cert.empty() != so.tls_key.empty()) {
     std::cerr << "drm1-server serve: TLS needs both --tls-cert and --tls-key\n";
     return 2;
@@ -437,9 +432,12 @@ int serve_command(const std::vector<std::string>& args) {
       return 2;
     }
   } else if (!drm1::server::is_loopback_host(so.host)) {
+    // Both ports: the TCP port and --http-port (its /ws, /history and /render) follow one rule.
     std::cerr << "drm1-server serve: --host " << so.host
               << " is reachable from other machines, and without --users-file anyone there "
-                 "could fly: give --users-file FILE (drm1-server user-add makes one), or "
+                 "could fly"
+              << (so.http ? " and read the mission over --http-port" : "")
+              << ": give --users-file FILE (drm1-server user-add makes one), or "
                  "listen on 127.0.0.1\n";
     return 2;
   }

@@ -153,7 +153,7 @@ void Server::listen() {
   acceptor_.listen();
   bound_port_ = acceptor_.local_endpoint().port();
   if (options_.http)
-    http_ = std::make_unique<HttpGateway>(io_, *this, options_.host, options_.http_port);
+    http_ = std::make_unique<HttpGateway>(io_, *this, options_.host, options_.http_port, tls_);
   asio::co_spawn(io_, accept_loop(), asio::detached);
   housekeeping();
   log(LogLevel::Info, "listening on ", options_.host, ":", bound_port_, tls_ ? " (TLS)" : "");

@@ -11,7 +11,9 @@ file(GLOB DRM1_SERVER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/server
      ${CMAKE_CURRENT_SOURCE_DIR}/protocol/*.cpp)
 if(DRM1_SERVER_TESTS)
   add_executable(server_tests ${DRM1_SERVER_TESTS})
-  target_link_libraries(server_tests PRIVATE drm1_server_lib GTest::gtest_main drm1_warnings)
+  # OpenSSL: the HTTPS and wss:// clients of test_server_http_auth.cpp.
+  target_link_libraries(server_tests PRIVATE drm1_server_lib GTest::gtest_main OpenSSL::SSL
+                                             OpenSSL::Crypto drm1_warnings)
   target_compile_definitions(server_tests PRIVATE DRM1_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              DRM1_SERVER_BINARY="$<TARGET_FILE:drm1-server>")
   add_dependencies(server_tests drm1-server)

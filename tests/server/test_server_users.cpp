@@ -149,11 +149,7 @@ TEST(ServerUsers, ServeRefusesANetworkAddressWithoutAUsersFile) {
   const std::string token = added.output.substr(0, added.output.find('\n'));
   EXPECT_EQ(token.size(), 32u);
   ASSERT_NE(server::UserTable::load(users).verify("alice", token), nullptr);
-  // Users or not, the HTTP port (no users or TLS of its own yet) stays on loopback.
-  const ProcessRun http = run_to_end(base + " --host 0.0.0.0 --users-file " + users.string() +
-                                     " --http-port " + std::to_string(free_port()));
-  EXPECT_EQ(http.exit_code, 2) << http.output;
-  EXPECT_NE(http.output.find("loopback only"), std::string::npos) << http.output;
+  // (The HTTP port follows the same rule: test_server_http_auth.cpp.)
   EXPECT_EQ(run_to_end(std::string(DRM1_SERVER_BINARY) + " user-add --users-file " +
                        users.string() + " --name bob --role captain")
                 .exit_code,

@@ -138,7 +138,8 @@ std::optional<std::string> WsClient::read_message(std::chrono::milliseconds time
 }
 
 HttpReply http_get(unsigned short port, const std::string& target,
-                   std::chrono::milliseconds timeout) {
+                   std::chrono::milliseconds timeout,
+                   const std::map<std::string, std::string>& headers) {
   asio::io_context io;
   beast::tcp_stream stream(io);
   stream.expires_after(timeout);
@@ -146,6 +147,7 @@ HttpReply http_get(unsigned short port, const std::string& target,
   http::request<http::empty_body> req(http::verb::get, target, 11);
   req.set(http::field::host, "127.0.0.1");
   req.keep_alive(false);
+  for (const auto& [name, value] : headers) req.set(name, value);
   bool done = false;
   boost::system::error_code ec;
   beast::flat_buffer buffer;

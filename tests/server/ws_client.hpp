@@ -41,9 +41,11 @@ struct HttpReply {
   std::map<std::string, std::string> headers;  // lower-case names
   std::string body;
 };
-/// GET http://127.0.0.1:`port``target`, waiting at most `timeout` for the whole reply.
+/// GET http://127.0.0.1:`port``target`, waiting at most `timeout` for the whole reply; `headers`
+/// go with the request (an Authorization, say).
 HttpReply http_get(unsigned short port, const std::string& target,
-                   std::chrono::milliseconds timeout = std::chrono::seconds(30));
+                   std::chrono::milliseconds timeout = std::chrono::seconds(30),
+                   const std::map<std::string, std::string>& headers = {});
 /// A GET that must be refused: `status`, and the protocol's error object with `code` and a
 /// message as the body (gtest expectations).
 struct HttpRefusal {
