@@ -17,3 +17,8 @@ add_test(NAME Web.BrowserLanding COMMAND ${DRM1_NODE} test/browser/landing.test.
 # The test bounds itself at 240 s (node:test's timeout) and each wait inside it far below that.
 set_tests_properties(Web.BrowserLanding PROPERTIES LABELS browser TIMEOUT 300
                      ENVIRONMENT "DRM1_SERVER_BINARY=$<TARGET_FILE:drm1-server>")
+
+add_test(NAME Web.BrowserUsers COMMAND ${DRM1_NODE} test/browser/users.test.mjs
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+set_tests_properties(Web.BrowserUsers PROPERTIES LABELS browser TIMEOUT 150
+                     ENVIRONMENT "DRM1_SERVER_BINARY=$<TARGET_FILE:drm1-server>")

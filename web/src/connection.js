@@ -2,7 +2,9 @@
 // frame. Requests carry an `id` and resolve with the reply carrying it (an `error` reply
 // resolves too: callers show its code); streamed messages (`state`, `event`, `key_applied`,
 // `notice`, `disconnect`) go to listeners by type. A dropped connection is opened again with
-// `hello.resume`, so the claims come back, and the subscription is sent again.
+// `hello.resume`, so the claims come back, and the subscription is sent again. A server with a
+// users file wants a user's name and token: `useCredentials` puts them in `hello` and gives the
+// HTTP Basic header that /history and /render then need (`authorization()`).
 
 const RECONNECT_MS = 1000;
 const REQUEST_TIMEOUT_MS = 30000;
@@ -12,11 +14,19 @@ export function defaultWebSocketUrl(location = globalThis.location) {
   return `${scheme}//${location.host}/ws`;
 }
 
+/// `Basic base64(name:token)` (UTF-8, as the server reads it).
+export function basicAuthorization(name, token) {
+  let bytes = '';
+  for (const b of new TextEncoder().encode(`${name}:${token}`)) bytes += String.fromCharCode(b);
+  return `Basic ${btoa(bytes)}`;
+}
+
 export class Drm1Connection {
-  constructor(url, { name = 'mission-control', role = 'pilot', WebSocketImpl } = {}) {
+  constructor(url, { name = 'mission-control', role = 'pilot', token, WebSocketImpl } = {}) {
     this.url = url;
     this.name = name;
     this.role = role;
+    this.token = token;
     this.WebSocketImpl = WebSocketImpl ?? globalThis.WebSocket;
     this.nextId = 1;
     this.pending = new Map();
@@ -35,7 +45,9 @@ export class Drm1Connection {
       const socket = new this.WebSocketImpl(this.url);
       this.socket = socket;
       socket.onopen = async () => {
-        const hello = { type: 'hello', protocol: 1, name: this.name, role: this.role };
+        const hello = { type: 'hello', protocol: 1, name: this.name };
+        if (this.role) hello.role = this.role;
+        if (this.token !== undefined) hello.token = this.token;
         if (this.session) hello.resume = this.session;
         let welcome = await this.request(hello);
         if (welcome.type === 'error' && hello.resume) {
@@ -43,7 +55,12 @@ export class Drm1Connection {
           welcome = await this.request(hello);
         }
         if (welcome.type !== 'welcome') {
-          reject(new Error(`hello refused: ${welcome.code}: ${welcome.message}`));
+          // Refused (a users server without the right token, a full one): no retrying on our own.
+          const error = new Error(`hello refused: ${welcome.code}: ${welcome.message}`);
+          error.code = welcome.code;
+          this.closedByUs = true;
+          socket.close();
+          reject(error);
           return;
         }
         this.session = welcome.session;
@@ -62,6 +79,20 @@ export class Drm1Connection {
         if (!this.closedByUs) setTimeout(() => this.connect().catch(() => {}), RECONNECT_MS);
       };
     });
+  }
+
+  /// A user of a server with a users file: its name and token from now on (the role is the one
+  /// the file gives it).
+  useCredentials(name, token) {
+    this.name = name;
+    this.token = token;
+    this.role = undefined;
+    this.session = null;
+  }
+
+  /// The Authorization header for the HTTP routes, or null when no token is used.
+  authorization() {
+    return this.token === undefined ? null : basicAuthorization(this.name, this.token);
   }
 
   close() {

@@ -20,12 +20,25 @@ export class MissionModel {
   }
 
   /// Connects, reads the mission's vessels, bases, records and history epoch, and subscribes.
-  async start() {
+  /// A server that admits its users only refuses the first hello with `bad_token`: then
+  /// `askCredentials(message)` (when given) resolves with a user's `{ name, token }` and hello is
+  /// said again with them, until the server takes them.
+  async start({ askCredentials } = {}) {
     this.connection.on('state', (state) => this.receiveState(state));
     this.connection.on('event', (event) => {
       if (event.event === 'created' || event.event === 'deleted') this.refreshList();
     });
-    const welcome = await this.connection.connect();
+    let welcome;
+    for (;;) {
+      try {
+        welcome = await this.connection.connect();
+        break;
+      } catch (e) {
+        if (!askCredentials || (e.code !== 'bad_token' && e.code !== 'forbidden')) throw e;
+        const { name, token } = await askCredentials(e.message);
+        this.connection.useCredentials(name, token);
+      }
+    }
     this.name = welcome.mission;
     await this.refreshList();
     const snapshot = await this.connection.request({ type: 'snapshot' });
@@ -76,10 +89,16 @@ export class MissionModel {
     return this.lastState ? mjdToUtcMs(this.lastState.mjd) : Date.now();
   }
 
+  /// GET one of the server's routes, with the user's credentials where the server has users.
+  get(path) {
+    const authorization = this.connection.authorization?.();
+    return authorization ? this.fetch(path, { headers: { Authorization: authorization } }) : this.fetch(path);
+  }
+
   /// GET /history for one field of one vessel between two history seconds: [{t, value}].
   async history(vessel, field, start, end) {
     const query = new URLSearchParams({ vessel, field, start: String(start), end: String(end), mission: this.name });
-    const response = await this.fetch(`/history?${query}`);
+    const response = await this.get(`/history?${query}`);
     if (response.status === 404) return [];
     if (!response.ok) {
       const error = await response.json().catch(() => ({}));

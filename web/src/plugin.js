@@ -13,11 +13,13 @@ import { hudView } from './views/hud.js';
 import { pictureView } from './views/picture.js';
 import { eventLogView } from './views/events.js';
 import { keyPanelView } from './views/keys.js';
+import { askForCredentials } from './views/login.js';
 
-export async function connectMission({ url = defaultWebSocketUrl(), name } = {}) {
+/// `askCredentials`: how a server with users gets a name and token (the page's form by default).
+export async function connectMission({ url = defaultWebSocketUrl(), name, askCredentials = askForCredentials } = {}) {
   const pilot = name ?? `mission-control-${Math.random().toString(36).slice(2, 8)}`;
   const mission = new MissionModel(new Drm1Connection(url, { name: pilot }));
-  return mission.start();
+  return mission.start({ askCredentials });
 }
 
 export default function Drm1Plugin(mission) {

@@ -23,7 +23,7 @@ export function pictureView(openmct, mission) {
       let url = null;
       const stop = repeat(async () => {
         const query = new URLSearchParams({ vessel, camera: camera.value, width: '640', height: '480', mission: mission.name });
-        const response = await fetch(`/render?${query}`);
+        const response = await mission.get(`/render?${query}`);
         if (!response.ok) {
           const error = await response.json().catch(() => ({}));
           stamp.textContent = ` ${response.status} ${error.code ?? ''}: ${error.message ?? ''}`;
