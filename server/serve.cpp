@@ -40,8 +40,9 @@ int serve(const ServeOptions& options) {
             << "  connect:  drm1-cli --host " << options.server.host << " --port " << server.port()
             << (options.server.tls_cert.empty() ? "" : " --tls --ca CERT.pem") << " shell\n";
   if (server.http_port() != 0)
-    std::cout << "  http:     http://" << options.server.host << ":" << server.http_port()
-              << "/  (/ws, /history, /render)\n";
+    std::cout << "  http:     " << (options.server.tls_cert.empty() ? "http" : "https") << "://"
+              << options.server.host << ":" << server.http_port() << "/  (/ws, /history, /render"
+              << (options.server.users ? ": the users file's users" : "") << ")\n";
   std::cout << "  stop:     Ctrl-C (the mission is saved"
             << (options.server.state_dir.empty() ? " nowhere: no --state-dir"
                                                  : " in " + options.server.state_dir.string())
