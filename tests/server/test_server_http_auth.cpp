@@ -229,6 +229,19 @@ TEST(ServerHttpAuth, TlsMakesTheHttpPortHttpsAndWss) {
   EXPECT_EQ(http_raw(port, "GET /routes HTTP/1.1\r\nHost: x\r\n\r\n", 5s).find("HTTP/1.1"),
             std::string::npos);
 
+  // Not HTTP inside TLS: a 400 saying so, as in the clear, and the connection closes.
+  {
+    asio::io_context io;
+    ssl::context ctx = client_context(c.cert);
+    TlsStream stream(io, ctx);
+    ASSERT_FALSE(tls_connect(stream, port));
+    asio::write(stream, asio::buffer(std::string("HELLO\r\n\r\n")));
+    std::string reply;
+    boost::system::error_code ec;
+    asio::read(stream, asio::dynamic_buffer(reply), ec);  // to the server's close
+    EXPECT_EQ(reply.rfind("HTTP/1.1 400", 0), 0u) << reply;
+  }
+
   // wss://: the protocol's hello with the user's token, then a request, then a clean close.
   asio::io_context io;
   ssl::context ctx = client_context(c.cert);
