@@ -4,6 +4,10 @@
 // test's own CA; and serve's network rule (a non-loopback host needs a users file) covers it.
 #include <gtest/gtest.h>
 
+// GCC 12 with the sanitizers' -O2 reports Beast's response parser (its content length, an empty
+// boost::optional) as maybe used uninitialized; it is not, and -Werror would stop the build.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 #include <boost/asio/ssl.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
