@@ -46,8 +46,9 @@ TEST(DeorbitCoast, NoJetFiresThroughTheCoastAndTheEntryStartsSteady) {
   fly_to_burn_end(*w);
   const WorldEvent* end = find_event(*w, "deorbit_burn_end");
   ASSERT_TRUE(end);
+  const double end_t_s = end->t_s;  // the event list grows (and moves) as the flight goes on
   // Step by step to the entry interface: how long a jet fires, and the fastest spin.
-  double firing_s = 0.0, last_firing_s = end->t_s, max_rate = 0.0;
+  double firing_s = 0.0, last_firing_s = end_t_s, max_rate = 0.0;
   const Vec3 at_end = v.controls().rcs_rotation;
   std::printf("RCS rotation command at the burn's end: (%.4f, %.4f, %.4f), attitude mode %s\n",
               at_end.x(), at_end.y(), at_end.z(), std::string(to_string(v.nav_mode())).c_str());
@@ -64,10 +65,10 @@ TEST(DeorbitCoast, NoJetFiresThroughTheCoastAndTheEntryStartsSteady) {
   std::printf(
       "coast %.0f s: a jet fired %.1f s, the last at %.1f s after the burn; fastest "
       "spin %.4f rad/s; at the entry interface %.4f rad/s, %.1f deg off prograde\n",
-      ei->t_s - end->t_s, firing_s, last_firing_s - end->t_s, max_rate, v.state().w_B.norm(),
+      ei->t_s - end_t_s, firing_s, last_firing_s - end_t_s, max_rate, v.state().w_B.norm(),
       prograde_error_rad(v) / kDegToRad);
   // The turn to the entry attitude after the burn, then nothing until the entry interface.
-  EXPECT_LT(last_firing_s - end->t_s, 300.0);
+  EXPECT_LT(last_firing_s - end_t_s, 300.0);
   EXPECT_LT(firing_s, 300.0);
   // Steady, and heat shield forward, as the coast ends.
   EXPECT_LT(max_rate, 3.0 * kDegToRad);
