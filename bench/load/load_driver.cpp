@@ -45,7 +45,7 @@ struct Options {
   std::string server = DRM1_SERVER_BINARY;
   std::string scenario = std::string(DRM1_SOURCE_DIR) + "/scenarios/deorbit-autopilot.scn";
   std::string json_out;
-  bool ws = false;  // the clients over WebSocket
+  bool ws = false;           // the clients over WebSocket
   std::string journal_sync;  // empty: no state directory, so no journal
 };
 
@@ -86,11 +86,12 @@ class LoadServer {
     std::ofstream(dir / "token") << "load-token\n";
     // A journal needs a state directory; no autosaves, so that the journal is all that differs.
     const bool journal = !o.journal_sync.empty();
-    std::vector<std::string> args = {"--state-dir", journal ? (dir / "state").string() : "",
+    std::vector<std::string> args = {"--state-dir",        journal ? (dir / "state").string() : "",
                                      "--admin-token-file", (dir / "token").string(),
-                                     "--scenario", o.scenario, "--max-clients",
-                                     std::to_string(o.clients + 16), "--log-level", "warn",
-                                     "--http-port", std::to_string(http_port)};
+                                     "--scenario",         o.scenario,
+                                     "--max-clients",      std::to_string(o.clients + 16),
+                                     "--log-level",        "warn",
+                                     "--http-port",        std::to_string(http_port)};
     if (journal) args.insert(args.end(), {"--autosave", "0", "--journal-sync", o.journal_sync});
     return drm1::test::ServerProcess(o.server, dir / "port", args);
   }

@@ -19,7 +19,8 @@ RenderPart parachutes_render_part(double deployed_s, double now_s) {
   return chutes;
 }
 
-JettisonedPart::JettisonedPart(std::string name, Kind kind) : Vessel(std::move(name)), kind_(kind) {}
+JettisonedPart::JettisonedPart(std::string name, Kind kind)
+    : Vessel(std::move(name)), kind_(kind) {}
 
 std::string_view JettisonedPart::class_name() const {
   switch (kind_) {
@@ -101,14 +102,17 @@ std::vector<RenderPart> JettisonedPart::render_parts(const WorldServices& world)
   return parts;
 }
 
-void JettisonedPart::pre_step(StepContext& ctx) { now_s_ = ctx.world.mission_time_s(); }
+void JettisonedPart::pre_step(StepContext& ctx) {
+  now_s_ = ctx.world.mission_time_s();
+}
 
 void JettisonedPart::on_touchdown(bool, const Telemetry&, StepContext& ctx) {
   if (chutes_deployed_s_ < 0.0) return;
   chutes_deployed_s_ = -1.0;
   // The canopies settle around the shell, one to each side.
   for (int i = 0; i < edl::kChuteCount; ++i) {
-    auto chute = std::make_unique<JettisonedPart>(owner_ + "_chute" + std::to_string(i + 1), Kind::Parachute);
+    auto chute = std::make_unique<JettisonedPart>(owner_ + "_chute" + std::to_string(i + 1),
+                                                  Kind::Parachute);
     chute->set_class_caps();
     const double a = i * kPi / 2;
     const double d = 40.0 / mars::kReferenceRadiusM;
