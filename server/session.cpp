@@ -6,6 +6,7 @@
 #include <span>
 
 #include "protocol/wire.hpp"
+#include "server/line_reading.hpp"
 #include "server/log.hpp"
 #include "server/server.hpp"
 
@@ -46,28 +47,12 @@ class LineTransport final : public Transport {
   std::string_view kind() const override { return "tcp"; }
 
   asio::awaitable<ReadStatus> read(std::string_view& out) override {
-    buffer_.erase(0, consumed_);
-    consumed_ = 0;
     boost::system::error_code ec;
-    const std::size_t n = co_await asio::async_read_until(
-        socket_, asio::dynamic_buffer(buffer_, protocol::kMaxLineBytes), '\n',
-        asio::redirect_error(asio::use_awaitable, ec));
-    if (ec == asio::error::not_found) co_return ReadStatus::TooLong;
-    if (ec == asio::error::eof) co_return ReadStatus::PeerDone;
-    if (ec) co_return ReadStatus::Failed;
-    consumed_ = n;
-    out = std::string_view(buffer_.data(), n - 1);
-    if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
-    co_return ReadStatus::Message;
+    const ReadStatus r = co_await read_line(socket_, buffer_, consumed_, out, ec);
+    co_return ec == asio::error::eof ? ReadStatus::PeerDone : r;
   }
 
-  asio::awaitable<bool> discard() override {
-    char scratch[4096];
-    boost::system::error_code ec;
-    co_await socket_.async_read_some(asio::buffer(scratch),
-                                     asio::redirect_error(asio::use_awaitable, ec));
-    co_return !ec;
-  }
+  asio::awaitable<bool> discard() override { return discard_some(socket_); }
 
   std::size_t write_now(const MessageQueue& queue, std::size_t offset,
                         boost::system::error_code& ec) override {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "protocol/wire.hpp"
+#include "server/line_reading.hpp"
 
 namespace drm1::server {
 namespace {
@@ -29,30 +30,15 @@ class TlsLineTransport final : public Transport {
   std::string_view kind() const override { return "tls"; }
 
   asio::awaitable<ReadStatus> read(std::string_view& out) override {
-    buffer_.erase(0, consumed_);
-    consumed_ = 0;
     boost::system::error_code ec;
-    const std::size_t n = co_await asio::async_read_until(
-        *stream_, asio::dynamic_buffer(buffer_, protocol::kMaxLineBytes), '\n',
-        asio::redirect_error(asio::use_awaitable, ec));
-    if (ec == asio::error::not_found) co_return ReadStatus::TooLong;
+    const ReadStatus r = co_await read_line(*stream_, buffer_, consumed_, out, ec);
     // A peer that closes without TLS's close_notify ends its stream as well as one that sends it.
     if (ec == asio::error::eof || ec == ssl::error::stream_truncated)
       co_return ReadStatus::PeerDone;
-    if (ec) co_return ReadStatus::Failed;
-    consumed_ = n;
-    out = std::string_view(buffer_.data(), n - 1);
-    if (!out.empty() && out.back() == '\r') out.remove_suffix(1);
-    co_return ReadStatus::Message;
+    co_return r;
   }
 
-  asio::awaitable<bool> discard() override {
-    char scratch[4096];
-    boost::system::error_code ec;
-    co_await stream_->async_read_some(asio::buffer(scratch),
-                                      asio::redirect_error(asio::use_awaitable, ec));
-    co_return !ec;
-  }
+  asio::awaitable<bool> discard() override { return discard_some(*stream_); }
 
   std::size_t write_now(const MessageQueue&, std::size_t, boost::system::error_code& ec) override {
     ec = asio::error::would_block;
